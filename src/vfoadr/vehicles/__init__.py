@@ -1,0 +1,45 @@
+"""Vehicle models: the generic rigid body, ellipsoid builders and the built-in catalogue."""
+
+from .catalogue import builtin_vehicles, get_vehicle, paper_airship, paper_ellipsoid, remus100
+from .ellipsoid import (
+    damping_from_time_constants,
+    ellipsoid_added_mass,
+    ellipsoid_integrals,
+    ellipsoid_vehicle,
+    lamb_k_factors,
+    solid_ellipsoid_inertia,
+)
+from .rigid_body import (
+    CrossFlowDrag,
+    VehicleParams,
+    coriolis_force,
+    damping_force,
+    gvect,
+    kinetic_energy,
+    m2c,
+    rigid_body_mass_matrix,
+    vehicle_dynamics,
+)
+
+__all__ = [
+    "CrossFlowDrag",
+    "VehicleParams",
+    "builtin_vehicles",
+    "coriolis_force",
+    "damping_force",
+    "damping_from_time_constants",
+    "ellipsoid_added_mass",
+    "ellipsoid_integrals",
+    "ellipsoid_vehicle",
+    "get_vehicle",
+    "gvect",
+    "kinetic_energy",
+    "lamb_k_factors",
+    "m2c",
+    "paper_airship",
+    "paper_ellipsoid",
+    "remus100",
+    "rigid_body_mass_matrix",
+    "solid_ellipsoid_inertia",
+    "vehicle_dynamics",
+]

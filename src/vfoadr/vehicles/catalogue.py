@@ -1,0 +1,173 @@
+"""Built-in vehicles: the paper's two bodies (SPEC §2.1-2.2) and REMUS 100 (Fossen 2021, §8.4.2)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from ..errors import ParameterError
+from .ellipsoid import damping_from_time_constants, ellipsoid_vehicle
+from .rigid_body import CrossFlowDrag, VehicleParams
+
+__all__ = ["builtin_vehicles", "get_vehicle", "paper_airship", "paper_ellipsoid", "remus100"]
+
+GRAVITY = 9.81
+
+
+def paper_ellipsoid() -> VehicleParams:
+    """Synthetic prolate spheroid of SPEC §2.1 (``paper-ellipsoid``).
+
+    A mathematical test body: semi-axes 5, 2.5, 2.5 m, m = 0.5 kg, neutrally buoyant with
+    CG = CB = origin (no restoring), Lamb/Imlay added mass for a displaced mass equal to m (its
+    density is far below any real fluid's), D_l = diag{0.3, 0.1, 0.1, 0.5, 1, 1},
+    D_q = diag{0.3, 0.3, 0.3, 0.5, 1, 1}, Γ = diag{1, 0, 0, 1, 1, 1}. The paper's B̂ is a rough but
+    not exact estimate of its M⁻¹.
+
+    Returns
+    -------
+    VehicleParams
+    """
+    return ellipsoid_vehicle(
+        "paper-ellipsoid",
+        5.0,
+        2.5,
+        2.5,
+        displaced_mass=0.5,
+        mass=0.5,
+        D_l=(0.3, 0.1, 0.1, 0.5, 1.0, 1.0),
+        D_q=(0.3, 0.3, 0.3, 0.5, 1.0, 1.0),
+        gamma=(1, 0, 0, 1, 1, 1),
+        description="Synthetic neutrally buoyant solid prolate spheroid (SPEC §2.1); a test body.",
+    )
+
+
+def paper_airship() -> VehicleParams:
+    """Indoor ellipsoidal airship of SPEC §2.2 (``paper-airship``).
+
+    ρ = 1.225 kg/m³, semi-axes 1.6, 0.8, 0.8 m, neutrally buoyant, CB 2 mm above the CG, roll added
+    inertia 0.3 I_x, linear damping from time constants (15, 9, 9, —, —, 5 s) and damping ratio 0.8
+    in roll and pitch, Γ = diag{1, 0, 0, 1, 1, 1}.
+
+    Returns
+    -------
+    VehicleParams
+    """
+    BG = 0.002
+    base = ellipsoid_vehicle(
+        "paper-airship",
+        1.6,
+        0.8,
+        0.8,
+        rho=1.225,
+        r_b=(0.0, 0.0, -BG),
+        g=GRAVITY,
+        roll_added_inertia_ratio=0.3,
+        gamma=(1, 0, 0, 1, 1, 1),
+    )
+    M = base.M
+    w4 = math.sqrt(base.W * BG / M[3, 3])
+    w5 = math.sqrt(base.W * BG / M[4, 4])
+    D_l = damping_from_time_constants(
+        M,
+        (15.0, 9.0, 9.0, None, None, 5.0),
+        damping_ratios=(None, None, None, 0.8, 0.8, None),
+        natural_frequencies=(None, None, None, w4, w5, None),
+    )
+    return base.with_(
+        D_l=D_l,
+        description="Neutrally buoyant indoor ellipsoidal blimp in air (SPEC §2.2).",
+    )
+
+
+def remus100() -> VehicleParams:
+    """REMUS 100 AUV after Fossen (2021, §8.4.2) and Allen et al. (2000), ideal force actuation.
+
+    Prolate-spheroid hull L = 1.6 m, D = 0.19 m in sea water (ρ = 1026 kg/m³), neutrally buoyant,
+    CG 2 cm below the CB (the body origin), spheroid added mass with roll added inertia 0.3 I_x,
+    linear damping from time constants 20 s (surge, sway, heave) and 5 s (yaw) and damping ratios
+    0.3 (roll) and 0.8 (pitch), quadratic surge drag with C_d = 0.42 on the frontal area
+    (Allen et al. 2000), and strip-theory cross-flow drag (C_d,2D = 1.2). Actuation is ideal:
+    Γ = diag{1, 0, 0, 0, 1, 1} (surge force, pitch and yaw moments).
+
+    Unlike Fossen's script, the speed-dependent fading of the linear damping and the fin lift are
+    not modelled (no fins yet).
+
+    Returns
+    -------
+    VehicleParams
+    """
+    L, D, rho = 1.6, 0.19, 1026.0
+    a, b = L / 2, D / 2
+    zg = 0.02
+    base = ellipsoid_vehicle(
+        "remus100",
+        a,
+        b,
+        b,
+        rho=rho,
+        r_g=(0.0, 0.0, zg),
+        g=GRAVITY,
+        roll_added_inertia_ratio=0.3,
+        gamma=(1, 0, 0, 0, 1, 1),
+    )
+    M = base.M
+    w4 = math.sqrt(base.W * zg / M[3, 3])
+    w5 = math.sqrt(base.W * zg / M[4, 4])
+    D_l = damping_from_time_constants(
+        M,
+        (20.0, 20.0, 20.0, None, None, 5.0),
+        damping_ratios=(None, None, None, 0.3, 0.8, None),
+        natural_frequencies=(None, None, None, w4, w5, None),
+    )
+    D_q = np.zeros(6)
+    D_q[0] = 0.5 * rho * 0.42 * math.pi * b * b
+    return base.with_(
+        D_l=D_l,
+        D_q=D_q,
+        crossflow=CrossFlowDrag(length=L, diameter=D, cd=1.2, rho=rho),
+        description="REMUS 100 (Fossen 2021 §8.4.2; Allen et al. 2000), ideal force actuation.",
+    )
+
+
+_CATALOGUE: dict[str, Callable[[], VehicleParams]] = {
+    "paper-ellipsoid": paper_ellipsoid,
+    "paper-airship": paper_airship,
+    "remus100": remus100,
+}
+
+
+def builtin_vehicles() -> tuple[str, ...]:
+    """Names of the built-in vehicles.
+
+    Returns
+    -------
+    tuple of str
+    """
+    return tuple(_CATALOGUE)
+
+
+def get_vehicle(name: str) -> VehicleParams:
+    """A built-in vehicle by name.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`builtin_vehicles`.
+
+    Returns
+    -------
+    VehicleParams
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name (the message lists the known ones).
+    """
+    try:
+        return _CATALOGUE[name]()
+    except KeyError:
+        raise ParameterError(
+            "vehicle", f"unknown vehicle {name!r}; built-ins: {', '.join(_CATALOGUE)}"
+        ) from None

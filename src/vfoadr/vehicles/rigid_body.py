@@ -1,0 +1,496 @@
+"""Generic 6-DoF rigid-body vehicle model (SPEC §2; Fossen 2021, ch. 3, 6 and 10).
+
+    M ν̇ + C(ν) ν + D(ν) ν + g(η) = Γ τ + τ_ext,
+
+with M = M_RB + M_A. The parameters are a frozen :class:`VehicleParams`; the dynamics are the pure
+function :func:`vehicle_dynamics`. With an ocean current the model is Fossen's (2021, eq. 10.1)
+
+    M_RB ν̇ + C_RB(ν) ν + M_A ν̇_r + C_A(ν_r) ν_r + D(ν_r) ν_r + g(η) = Γ τ + τ_ext,
+
+ν_r = ν − ν_c, which for a constant irrotational current equals M ν̇_r + C(ν_r) ν_r + D(ν_r) ν_r + g
+(Fossen's Property 10.1) and reduces to the equation above without a current.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import ParameterError
+from ..geometry import Hmtrx, cross3, skew
+
+if TYPE_CHECKING:
+    from ..environment import Environment
+
+__all__ = [
+    "CrossFlowDrag",
+    "VehicleParams",
+    "coriolis_force",
+    "damping_force",
+    "gvect",
+    "kinetic_energy",
+    "m2c",
+    "rigid_body_mass_matrix",
+    "vehicle_dynamics",
+]
+
+Array = NDArray[np.float64]
+
+
+def _finite_array(name: str, value: ArrayLike, shape: tuple[int, ...]) -> Array:
+    arr = np.array(value, dtype=float)
+    if arr.shape != shape:
+        raise ParameterError(name, f"expected shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ParameterError(name, "must be finite (got NaN or inf)")
+    arr.setflags(write=False)
+    return arr
+
+
+def _check_symmetric(name: str, M: Array) -> None:
+    if not np.allclose(M, M.T, rtol=1e-10, atol=1e-12 * max(1.0, float(np.abs(M).max()))):
+        raise ParameterError(name, "must be symmetric")
+
+
+def _check_pd(name: str, M: Array, *, semi: bool) -> None:
+    eig = np.linalg.eigvalsh(0.5 * (M + M.T))
+    if semi:
+        if eig.min() < -1e-12 * max(1.0, float(np.abs(eig).max())):
+            raise ParameterError(
+                name, f"must be positive semi-definite (smallest eigenvalue {eig.min():.3g} < 0)"
+            )
+    elif eig.min() <= 0.0:
+        raise ParameterError(
+            name, f"must be symmetric positive definite (smallest eigenvalue {eig.min():.3g} <= 0)"
+        )
+
+
+def rigid_body_mass_matrix(mass: float, inertia_cg: ArrayLike, r_g: ArrayLike) -> Array:
+    """Rigid-body mass matrix about the body origin (Fossen 2021, eq. 3.44).
+
+    Parameters
+    ----------
+    mass : float
+        Mass m > 0 (kg).
+    inertia_cg : array_like, shape (3,) or (3, 3)
+        Inertia about the CG in body axes (kg m²); a 3-vector is the diagonal.
+    r_g : array_like, shape (3,)
+        CG position in {B} (m).
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+        ``H(r_g)ᵀ blkdiag(m I, I_g) H(r_g)``.
+
+    Raises
+    ------
+    ParameterError
+        For a non-positive or non-finite mass, or an inertia that is not SPD.
+    """
+    if not (math.isfinite(mass) and mass > 0.0):
+        raise ParameterError("mass", f"must be a finite number > 0 kg, got {mass!r}")
+    Ig = np.array(inertia_cg, dtype=float)
+    if Ig.shape == (3,):
+        Ig = np.diag(Ig)
+    Ig = _finite_array("inertia", Ig, (3, 3))
+    _check_symmetric("inertia", Ig)
+    _check_pd("inertia", Ig, semi=False)
+    rg = _finite_array("r_g", r_g, (3,))
+    M_cg = np.zeros((6, 6))
+    M_cg[:3, :3] = mass * np.eye(3)
+    M_cg[3:, 3:] = Ig
+    H = Hmtrx(rg)
+    return H.T @ M_cg @ H
+
+
+@dataclass(frozen=True)
+class CrossFlowDrag:
+    """Cross-flow drag of a slender body of revolution by strip theory (Fossen 2021, §6.5.2).
+
+    Each strip at x ∈ [−L/2, L/2] sees the cross-flow velocity (v + x r, w − x q) and feels
+    −½ ρ D C_d |U_cf| (v_cf, w_cf) dx, summed into sway, heave, pitch and yaw.
+
+    Parameters
+    ----------
+    length : float
+        Body length L (m).
+    diameter : float
+        Body diameter D (m).
+    cd : float
+        2-D cross-flow drag coefficient (Hoerner's curve gives about 1.2 for a circular section).
+    rho : float
+        Fluid density (kg/m³).
+    n_strips : int
+        Number of strips (midpoint rule).
+    """
+
+    length: float
+    diameter: float
+    cd: float = 1.2
+    rho: float = 1026.0
+    n_strips: int = 20
+    _x: Array = field(init=False, repr=False, compare=False)
+    _k: float = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        for name in ("length", "diameter", "rho"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ParameterError(f"crossflow.{name}", f"must be finite and > 0, got {v!r}")
+        if not (math.isfinite(self.cd) and self.cd >= 0):
+            raise ParameterError("crossflow.cd", f"must be finite and >= 0, got {self.cd!r}")
+        if self.n_strips < 1:
+            raise ParameterError("crossflow.n_strips", f"must be >= 1, got {self.n_strips}")
+        dx = self.length / self.n_strips
+        x = -0.5 * self.length + dx * (np.arange(self.n_strips) + 0.5)
+        x.setflags(write=False)
+        object.__setattr__(self, "_x", x)
+        object.__setattr__(self, "_k", 0.5 * self.rho * self.diameter * self.cd * dx)
+
+    def force(self, nu_r: Array) -> Array:
+        """Cross-flow drag wrench (6,) for the relative velocity ``nu_r``.
+
+        Parameters
+        ----------
+        nu_r : ndarray, shape (6,)
+            Relative body velocity.
+
+        Returns
+        -------
+        ndarray, shape (6,)
+        """
+        x = self._x
+        v = nu_r[1] + x * nu_r[5]
+        w = nu_r[2] - x * nu_r[4]
+        speed = np.sqrt(v * v + w * w)
+        fy = -self._k * speed * v
+        fz = -self._k * speed * w
+        out = np.zeros(6)
+        out[1] = fy.sum()
+        out[2] = fz.sum()
+        out[4] = -(x * fz).sum()
+        out[5] = (x * fy).sum()
+        return out
+
+
+@dataclass(frozen=True)
+class VehicleParams:
+    """Frozen parameters of a 6-DoF vehicle, all expressed at the body origin in {B}.
+
+    Parameters
+    ----------
+    name : str
+        Human-readable name.
+    M_RB : array_like, shape (6, 6)
+        Rigid-body mass matrix (symmetric positive definite); see :func:`rigid_body_mass_matrix`.
+    M_A : array_like, shape (6, 6)
+        Added-mass matrix (symmetric positive semi-definite).
+    D_l : array_like, shape (6,) or (6, 6)
+        Linear damping (positive semi-definite); a 6-vector is the diagonal.
+    D_q : array_like, shape (6,)
+        Quadratic damping coefficients, D_q |ν_r| ν_r element-wise (>= 0).
+    W, B : float
+        Weight and buoyancy (N), >= 0.
+    r_g, r_b : array_like, shape (3,)
+        CG and CB in {B} (m).
+    gamma : array_like, shape (6,)
+        Diagonal of the input matrix Γ of SPEC §2 (entries 0 or 1).
+    crossflow : CrossFlowDrag or None
+        Optional strip-theory cross-flow drag.
+    description : str
+        Free text (source of the numbers, caveats).
+
+    Notes
+    -----
+    ``M``, ``M_inv`` and ``D_l`` as a matrix are derived once at construction. Invalid values raise
+    :class:`~vfoadr.errors.ParameterError` naming the field and the allowed range.
+    """
+
+    name: str
+    M_RB: Array
+    M_A: Array
+    D_l: Array
+    D_q: Array
+    W: float
+    B: float
+    r_g: Array
+    r_b: Array
+    gamma: Array
+    crossflow: CrossFlowDrag | None = None
+    description: str = ""
+    M: Array = field(init=False, repr=False, compare=False)
+    M_inv: Array = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        M_RB = _finite_array("M_RB", self.M_RB, (6, 6))
+        _check_symmetric("M_RB", M_RB)
+        if M_RB[0, 0] <= 0:
+            raise ParameterError("mass", f"must be > 0 kg, got M_RB[0,0] = {M_RB[0, 0]!r}")
+        _check_pd("M_RB", M_RB, semi=False)
+        M_A = _finite_array("M_A", self.M_A, (6, 6))
+        _check_symmetric("M_A", M_A)
+        _check_pd("M_A", M_A, semi=True)
+        D_l = np.array(self.D_l, dtype=float)
+        if D_l.shape == (6,):
+            if np.any(D_l < 0):
+                i = int(np.argmin(D_l))
+                raise ParameterError(f"D_l[{i}]", f"linear damping must be >= 0, got {D_l[i]!r}")
+            D_l = np.diag(D_l)
+        D_l = _finite_array("D_l", D_l, (6, 6))
+        _check_pd("D_l", D_l, semi=True)
+        D_q = _finite_array("D_q", self.D_q, (6,))
+        if np.any(D_q < 0):
+            i = int(np.argmin(D_q))
+            raise ParameterError(f"D_q[{i}]", f"quadratic damping must be >= 0, got {D_q[i]!r}")
+        for nm in ("W", "B"):
+            v = float(getattr(self, nm))
+            if not (math.isfinite(v) and v >= 0):
+                raise ParameterError(nm, f"must be a finite force >= 0 N, got {v!r}")
+            set_(self, nm, v)
+        gamma = _finite_array("gamma", self.gamma, (6,))
+        if not np.all((gamma == 0.0) | (gamma == 1.0)):
+            raise ParameterError("gamma", f"entries of Γ must be 0 or 1, got {gamma.tolist()}")
+        M = M_RB + M_A
+        _check_pd("M", M, semi=False)
+        M.setflags(write=False)
+        M_inv = np.linalg.inv(M)
+        M_inv.setflags(write=False)
+        set_(self, "M_RB", M_RB)
+        set_(self, "M_A", M_A)
+        set_(self, "D_l", D_l)
+        set_(self, "D_q", D_q)
+        set_(self, "r_g", _finite_array("r_g", self.r_g, (3,)))
+        set_(self, "r_b", _finite_array("r_b", self.r_b, (3,)))
+        set_(self, "gamma", gamma)
+        set_(self, "M", M)
+        set_(self, "M_inv", M_inv)
+
+    @property
+    def mass(self) -> float:
+        """Rigid-body mass m (kg)."""
+        return float(self.M_RB[0, 0])
+
+    def with_(self, **changes: object) -> VehicleParams:
+        """A copy with some fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field names and new values.
+
+        Returns
+        -------
+        VehicleParams
+        """
+        fields = {
+            k: getattr(self, k)
+            for k in (
+                "name",
+                "M_RB",
+                "M_A",
+                "D_l",
+                "D_q",
+                "W",
+                "B",
+                "r_g",
+                "r_b",
+                "gamma",
+                "crossflow",
+                "description",
+            )
+        }
+        unknown = set(changes) - set(fields)
+        if unknown:
+            raise ParameterError(
+                ", ".join(sorted(unknown)), f"unknown field; allowed: {sorted(fields)}"
+            )
+        fields.update(changes)
+        return VehicleParams(**fields)  # type: ignore[arg-type]
+
+
+def m2c(M: ArrayLike, nu: ArrayLike) -> Array:
+    """Coriolis-centripetal matrix C(ν) from a 6×6 mass matrix (Fossen 2021, eq. 3.46; ``m2c``).
+
+    C(ν) = [[0, −S(M11 ν1 + M12 ν2)], [−S(M11 ν1 + M12 ν2), −S(M21 ν1 + M22 ν2)]], built from the
+    symmetric part of M. νᵀ C(ν) ν = 0 for every ν.
+
+    Parameters
+    ----------
+    M : array_like, shape (6, 6)
+        Mass matrix (rigid-body, added or total).
+    nu : array_like, shape (6,)
+        Body velocity.
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+    """
+    M = np.asarray(M, dtype=float)
+    M = 0.5 * (M + M.T)
+    nu = np.asarray(nu, dtype=float)
+    a1 = M[:3, :3] @ nu[:3] + M[:3, 3:] @ nu[3:]
+    a2 = M[3:, :3] @ nu[:3] + M[3:, 3:] @ nu[3:]
+    C = np.zeros((6, 6))
+    C[:3, 3:] = -skew(a1)
+    C[3:, :3] = -skew(a1)
+    C[3:, 3:] = -skew(a2)
+    return C
+
+
+def coriolis_force(M: Array, nu: Array) -> Array:
+    """C(ν) ν for the ``m2c`` form of :func:`m2c`, without building the matrix.
+
+    C(ν) ν = [ω × a₁; v × a₁ + ω × a₂], a₁ = M11 v + M12 ω, a₂ = M21 v + M22 ω.
+
+    Parameters
+    ----------
+    M : ndarray, shape (6, 6)
+        Symmetric mass matrix.
+    nu : ndarray, shape (6,)
+        Body velocity.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+    """
+    a = M @ nu
+    v, w = nu[:3], nu[3:]
+    out = np.empty(6)
+    out[:3] = cross3(w, a[:3])
+    out[3:] = cross3(v, a[:3]) + cross3(w, a[3:])
+    return out
+
+
+def damping_force(params: VehicleParams, nu_r: Array) -> Array:
+    """D(ν_r) ν_r = D_l ν_r + D_q |ν_r| ν_r (+ cross-flow drag).
+
+    Parameters
+    ----------
+    params : VehicleParams
+        Vehicle parameters.
+    nu_r : ndarray, shape (6,)
+        Relative body velocity.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+    """
+    out = params.D_l @ nu_r + params.D_q * np.abs(nu_r) * nu_r
+    if params.crossflow is not None:
+        # force() is the drag acting on the body; D(ν_r)ν_r is its negative
+        out = out - params.crossflow.force(nu_r)
+    return out
+
+
+def gvect(W: float, B: float, theta: float, phi: float, r_g: Array, r_b: Array) -> Array:
+    """Restoring forces and moments g(η) (Fossen 2021, eq. 4.6; ``gvect``), NED (z down).
+
+    Parameters
+    ----------
+    W, B : float
+        Weight and buoyancy (N).
+    theta, phi : float
+        Pitch and roll (rad).
+    r_g, r_b : ndarray, shape (3,)
+        CG and CB in {B} (m).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+    """
+    sth, cth = math.sin(theta), math.cos(theta)
+    sphi, cphi = math.sin(phi), math.cos(phi)
+    xg, yg, zg = r_g
+    xb, yb, zb = r_b
+    return np.array(
+        [
+            (W - B) * sth,
+            -(W - B) * cth * sphi,
+            -(W - B) * cth * cphi,
+            -(yg * W - yb * B) * cth * cphi + (zg * W - zb * B) * cth * sphi,
+            (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cphi,
+            -(xg * W - xb * B) * cth * sphi - (yg * W - yb * B) * sth,
+        ]
+    )
+
+
+def kinetic_energy(params: VehicleParams, nu: ArrayLike) -> Array | float:
+    """Kinetic energy ½ νᵀ M ν (J) of the body and its added fluid.
+
+    Parameters
+    ----------
+    params : VehicleParams
+        Vehicle parameters.
+    nu : array_like, shape (..., 6)
+        Body velocity (or a time series of them).
+
+    Returns
+    -------
+    float or ndarray
+    """
+    nu = np.asarray(nu, dtype=float)
+    e = 0.5 * np.einsum("...i,ij,...j->...", nu, params.M, nu)
+    return float(e) if np.ndim(e) == 0 else e
+
+
+def vehicle_dynamics(
+    t: float,
+    eta: Array,
+    nu: Array,
+    tau: Array,
+    params: VehicleParams,
+    env: Environment | None = None,
+) -> Array:
+    """Body acceleration ν̇ = f(t, η, ν, τ) of the 6-DoF model (module docstring).
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    eta : ndarray, shape (6,)
+        Configuration [x, y, z, φ, θ, ψ].
+    nu : ndarray, shape (6,)
+        Body velocity [u, v, w, p, q, r].
+    tau : ndarray, shape (6,)
+        Generalised control force before Γ (Γ τ is applied).
+    params : VehicleParams
+        Vehicle parameters.
+    env : Environment, optional
+        Ocean current and external wrench; ``None`` for calm conditions.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        ν̇.
+    """
+    phi, theta, psi = eta[3], eta[4], eta[5]
+    rhs = params.gamma * tau - gvect(params.W, params.B, theta, phi, params.r_g, params.r_b)
+    if env is not None and env.current is not None:
+        from ..geometry import R as _R  # local: keeps the no-current path short
+
+        Vc, Vc_dot = env.current(t)
+        Rm = _R(phi, theta, psi)
+        vc_b = Rm.T @ Vc
+        nu_c = np.zeros(6)
+        nu_c[:3] = vc_b
+        nu_r = nu - nu_c
+        # d/dt (Rᵀ V_c) = −ω × (Rᵀ V_c) + Rᵀ V̇_c (the current is irrotational: no angular part)
+        nu_c_dot = np.zeros(6)
+        nu_c_dot[:3] = -cross3(nu[3:], vc_b) + Rm.T @ Vc_dot
+        rhs = (
+            rhs
+            - coriolis_force(params.M_RB, nu)
+            - coriolis_force(params.M_A, nu_r)
+            - damping_force(params, nu_r)
+            + params.M_A @ nu_c_dot
+        )
+    else:
+        rhs = rhs - coriolis_force(params.M, nu) - damping_force(params, nu)
+    if env is not None and env.wrench is not None:
+        rhs = rhs + np.asarray(env.wrench(t, eta, nu), dtype=float)
+    return params.M_inv @ rhs
