@@ -1,0 +1,31 @@
+"""Paths as the intersection of two level surfaces, S_d = {p : s1(p) = s2(p) = 0} (paper (10)).
+
+A path gives, at any point, s_j, the gradients ∇s_j and the Hessians H_j, all exact.
+:class:`ExpressionPath` parses expression strings safely and differentiates them with sympy;
+:class:`CallablePath` wraps user functions. :func:`helix`, :func:`line` and :func:`circle` are
+built in (:func:`get_path` builds them by name), and :func:`check_path` / :func:`check_point` test
+the paper's Assumptions 5-7 and Remark 3.
+"""
+
+from vfoadr.paths._base import Path
+from vfoadr.paths._builtins import builtin_paths, circle, get_path, helix, line
+from vfoadr.paths._callable import CallablePath
+from vfoadr.paths._check import PathCheck, check_path, check_point
+from vfoadr.paths._expression import ExpressionPath
+from vfoadr.paths._parser import ALLOWED_FUNCTIONS, SYMBOLS
+
+__all__ = [
+    "ALLOWED_FUNCTIONS",
+    "SYMBOLS",
+    "CallablePath",
+    "ExpressionPath",
+    "Path",
+    "PathCheck",
+    "builtin_paths",
+    "check_path",
+    "check_point",
+    "circle",
+    "get_path",
+    "helix",
+    "line",
+]
