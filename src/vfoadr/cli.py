@@ -1,0 +1,229 @@
+"""The ``vfoadr`` command line: a thin layer over :mod:`vfoadr.scenarios` and :mod:`vfoadr.paths`.
+
+Exit codes: 0 success; 1 a run stopped early (singularity, divergence) or a path check failed;
+2 bad input (a clear one-line message, no traceback, nothing half-written); 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TextIO
+
+from . import __version__
+from .errors import VfoadrError
+
+__all__ = ["format_metrics_table", "main"]
+
+
+def _fmt(v: float | None) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, float) and math.isnan(v):
+        return "nan"
+    return f"{v:.4f}" if abs(v) >= 1e-4 or v == 0 else f"{v:.2e}"
+
+
+def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
+    """The Table-2 metrics side by side with the paper's values, as text.
+
+    Parameters
+    ----------
+    metrics : dict
+        As in ``result.attrs["metrics"]``.
+    paper : bool
+        Show the paper's columns.
+
+    Returns
+    -------
+    str
+    """
+    from .simulation.metrics import METRIC_LABELS, PAPER_TABLE2
+
+    wins = list(metrics["window_means"])
+    head = ["signal"]
+    for w in wins:
+        head += [f"{w} run", f"{w} paper"] if paper else [f"{w}"]
+    rows = []
+    for key, label in METRIC_LABELS.items():
+        row = [label]
+        for w in wins:
+            row.append(_fmt(metrics["window_means"][w][key]))
+            if paper:
+                ref = PAPER_TABLE2["window_means"].get(w, {}).get(key)
+                if w == "(90, 100]" and key == "e_phi":
+                    row.append("< 0.0001")
+                else:
+                    row.append(_fmt(ref))
+        rows.append(row)
+    sup = metrics["sup"]
+    sup_rows = []
+    for key, label in (("e_2pi", "‖e_2π‖"), ("e_p", "‖e_p‖")):
+        ref = PAPER_TABLE2["sup"][key] if sup["window"] == "[90, 100]" else None
+        sup_rows.append([f"sup {label} over {sup['window']}", _fmt(sup[key])]
+                        + ([_fmt(ref)] if paper else []))
+    widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
+    lines = ["  ".join(str(c).ljust(widths[i]) if i == 0 else str(c).rjust(widths[i])
+                       for i, c in enumerate(r)) for r in [head, *rows]]
+    lines.insert(1, "-" * len(lines[0]))
+    lines.append("")
+    sw = max(len(r[0]) for r in sup_rows)
+    lines += ["  ".join([r[0].ljust(sw), *(c.rjust(10) for c in r[1:])]) for r in sup_rows]
+    if len(wins) >= 2:
+        a = metrics["window_means"][wins[0]]["e_p"]
+        b = metrics["window_means"][wins[-1]]["e_p"]
+        if b and not math.isnan(a) and not math.isnan(b):
+            lines.append(f"‖e_p‖ drop {wins[0]} → {wins[-1]}: {a / b:.1f}×"
+                         + ("  (paper: 10.4×)" if paper and wins[-1] == "(90, 100]" else ""))
+    lines.append(f"Remark-8 freezes after t_off: {metrics['freeze_after_t_off']}")
+    return "\n".join(lines)
+
+
+def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from .progress import TqdmProgress
+    from .scenarios import load_scenario, parse_overrides, run_scenario, write_outputs
+
+    scenario = load_scenario(args.scenario, parse_overrides(args.set or []))
+    outdir = Path(args.out) if args.out else Path("vfoadr-out") / scenario.name
+    b = scenario.build()  # validate everything before the long run
+    n = round(b.t_final / b.params.h)
+    if not args.quiet:
+        print(f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
+              f"{b.t_final:g} s at h = {b.params.h:g} s ({n} steps), engine: {args.engine}",
+              file=out, flush=True)
+    run = run_scenario(scenario, engine=args.engine,
+                       progress=None if args.quiet else TqdmProgress(disable=None))
+    files = write_outputs(run, outdir, figures=False if args.no_figures else None)
+    if not args.quiet:
+        print("", file=out)
+        print(format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")),
+              file=out)
+        print("", file=out)
+        print(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files),
+              file=out)
+    if run.error is not None:
+        print(f"vfoadr: run stopped: {run.error}", file=err)
+        return 1
+    return 0
+
+
+def _cmd_check_path(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    import numpy as np
+
+    from .errors import PathError
+    from .paths import ExpressionPath, check_path, get_path
+    from .scenarios.loader import parse_overrides
+
+    params = {k: float(v) for k, v in parse_overrides(args.param or []).items()}
+    if args.s1 or args.s2:
+        if not (args.s1 and args.s2) or args.name:
+            raise PathError("give either a built-in NAME or both --s1 and --s2")
+        path = ExpressionPath(args.s1, args.s2, params, name="custom", sigma=args.sigma)
+    else:
+        path = get_path(args.name or "helix", **params, sigma=args.sigma)
+    if args.region:
+        r = args.region
+        check = check_path(path, region=((r[0], r[1]), (r[2], r[3]), (r[4], r[5])), n=args.n)
+    else:
+        a = args.along or [1.0, 2.0, 0.5, 20.0]
+        check = check_path(path, along=(np.array(a[:3]), a[3]), n=args.n)
+    print(check.summary(), file=out)
+    return 0 if check.ok else 1
+
+
+def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from .scenarios import scenario_json_schema
+    from .simulation.results import atomic_write
+
+    text = scenario_json_schema()
+    if args.out:
+        with atomic_write(args.out) as tmp:
+            Path(tmp).write_text(text + "\n", "utf-8")
+    else:
+        print(text, file=out)
+    return 0
+
+
+def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from .paths import builtin_paths
+    from .scenarios import builtin_scenarios
+    from .vehicles import builtin_vehicles
+
+    print("scenarios: " + ", ".join(builtin_scenarios()), file=out)
+    print("vehicles:  " + ", ".join(builtin_vehicles()), file=out)
+    print("paths:     " + ", ".join(builtin_paths()), file=out)
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="vfoadr",
+        description="VFO-ADR path following of underactuated 3D vehicles (Łakomy & Michałek).",
+    )
+    p.add_argument("--version", action="version", version=f"vfoadr {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="run a scenario, print its metrics, write results and figures")
+    r.add_argument("scenario", help="built-in name (vfoadr list) or a TOML file")
+    r.add_argument("-o", "--out", help="output folder (default vfoadr-out/<scenario name>)")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scenario key, e.g. --set simulation.h=0.002 (repeatable)")
+    r.add_argument("--engine", choices=["reference"], default="reference",
+                   help="implementation to run (default: reference)")
+    r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    r.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    r.set_defaults(func=_cmd_run)
+
+    c = sub.add_parser("check-path", help="check the paper's assumptions 5-7 and remark 3 on a path")
+    c.add_argument("name", nargs="?", help="built-in path (helix, line, circle)")
+    c.add_argument("--s1", help="first surface expression in x, y, z")
+    c.add_argument("--s2", help="second surface expression")
+    c.add_argument("--param", action="append", metavar="NAME=VALUE", help="path parameter")
+    c.add_argument("--sigma", type=int, choices=[1, -1], default=1)
+    c.add_argument("--along", type=float, nargs=4, metavar=("X", "Y", "Z", "LENGTH"),
+                   help="trace the curve from near (X, Y, Z) for LENGTH metres (default)")
+    c.add_argument("--region", type=float, nargs=6,
+                   metavar=("XMIN", "XMAX", "YMIN", "YMAX", "ZMIN", "ZMAX"),
+                   help="sample a box instead of the curve")
+    c.add_argument("--n", type=int, default=None, help="number of sample points")
+    c.set_defaults(func=_cmd_check_path)
+
+    s = sub.add_parser("schema", help="print (or write) the JSON schema of scenario files")
+    s.add_argument("-o", "--out", help="write to this file")
+    s.set_defaults(func=_cmd_schema)
+
+    ls = sub.add_parser("list", help="list built-in scenarios, vehicles and paths")
+    ls.set_defaults(func=_cmd_list)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``vfoadr`` console script.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit code.
+    """
+    parser = _parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args, sys.stdout, sys.stderr))
+    except VfoadrError as exc:
+        print(f"vfoadr: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("vfoadr: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,29 @@
+"""Scenarios: the TOML schema, loading, built-ins and running them."""
+
+from .loader import (
+    builtin_scenarios,
+    format_validation_error,
+    load_scenario,
+    parse_overrides,
+    scenario_from_dict,
+    scenario_json_schema,
+)
+from .runner import MARKER, ScenarioRun, metrics_rows, run_scenario, write_outputs
+from .schema import BuiltScenario, MeasurementNoise, Scenario
+
+__all__ = [
+    "MARKER",
+    "BuiltScenario",
+    "MeasurementNoise",
+    "Scenario",
+    "ScenarioRun",
+    "builtin_scenarios",
+    "format_validation_error",
+    "load_scenario",
+    "metrics_rows",
+    "parse_overrides",
+    "run_scenario",
+    "scenario_from_dict",
+    "scenario_json_schema",
+    "write_outputs",
+]

@@ -1,0 +1,224 @@
+"""Running a scenario and writing its outputs (results, metrics, figures) atomically."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import ScenarioError, SimulationError
+from ..progress import ProgressMeter
+from ..simulation.closed_loop import simulate_closed_loop
+from ..simulation.metrics import METRIC_LABELS, PAPER_TABLE2
+from ..simulation.results import SimulationResult
+from .schema import BuiltScenario, Scenario
+
+__all__ = ["MARKER", "ScenarioRun", "metrics_rows", "run_scenario", "write_outputs"]
+
+#: File that marks a folder as written by vfoadr (so a re-run may replace it).
+MARKER = "vfoadr-run.json"
+
+
+@dataclass
+class ScenarioRun:
+    """A finished (or stopped) scenario run.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    built : BuiltScenario
+    result : SimulationResult
+        Logged signals (partial when the run stopped).
+    metrics : dict
+        Table-2 metrics over every sample.
+    error : SimulationError or None
+        Why the run stopped early, if it did.
+    engine : str
+        Which implementation ran.
+    """
+
+    scenario: Scenario
+    built: BuiltScenario
+    result: SimulationResult
+    metrics: dict[str, Any]
+    error: SimulationError | None = None
+    engine: str = "reference"
+    files: list[Path] = field(default_factory=list)
+
+    @property
+    def completed(self) -> bool:
+        """Whether the run reached its horizon."""
+        return self.error is None
+
+
+def run_scenario(
+    scenario: Scenario, *, progress: ProgressMeter | None = None, engine: str = "reference"
+) -> ScenarioRun:
+    """Build and simulate a scenario; a stopped run is returned with its error, not raised.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Validated scenario.
+    progress : ProgressMeter, optional
+        Receives progress in steps.
+    engine : str
+        ``"reference"`` (the numpy implementation).
+
+    Returns
+    -------
+    ScenarioRun
+
+    Raises
+    ------
+    ScenarioError
+        When the scenario is inconsistent (see :meth:`Scenario.build`) or the engine unknown.
+    """
+    if engine != "reference":
+        raise ScenarioError(f"engine: unknown engine {engine!r}; available: reference")
+    b = scenario.build()
+    try:
+        result = simulate_closed_loop(
+            b.vehicle, b.path, b.params, b.eta0, b.nu0, t_final=b.t_final, env=b.env,
+            measurement=b.measurement_model(), decimation=b.decimation, windows=b.windows,
+            progress=progress,
+        )
+        error = None
+    except SimulationError as exc:
+        result = exc.result  # type: ignore[assignment]
+        error = exc
+    result.attrs["scenario"] = scenario.name
+    return ScenarioRun(scenario, b, result, dict(result.attrs["metrics"]), error, engine)
+
+
+def metrics_rows(metrics: dict[str, Any], paper: bool = True) -> list[dict[str, Any]]:
+    """Flatten metrics into rows ``{signal, window, value, paper}`` for tables and CSV.
+
+    Parameters
+    ----------
+    metrics : dict
+        As in ``result.attrs["metrics"]``.
+    paper : bool
+        Whether to add the paper's value where the window matches Table 2.
+
+    Returns
+    -------
+    list of dict
+    """
+    rows = []
+    for win, vals in metrics["window_means"].items():
+        for key, label in METRIC_LABELS.items():
+            ref = PAPER_TABLE2["window_means"].get(win, {}).get(key) if paper else None
+            rows.append({"kind": "mean", "signal": label, "key": key, "window": win,
+                         "value": vals[key], "paper": ref})
+    sup = metrics["sup"]
+    for key, label in (("e_2pi", "sup ‖e_2π‖"), ("e_p", "sup ‖e_p‖")):
+        ref = PAPER_TABLE2["sup"][key] if paper and sup["window"] == "[90, 100]" else None
+        rows.append({"kind": "sup", "signal": label, "key": key, "window": sup["window"],
+                     "value": sup[key], "paper": ref})
+    return rows
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    raise TypeError(type(o).__name__)
+
+
+def write_outputs(
+    run: ScenarioRun,
+    outdir: str | os.PathLike[str],
+    *,
+    figures: bool | None = None,
+    on_file: Callable[[Path], None] | None = None,
+) -> list[Path]:
+    """Write a run's outputs into ``outdir``, all or nothing.
+
+    Everything is written into a temporary sibling folder that is renamed onto ``outdir`` at the
+    end, so an interrupted write leaves no half-written folder. An existing ``outdir`` is
+    replaced only if vfoadr wrote it (it holds :data:`MARKER`).
+
+    Files: ``results.nc`` (NetCDF), ``metrics.json``, ``metrics.csv``, ``scenario.json``,
+    ``vfoadr-run.json``, optional ``results.csv`` and the Fig. 3 PNGs.
+
+    Parameters
+    ----------
+    run : ScenarioRun
+    outdir : path-like
+    figures : bool, optional
+        Override the scenario's ``output.figures``.
+    on_file : callable, optional
+        Called with each final path (for reporting).
+
+    Returns
+    -------
+    list of Path
+        The files written (at their final location).
+    """
+    import pandas as pd
+
+    out = Path(outdir)
+    if out.exists() and not (out / MARKER).is_file():
+        if not out.is_dir() or any(out.iterdir()):
+            raise ScenarioError(
+                f"{out}: exists and was not written by vfoadr; refusing to overwrite it "
+                "(choose another --out)"
+            )
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        spec = run.scenario.output
+        if spec.netcdf:
+            run.result.to_netcdf(tmp / "results.nc")
+        if spec.csv:
+            run.result.to_csv(tmp / "results.csv")
+        status = {
+            "scenario": run.scenario.name,
+            "status": "completed" if run.completed else "stopped",
+            "stop_reason": None if run.error is None else run.error.cause,
+            "stop_time": None if run.error is None else run.error.time,
+            "message": None if run.error is None else str(run.error),
+            "engine": run.engine,
+        }
+        (tmp / "metrics.json").write_text(
+            json.dumps({**status, "metrics": run.metrics, "paper": PAPER_TABLE2}, indent=2,
+                       default=_json_default, allow_nan=False) + "\n", "utf-8")
+        pd.DataFrame(metrics_rows(run.metrics)).to_csv(tmp / "metrics.csv", index=False)
+        (tmp / "scenario.json").write_text(run.scenario.model_dump_json(indent=2) + "\n", "utf-8")
+        if (spec.figures if figures is None else figures) and len(run.result.t) > 1:
+            from ..plots import save_figures
+
+            ref = run.built.path.trace(run.built.eta0[:3], _curve_length(run), step=0.01)
+            save_figures(run.result, tmp, reference=ref)
+        (tmp / MARKER).write_text(json.dumps(status, indent=2) + "\n", "utf-8")
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
+            os.replace(out, old / "x")
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    files = sorted(p for p in out.iterdir() if p.is_file())
+    for f in files:
+        if on_file is not None:
+            on_file(f)
+    run.files = files
+    return files
+
+
+def _curve_length(run: ScenarioRun) -> float:
+    # long enough to cover the travelled distance, plus a margin
+    import numpy as np
+
+    p = run.result["eta"][:, :3]
+    travelled = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))) if len(p) > 1 else 0.0
+    return max(1.0, 1.2 * travelled + 0.5)

@@ -1,0 +1,458 @@
+"""Scenario files: a pydantic schema validated at the edge, and the objects it builds.
+
+A scenario names a vehicle, a path, the initial condition, the controller gains and schedule,
+disturbances, the horizon and step, the metric windows and the outputs. Unknown keys, wrong types
+and out-of-range values are rejected with the dotted name of the field. Angles and other numbers
+may be written as short arithmetic strings such as ``"pi/6"``.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+
+from ..errors import ParameterError, PathError, ScenarioError
+
+__all__ = [
+    "BuiltScenario",
+    "ControllerSpec",
+    "CurrentSpec",
+    "DisturbanceSpec",
+    "MetricsSpec",
+    "NoiseSpec",
+    "OutputSpec",
+    "PathSpec",
+    "ScalingSpec",
+    "Scenario",
+    "ScheduleSpec",
+    "SimulationSpec",
+    "VehicleSpec",
+]
+
+
+_BINOPS = {
+    ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+    ast.Div: operator.truediv, ast.Pow: operator.pow,
+}
+
+
+def _const_eval(node: ast.AST) -> float:
+    # whitelist: numbers, pi, e, + - * / ** and parentheses; nothing is executed
+    if isinstance(node, ast.Constant) and isinstance(node.value, int | float) \
+            and not isinstance(node.value, bool):
+        return float(node.value)
+    if isinstance(node, ast.Name) and node.id in ("pi", "e"):
+        return math.pi if node.id == "pi" else math.e
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
+        v = _const_eval(node.operand)
+        return -v if isinstance(node.op, ast.USub) else v
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+        left, right = _const_eval(node.left), _const_eval(node.right)
+        if isinstance(node.op, ast.Pow) and abs(right) > 64:
+            raise ValueError("exponent too large")
+        return _BINOPS[type(node.op)](left, right)
+    raise ValueError(f"only numbers, pi, e and + - * / ** are allowed, got {ast.dump(node)[:40]}")
+
+
+def _number(value: Any) -> Any:
+    """Accept a number or a constant arithmetic string (``"pi/6"``, ``"-pi/3"``)."""
+    if isinstance(value, str):
+        if len(value) > 200:
+            raise ValueError("expression too long")
+        try:
+            tree = ast.parse(value.strip(), mode="eval")
+            return _const_eval(tree.body)
+        except (SyntaxError, ValueError, ZeroDivisionError, OverflowError) as exc:
+            raise ValueError(f"{value!r} is not a number or constant expression ({exc})") from None
+    return value
+
+
+Num = Annotated[float, BeforeValidator(_number)]
+PosNum = Annotated[float, BeforeValidator(_number), Field(gt=0)]
+NonNegNum = Annotated[float, BeforeValidator(_number), Field(ge=0)]
+
+
+def _six(name: str, v: list[float] | float, *, positive: bool = False) -> list[float]:
+    vals = [float(v)] * 6 if isinstance(v, int | float) else list(v)
+    if len(vals) != 6:
+        raise ValueError(f"{name} needs 6 values (or one for all), got {len(vals)}")
+    if any(not math.isfinite(x) for x in vals):
+        raise ValueError(f"{name} values must be finite")
+    if positive and any(x <= 0 for x in vals):
+        raise ValueError(f"{name} values must be > 0, got {vals}")
+    return vals
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class VehicleSpec(_Model):
+    """``[vehicle]``: a built-in vehicle, optionally with scale factors (for robustness studies)."""
+
+    name: str = Field("paper-airship", description="built-in vehicle name (vfoadr list)")
+    mass_scale: PosNum = Field(1.0, description="scales M_RB (mass and inertia)")
+    added_mass_scale: NonNegNum = Field(1.0, description="scales M_A")
+    damping_scale: NonNegNum = Field(1.0, description="scales D_l and D_q")
+
+
+class PathSpec(_Model):
+    """``[path]``: a built-in path with parameters, or two expression strings in x, y, z."""
+
+    builtin: str | None = Field("helix", description="helix, line or circle")
+    s1: str | None = Field(None, description="first level surface, e.g. '-x + sin(k*z)'")
+    s2: str | None = Field(None, description="second level surface")
+    params: dict[str, Num] = Field(default_factory=dict, description="named parameters")
+    sigma: Literal[1, -1] = Field(1, description="direction of motion along the curve")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> PathSpec:
+        if (self.s1 is None) != (self.s2 is None):
+            raise ValueError("give both s1 and s2 (or neither, with builtin)")
+        if self.s1 is None and self.builtin is None:
+            raise ValueError("give builtin or s1 and s2")
+        return self
+
+
+class InitialSpec(_Model):
+    """``[initial]``: initial configuration and body velocity."""
+
+    eta: list[Num] = Field(description="[x, y, z, φ, θ, ψ] (m, rad)", min_length=6, max_length=6)
+    nu: list[Num] = Field([0.0] * 6, description="[u, v, w, p, q, r]", min_length=6, max_length=6)
+
+    @model_validator(mode="after")
+    def _pitch(self) -> InitialSpec:
+        if any(not math.isfinite(v) for v in (*self.eta, *self.nu)):
+            raise ValueError("initial values must be finite")
+        if not abs(self.eta[4]) < math.pi / 2:
+            raise ValueError(
+                f"eta[4] (initial pitch θ) = {self.eta[4]:.4g} rad must lie in (-π/2, π/2) "
+                "(Remark 1: Euler angles are singular at ±π/2)"
+            )
+        return self
+
+
+class ScheduleSpec(_Model):
+    """``[controller.schedule]``: ramp-in of δ_p, δ_o."""
+
+    delta_p: NonNegNum = 0.8
+    delta_o: NonNegNum = 1.0
+    t_switch: NonNegNum = Field(50.0, description="δ = 0 for t <= t_switch (s); 'inf' never")
+    time_constant: PosNum = 3.0
+
+
+class ScalingSpec(_Model):
+    """``[controller.scaling]``: command scaling of SPEC §5.1."""
+
+    enabled: bool = False
+    nu_max: list[PosNum] = Field([0.3, 1.0, 1.0], min_length=3, max_length=3)
+    a_max: list[PosNum] | None = Field([0.2, 0.5, 0.5], min_length=3, max_length=3)
+    T_f: PosNum = 0.05
+
+
+class ControllerSpec(_Model):
+    """``[controller]``: VFO-ADR gains (defaults: the paper's Table 1)."""
+
+    K: list[Num] | Num = Field([6.0, 6.0, 6.0, 15.0, 15.0, 15.0], description="ADR gains")
+    B_hat: list[Num] | Num = Field([2.5, 0.75, 0.75, 0.3, 0.3, 0.3], description="diag of B̂")
+    omega_o: list[Num] | Num = Field(80.0, description="ESO bandwidths (rad/s)")
+    k_phi: PosNum = 5.0
+    k_p: PosNum = 2.0
+    k_theta: PosNum = 4.0
+    k_psi: PosNum = 4.0
+    xi_d: Literal[1, -1] = 1
+    u_d: PosNum = Field(0.1, description="desired speed along the path (m/s)")
+    t_off: NonNegNum = Field(1.0, description="controller output is zero before t_off (s)")
+    eps_freeze: PosNum = 1e-6
+    schedule: ScheduleSpec = Field(default_factory=ScheduleSpec)
+    scaling: ScalingSpec = Field(default_factory=ScalingSpec)
+
+    @model_validator(mode="after")
+    def _vectors(self) -> ControllerSpec:
+        _six("K", self.K, positive=True)
+        _six("B_hat", self.B_hat, positive=True)
+        _six("omega_o", self.omega_o, positive=True)
+        return self
+
+
+class CurrentSpec(_Model):
+    """``[disturbances.current]``: an ocean current in {G}."""
+
+    type: Literal["constant", "gauss-markov"] = "constant"
+    velocity: list[Num] | None = Field(None, min_length=3, max_length=3, description="m/s in {G}")
+    speed: NonNegNum | None = Field(None, description="m/s (with direction)")
+    direction: Num = Field(0.0, description="horizontal direction β_c (rad)")
+    vertical_angle: Num = Field(0.0, description="angle below the horizontal α_c (rad)")
+    mu: NonNegNum = 0.1
+    sigma: NonNegNum = 0.01
+    direction_sigma: NonNegNum = 0.0
+    dt: PosNum = 0.1
+    seed: int = 0
+
+    @model_validator(mode="after")
+    def _given(self) -> CurrentSpec:
+        if self.velocity is not None and self.speed is not None:
+            raise ValueError("give either velocity or speed (with direction), not both")
+        if self.type == "gauss-markov" and self.velocity is not None:
+            raise ValueError("a gauss-markov current takes speed and direction, not velocity")
+        return self
+
+
+class NoiseSpec(_Model):
+    """``[disturbances.noise]``: measurement noise on η."""
+
+    white_std: list[NonNegNum] | NonNegNum = Field(0.0, description="std of white noise per axis")
+    bias: list[Num] | Num = Field(0.0, description="constant bias per axis")
+    seed: int = 0
+    wrap_yaw: bool = Field(False, description="report yaw wrapped to [-π, π)")
+
+
+class DisturbanceSpec(_Model):
+    """``[disturbances]``."""
+
+    current: CurrentSpec | None = None
+    wrench: list[Num] | None = Field(None, min_length=6, max_length=6,
+                                     description="constant external wrench in {B} (N, N m)")
+    noise: NoiseSpec | None = None
+
+
+class SimulationSpec(_Model):
+    """``[simulation]``: horizon and step."""
+
+    t_final: PosNum = 100.0
+    h: PosNum = Field(1e-3, description="controller and plant step (s)")
+    decimation: int = Field(10, ge=1, description="log every n-th sample")
+
+    @model_validator(mode="after")
+    def _whole(self) -> SimulationSpec:
+        n = round(self.t_final / self.h)
+        if abs(n * self.h - self.t_final) > 1e-9 * self.t_final:
+            raise ValueError(f"t_final = {self.t_final} must be a whole number of steps h = {self.h}")
+        return self
+
+
+class MetricsSpec(_Model):
+    """``[metrics]``: Table-2 windows."""
+
+    windows: list[tuple[Num, Num]] = [(40.0, 50.0), (90.0, 100.0)]
+    sup: tuple[Num, Num] = (90.0, 100.0)
+
+
+class OutputSpec(_Model):
+    """``[output]``: what a CLI run writes."""
+
+    figures: bool = True
+    netcdf: bool = True
+    csv: bool = False
+
+
+class Scenario(_Model):
+    """A complete scenario (TOML top level).
+
+    Build the numeric objects with :meth:`build`; run with :func:`vfoadr.scenarios.run_scenario`.
+    """
+
+    name: str = "custom"
+    description: str = ""
+    vehicle: VehicleSpec = Field(default_factory=VehicleSpec)
+    path: PathSpec = Field(default_factory=PathSpec)
+    initial: InitialSpec
+    controller: ControllerSpec = Field(default_factory=ControllerSpec)
+    disturbances: DisturbanceSpec = Field(default_factory=DisturbanceSpec)
+    simulation: SimulationSpec = Field(default_factory=SimulationSpec)
+    metrics: MetricsSpec = Field(default_factory=MetricsSpec)
+    output: OutputSpec = Field(default_factory=OutputSpec)
+
+    def build(self) -> BuiltScenario:
+        """Validate across fields and build vehicle, path, controller and environment.
+
+        Returns
+        -------
+        BuiltScenario
+
+        Raises
+        ------
+        ScenarioError
+            Naming the field or the cause (ω_o h too large, a path whose gradients vanish or
+            are collinear at the start, an unknown vehicle or path, ...).
+        """
+        from ..control import CommandScaling, ControllerParams, DeltaSchedule
+        from ..paths import ExpressionPath, check_point, get_path
+        from ..simulation.metrics import Windows
+        from ..vehicles import get_vehicle
+
+        try:
+            v = get_vehicle(self.vehicle.name)
+        except ParameterError as exc:
+            raise ScenarioError(f"vehicle.name: {exc.problem}") from None
+        vs = self.vehicle
+        if (vs.mass_scale, vs.added_mass_scale, vs.damping_scale) != (1.0, 1.0, 1.0):
+            v = v.with_(
+                M_RB=v.M_RB * vs.mass_scale,
+                M_A=v.M_A * vs.added_mass_scale,
+                D_l=v.D_l * vs.damping_scale,
+                D_q=v.D_q * vs.damping_scale,
+                W=v.W * vs.mass_scale,
+                B=v.B * vs.mass_scale,
+            )
+        ps = self.path
+        try:
+            if ps.s1 is not None:
+                path = ExpressionPath(ps.s1, ps.s2 or "", ps.params, name="custom", sigma=ps.sigma)
+            else:
+                path = get_path(str(ps.builtin), **ps.params, sigma=ps.sigma)
+            eta0 = np.array(self.initial.eta, dtype=float)
+            check_point(path, eta0[:3])
+        except PathError as exc:
+            raise ScenarioError(f"path: {exc}") from None
+        except TypeError as exc:
+            raise ScenarioError(f"path.params: {exc}") from None
+        c = self.controller
+        sc = c.scaling
+        try:
+            params = ControllerParams(
+                h=self.simulation.h,
+                K=np.array(_six("K", c.K)),
+                B_hat=np.array(_six("B_hat", c.B_hat)),
+                omega_o=np.array(_six("omega_o", c.omega_o)),
+                k_phi=c.k_phi, k_p=c.k_p, k_theta=c.k_theta, k_psi=c.k_psi,
+                xi_d=float(c.xi_d), u_d=c.u_d, t_off=c.t_off, eps_freeze=c.eps_freeze,
+                schedule=DeltaSchedule(
+                    c.schedule.delta_p, c.schedule.delta_o, c.schedule.t_switch,
+                    c.schedule.time_constant,
+                ),
+                scaling=(
+                    CommandScaling(tuple(sc.nu_max), None if sc.a_max is None else tuple(sc.a_max),
+                                   sc.T_f)  # type: ignore[arg-type]
+                    if sc.enabled else None
+                ),
+            )
+        except ParameterError as exc:
+            raise ScenarioError(f"controller.{exc.name}: {exc.problem}") from None
+        windows = Windows(
+            averages=tuple((float(a), float(b)) for a, b in self.metrics.windows),
+            sup=(float(self.metrics.sup[0]), float(self.metrics.sup[1])),
+            t_off=c.t_off,
+        )
+        return BuiltScenario(
+            scenario=self,
+            vehicle=v,
+            path=path,
+            params=params,
+            eta0=eta0,
+            nu0=np.array(self.initial.nu, dtype=float),
+            t_final=self.simulation.t_final,
+            env=_environment(self.disturbances, self.simulation.t_final),
+            measurement=_measurement(self.disturbances.noise),
+            windows=windows,
+            decimation=self.simulation.decimation,
+        )
+
+
+def _environment(d: DisturbanceSpec, duration: float) -> Any:
+    from ..environment import (
+        ConstantCurrent,
+        Environment,
+        GaussMarkovCurrent,
+        current_from_speed_direction,
+    )
+
+    current = None
+    if d.current is not None:
+        cs = d.current
+        if cs.type == "constant":
+            vel = (
+                np.array(cs.velocity, dtype=float)
+                if cs.velocity is not None
+                else current_from_speed_direction(cs.speed or 0.0, cs.direction, cs.vertical_angle)
+            )
+            current = ConstantCurrent(vel)
+        else:
+            current = GaussMarkovCurrent(
+                cs.speed or 0.0, mu=cs.mu, sigma=cs.sigma, beta=cs.direction,
+                alpha=cs.vertical_angle, direction_sigma=cs.direction_sigma,
+                duration=duration + 1.0, dt=cs.dt, seed=cs.seed,
+            )
+    wrench = None
+    if d.wrench is not None:
+        w = np.array(d.wrench, dtype=float)
+        wrench = lambda t, eta, nu: w  # noqa: E731
+    if current is None and wrench is None:
+        return None
+    return Environment(current=current, wrench=wrench)
+
+
+@dataclass(frozen=True)
+class MeasurementNoise:
+    """η measurement model: white noise and bias, drawn per sample from a seeded generator.
+
+    The noise of sample k depends only on (seed, k), so a run is reproducible whatever the
+    engine or executor.
+
+    Parameters
+    ----------
+    white_std, bias : ndarray, shape (6,)
+    seed : int
+    h : float
+        Sample time (s), to turn t back into k.
+    wrap_yaw : bool
+        Report ψ wrapped to [-π, π) (the controller unwraps it).
+    """
+
+    white_std: np.ndarray
+    bias: np.ndarray
+    seed: int
+    h: float
+    wrap_yaw: bool
+
+    def __call__(self, t: float, eta: np.ndarray) -> np.ndarray:
+        """The measured η at time t."""
+        k = round(t / self.h)
+        out = eta + self.bias
+        if np.any(self.white_std > 0):
+            rng = np.random.default_rng((self.seed, k))
+            out = out + self.white_std * rng.standard_normal(6)
+        if self.wrap_yaw:
+            out[5] = (out[5] + math.pi) % (2 * math.pi) - math.pi
+        return out
+
+
+def _measurement(n: NoiseSpec | None) -> Any:
+    if n is None:
+        return None
+    std = np.array(_six("white_std", n.white_std), dtype=float)
+    bias = np.array(_six("bias", n.bias), dtype=float)
+    if not np.any(std) and not np.any(bias) and not n.wrap_yaw:
+        return None
+    # h is bound when the scenario is run (see BuiltScenario.measurement_for)
+    return (std, bias, n.seed, n.wrap_yaw)
+
+
+@dataclass(frozen=True)
+class BuiltScenario:
+    """The numeric objects of a validated scenario, ready to simulate."""
+
+    scenario: Scenario
+    vehicle: Any
+    path: Any
+    params: Any
+    eta0: np.ndarray
+    nu0: np.ndarray
+    t_final: float
+    env: Any
+    measurement: Any
+    windows: Any
+    decimation: int
+
+    def measurement_model(self) -> MeasurementNoise | None:
+        """The measurement model bound to the step, or ``None`` for exact measurements."""
+        if self.measurement is None:
+            return None
+        std, bias, seed, wrap = self.measurement
+        return MeasurementNoise(std, bias, seed, self.params.h, wrap)
