@@ -63,11 +63,16 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
     sup_rows = []
     for key, label in (("e_2pi", "‖e_2π‖"), ("e_p", "‖e_p‖")):
         ref = PAPER_TABLE2["sup"][key] if sup["window"] == "[90, 100]" else None
-        sup_rows.append([f"sup {label} over {sup['window']}", _fmt(sup[key])]
-                        + ([_fmt(ref)] if paper else []))
+        sup_rows.append(
+            [f"sup {label} over {sup['window']}", _fmt(sup[key])] + ([_fmt(ref)] if paper else [])
+        )
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
-    lines = ["  ".join(str(c).ljust(widths[i]) if i == 0 else str(c).rjust(widths[i])
-                       for i, c in enumerate(r)) for r in [head, *rows]]
+    lines = [
+        "  ".join(
+            str(c).ljust(widths[i]) if i == 0 else str(c).rjust(widths[i]) for i, c in enumerate(r)
+        )
+        for r in [head, *rows]
+    ]
     lines.insert(1, "-" * len(lines[0]))
     lines.append("")
     sw = max(len(r[0]) for r in sup_rows)
@@ -76,8 +81,10 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
         a = metrics["window_means"][wins[0]]["e_p"]
         b = metrics["window_means"][wins[-1]]["e_p"]
         if b and not math.isnan(a) and not math.isnan(b):
-            lines.append(f"‖e_p‖ drop {wins[0]} → {wins[-1]}: {a / b:.1f}×"
-                         + ("  (paper: 10.4×)" if paper and wins[-1] == "(90, 100]" else ""))
+            lines.append(
+                f"‖e_p‖ drop {wins[0]} → {wins[-1]}: {a / b:.1f}×"
+                + ("  (paper: 10.4×)" if paper and wins[-1] == "(90, 100]" else "")
+            )
     lines.append(f"Remark-8 freezes after t_off: {metrics['freeze_after_t_off']}")
     return "\n".join(lines)
 
@@ -91,19 +98,26 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     b = scenario.build()  # validate everything before the long run
     n = round(b.t_final / b.params.h)
     if not args.quiet:
-        print(f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
-              f"{b.t_final:g} s at h = {b.params.h:g} s ({n} steps), engine: {args.engine}",
-              file=out, flush=True)
-    run = run_scenario(scenario, engine=args.engine,
-                       progress=None if args.quiet else TqdmProgress(disable=None))
+        print(
+            f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
+            f"{b.t_final:g} s at h = {b.params.h:g} s ({n} steps), engine: {args.engine}",
+            file=out,
+            flush=True,
+        )
+    run = run_scenario(
+        scenario, engine=args.engine, progress=None if args.quiet else TqdmProgress(disable=None)
+    )
     files = write_outputs(run, outdir, figures=False if args.no_figures else None)
     if not args.quiet:
         print("", file=out)
-        print(format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")),
-              file=out)
+        print(
+            format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")),
+            file=out,
+        )
         print("", file=out)
-        print(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files),
-              file=out)
+        print(
+            f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files), file=out
+        )
     if run.error is not None:
         print(f"vfoadr: run stopped: {run.error}", file=err)
         return 1
@@ -117,13 +131,16 @@ def _cmd_check_path(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .paths import ExpressionPath, check_path, get_path
     from .scenarios.loader import parse_overrides
 
-    params = {k: float(v) for k, v in parse_overrides(args.param or []).items()}
+    params = parse_overrides(args.param or [])
     if args.s1 or args.s2:
         if not (args.s1 and args.s2) or args.name:
             raise PathError("give either a built-in NAME or both --s1 and --s2")
         path = ExpressionPath(args.s1, args.s2, params, name="custom", sigma=args.sigma)
     else:
-        path = get_path(args.name or "helix", **params, sigma=args.sigma)
+        try:
+            path = get_path(args.name or "helix", **params, sigma=args.sigma)
+        except TypeError as exc:
+            raise PathError(f"--param: {exc}") from None
     if args.region:
         r = args.region
         check = check_path(path, region=((r[0], r[1]), (r[2], r[3]), (r[4], r[5])), n=args.n)
@@ -169,25 +186,44 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a scenario, print its metrics, write results and figures")
     r.add_argument("scenario", help="built-in name (vfoadr list) or a TOML file")
     r.add_argument("-o", "--out", help="output folder (default vfoadr-out/<scenario name>)")
-    r.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a scenario key, e.g. --set simulation.h=0.002 (repeatable)")
-    r.add_argument("--engine", choices=["reference"], default="reference",
-                   help="implementation to run (default: reference)")
+    r.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a scenario key, e.g. --set simulation.h=0.002 (repeatable)",
+    )
+    r.add_argument(
+        "--engine",
+        choices=["reference"],
+        default="reference",
+        help="implementation to run (default: reference)",
+    )
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     r.set_defaults(func=_cmd_run)
 
-    c = sub.add_parser("check-path", help="check the paper's assumptions 5-7 and remark 3 on a path")
+    c = sub.add_parser(
+        "check-path", help="check the paper's assumptions 5-7 and remark 3 on a path"
+    )
     c.add_argument("name", nargs="?", help="built-in path (helix, line, circle)")
     c.add_argument("--s1", help="first surface expression in x, y, z")
     c.add_argument("--s2", help="second surface expression")
     c.add_argument("--param", action="append", metavar="NAME=VALUE", help="path parameter")
     c.add_argument("--sigma", type=int, choices=[1, -1], default=1)
-    c.add_argument("--along", type=float, nargs=4, metavar=("X", "Y", "Z", "LENGTH"),
-                   help="trace the curve from near (X, Y, Z) for LENGTH metres (default)")
-    c.add_argument("--region", type=float, nargs=6,
-                   metavar=("XMIN", "XMAX", "YMIN", "YMAX", "ZMIN", "ZMAX"),
-                   help="sample a box instead of the curve")
+    c.add_argument(
+        "--along",
+        type=float,
+        nargs=4,
+        metavar=("X", "Y", "Z", "LENGTH"),
+        help="trace the curve from near (X, Y, Z) for LENGTH metres (default)",
+    )
+    c.add_argument(
+        "--region",
+        type=float,
+        nargs=6,
+        metavar=("XMIN", "XMAX", "YMIN", "YMAX", "ZMIN", "ZMAX"),
+        help="sample a box instead of the curve",
+    )
     c.add_argument("--n", type=int, default=None, help="number of sample points")
     c.set_defaults(func=_cmd_check_path)
 

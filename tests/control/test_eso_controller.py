@@ -71,7 +71,7 @@ def test_adr_law_matches_paper_eq_28_form():
 def test_schedule_ramp():
     s = DeltaSchedule(0.8, 1.0, 50.0, 3.0)
     assert s(50.0) == (0.0, 0.0)
-    dp, do = s(53.0)
+    dp, _do = s(53.0)
     assert dp == pytest.approx(0.8 * (1 - 2 * math.exp(-1)))
     assert s(200.0)[1] == pytest.approx(1.0)
     # unit-step response of 1/(9s² + 6s + 1): check the ODE 9ÿ + 6ẏ + y = 1 numerically

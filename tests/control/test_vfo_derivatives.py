@@ -80,7 +80,7 @@ def test_auxiliary_rates_match_finite_differences():
             return h0 + h1 * t + h2 * t * t
 
         dt = 1e-6
-        th0, ps0 = auxiliary_orientation(h(0.0), 1.0, None)
+        _th0, ps0 = auxiliary_orientation(h(0.0), 1.0, None)
         thp, psp = auxiliary_orientation(h(dt), 1.0, ps0)
         thm, psm = auxiliary_orientation(h(-dt), 1.0, ps0)
         th_dot, ps_dot = auxiliary_orientation_rates(h(0.0), h1, ps0)
@@ -102,7 +102,7 @@ def test_auxiliary_orientation_points_x_axis_along_h():
 
 def test_atan2c_branch_in_auxiliary_yaw():
     prev = 3.0
-    th, ps = auxiliary_orientation(np.array([-1.0, -0.01, 0.0]), 1.0, prev)
+    _th, ps = auxiliary_orientation(np.array([-1.0, -0.01, 0.0]), 1.0, prev)
     assert ps == pytest.approx(math.pi + math.atan2(0.01, 1.0), abs=1e-12)
 
 

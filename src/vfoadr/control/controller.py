@@ -151,7 +151,9 @@ class ControllerParams:
                 raise ParameterError(name, f"must be a finite number > 0, got {v!r}")
             set_(self, name, v)
         if self.xi_d not in (1.0, -1.0):
-            raise ParameterError("xi_d", f"must be +1 (forward) or -1 (backward), got {self.xi_d!r}")
+            raise ParameterError(
+                "xi_d", f"must be +1 (forward) or -1 (backward), got {self.xi_d!r}"
+            )
         sch = self.schedule
         for name in ("delta_p", "delta_o"):
             v = getattr(sch, name)

@@ -25,6 +25,13 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
+def _pitch_of(z: float, horizontal: float, xi_d: float) -> float:
+    # arctan(−z / D) of eqs. (16), (49), with its limit where D = 0 (a vertical vector)
+    if horizontal == 0.0:
+        return math.copysign(0.5 * math.pi, -z * xi_d)
+    return math.atan(-z / horizontal)
+
+
 def _cross(a: Array, b: Array) -> Array:
     return np.array(
         [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
@@ -104,8 +111,7 @@ def desired_orientation(tangent: Array, xi_d: float) -> tuple[float, float]:
     """
     psi_d = math.atan2(xi_d * tangent[1], xi_d * tangent[0])
     beta1 = tangent[0] * math.cos(psi_d) + tangent[1] * math.sin(psi_d)
-    theta_d = math.atan(-tangent[2] / beta1)
-    return theta_d, psi_d
+    return _pitch_of(tangent[2], beta1, xi_d), psi_d
 
 
 def field_derivative(frame: PathFrame, v_hat: Array, u_d: float, k_p: float) -> Array:
@@ -165,7 +171,7 @@ def auxiliary_orientation(h: Array, xi_d: float, psi_prev: float | None) -> tupl
     if psi_prev is not None:
         a += 2.0 * math.pi * math.floor((psi_prev - a) / (2.0 * math.pi) + 0.5)
     D = h[0] * math.cos(a) + h[1] * math.sin(a)
-    return math.atan(-h[2] / D), a
+    return _pitch_of(h[2], D, xi_d), a
 
 
 def auxiliary_orientation_rates(h: Array, h_dot: Array, psi_a: float) -> tuple[float, float]:

@@ -85,8 +85,16 @@ def run_scenario(
     b = scenario.build()
     try:
         result = simulate_closed_loop(
-            b.vehicle, b.path, b.params, b.eta0, b.nu0, t_final=b.t_final, env=b.env,
-            measurement=b.measurement_model(), decimation=b.decimation, windows=b.windows,
+            b.vehicle,
+            b.path,
+            b.params,
+            b.eta0,
+            b.nu0,
+            t_final=b.t_final,
+            env=b.env,
+            measurement=b.measurement_model(),
+            decimation=b.decimation,
+            windows=b.windows,
             progress=progress,
         )
         error = None
@@ -115,20 +123,41 @@ def metrics_rows(metrics: dict[str, Any], paper: bool = True) -> list[dict[str, 
     for win, vals in metrics["window_means"].items():
         for key, label in METRIC_LABELS.items():
             ref = PAPER_TABLE2["window_means"].get(win, {}).get(key) if paper else None
-            rows.append({"kind": "mean", "signal": label, "key": key, "window": win,
-                         "value": vals[key], "paper": ref})
+            rows.append(
+                {
+                    "kind": "mean",
+                    "signal": label,
+                    "key": key,
+                    "window": win,
+                    "value": vals[key],
+                    "paper": ref,
+                }
+            )
     sup = metrics["sup"]
     for key, label in (("e_2pi", "sup ‖e_2π‖"), ("e_p", "sup ‖e_p‖")):
         ref = PAPER_TABLE2["sup"][key] if paper and sup["window"] == "[90, 100]" else None
-        rows.append({"kind": "sup", "signal": label, "key": key, "window": sup["window"],
-                     "value": sup[key], "paper": ref})
+        rows.append(
+            {
+                "kind": "sup",
+                "signal": label,
+                "key": key,
+                "window": sup["window"],
+                "value": sup[key],
+                "paper": ref,
+            }
+        )
     return rows
 
 
-def _json_default(o: Any) -> Any:
+def _finite_or_none(o: Any) -> Any:
+    # JSON has no NaN: an empty window is written as null
     if isinstance(o, float) and not math.isfinite(o):
         return None
-    raise TypeError(type(o).__name__)
+    if isinstance(o, dict):
+        return {k: _finite_or_none(v) for k, v in o.items()}
+    if isinstance(o, list | tuple):
+        return [_finite_or_none(v) for v in o]
+    return o
 
 
 def write_outputs(
@@ -187,8 +216,14 @@ def write_outputs(
             "engine": run.engine,
         }
         (tmp / "metrics.json").write_text(
-            json.dumps({**status, "metrics": run.metrics, "paper": PAPER_TABLE2}, indent=2,
-                       default=_json_default, allow_nan=False) + "\n", "utf-8")
+            json.dumps(
+                _finite_or_none({**status, "metrics": run.metrics, "paper": PAPER_TABLE2}),
+                indent=2,
+                allow_nan=False,
+            )
+            + "\n",
+            "utf-8",
+        )
         pd.DataFrame(metrics_rows(run.metrics)).to_csv(tmp / "metrics.csv", index=False)
         (tmp / "scenario.json").write_text(run.scenario.model_dump_json(indent=2) + "\n", "utf-8")
         if (spec.figures if figures is None else figures) and len(run.result.t) > 1:

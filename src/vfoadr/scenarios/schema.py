@@ -37,15 +37,21 @@ __all__ = [
 
 
 _BINOPS = {
-    ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
-    ast.Div: operator.truediv, ast.Pow: operator.pow,
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
 }
 
 
 def _const_eval(node: ast.AST) -> float:
     # whitelist: numbers, pi, e, + - * / ** and parentheses; nothing is executed
-    if isinstance(node, ast.Constant) and isinstance(node.value, int | float) \
-            and not isinstance(node.value, bool):
+    if (
+        isinstance(node, ast.Constant)
+        and isinstance(node.value, int | float)
+        and not isinstance(node.value, bool)
+    ):
         return float(node.value)
     if isinstance(node, ast.Name) and node.id in ("pi", "e"):
         return math.pi if node.id == "pi" else math.e
@@ -217,8 +223,9 @@ class DisturbanceSpec(_Model):
     """``[disturbances]``."""
 
     current: CurrentSpec | None = None
-    wrench: list[Num] | None = Field(None, min_length=6, max_length=6,
-                                     description="constant external wrench in {B} (N, N m)")
+    wrench: list[Num] | None = Field(
+        None, min_length=6, max_length=6, description="constant external wrench in {B} (N, N m)"
+    )
     noise: NoiseSpec | None = None
 
 
@@ -233,7 +240,9 @@ class SimulationSpec(_Model):
     def _whole(self) -> SimulationSpec:
         n = round(self.t_final / self.h)
         if abs(n * self.h - self.t_final) > 1e-9 * self.t_final:
-            raise ValueError(f"t_final = {self.t_final} must be a whole number of steps h = {self.h}")
+            raise ValueError(
+                f"t_final = {self.t_final} must be a whole number of steps h = {self.h}"
+            )
         return self
 
 
@@ -321,16 +330,26 @@ class Scenario(_Model):
                 K=np.array(_six("K", c.K)),
                 B_hat=np.array(_six("B_hat", c.B_hat)),
                 omega_o=np.array(_six("omega_o", c.omega_o)),
-                k_phi=c.k_phi, k_p=c.k_p, k_theta=c.k_theta, k_psi=c.k_psi,
-                xi_d=float(c.xi_d), u_d=c.u_d, t_off=c.t_off, eps_freeze=c.eps_freeze,
+                k_phi=c.k_phi,
+                k_p=c.k_p,
+                k_theta=c.k_theta,
+                k_psi=c.k_psi,
+                xi_d=float(c.xi_d),
+                u_d=c.u_d,
+                t_off=c.t_off,
+                eps_freeze=c.eps_freeze,
                 schedule=DeltaSchedule(
-                    c.schedule.delta_p, c.schedule.delta_o, c.schedule.t_switch,
+                    c.schedule.delta_p,
+                    c.schedule.delta_o,
+                    c.schedule.t_switch,
                     c.schedule.time_constant,
                 ),
                 scaling=(
-                    CommandScaling(tuple(sc.nu_max), None if sc.a_max is None else tuple(sc.a_max),
-                                   sc.T_f)  # type: ignore[arg-type]
-                    if sc.enabled else None
+                    CommandScaling(
+                        tuple(sc.nu_max), None if sc.a_max is None else tuple(sc.a_max), sc.T_f
+                    )  # type: ignore[arg-type]
+                    if sc.enabled
+                    else None
                 ),
             )
         except ParameterError as exc:
@@ -375,9 +394,15 @@ def _environment(d: DisturbanceSpec, duration: float) -> Any:
             current = ConstantCurrent(vel)
         else:
             current = GaussMarkovCurrent(
-                cs.speed or 0.0, mu=cs.mu, sigma=cs.sigma, beta=cs.direction,
-                alpha=cs.vertical_angle, direction_sigma=cs.direction_sigma,
-                duration=duration + 1.0, dt=cs.dt, seed=cs.seed,
+                cs.speed or 0.0,
+                mu=cs.mu,
+                sigma=cs.sigma,
+                beta=cs.direction,
+                alpha=cs.vertical_angle,
+                direction_sigma=cs.direction_sigma,
+                duration=duration + 1.0,
+                dt=cs.dt,
+                seed=cs.seed,
             )
     wrench = None
     if d.wrench is not None:

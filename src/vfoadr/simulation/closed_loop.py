@@ -34,20 +34,41 @@ CLOSED_LOOP_SIGNALS: tuple[Signal, ...] = (
     ETA,
     NU,
     TAU,
-    Signal("nu_c", ("u_c", "v_c", "w_c", "p_c", "q_c", "r_c"), ("m/s",) * 3 + ("rad/s",) * 3,
-           "commanded body velocity ν_c (after command scaling)"),
+    Signal(
+        "nu_c",
+        ("u_c", "v_c", "w_c", "p_c", "q_c", "r_c"),
+        ("m/s",) * 3 + ("rad/s",) * 3,
+        "commanded body velocity ν_c (after command scaling)",
+    ),
     Signal("e_p", ("s1", "s2"), ("-", "-"), "position error e_p = [s₁(p), s₂(p)] (19)"),
-    Signal("e_o", ("e_phi", "e_theta", "e_psi"), ("rad",) * 3,
-           "orientation error [φ_d − φ, θ_d − θ, wrap(ψ_d − ψ)] (20)"),
-    Signal("e_aux", ("e_theta_a", "e_psi_a"), ("rad", "rad"),
-           "auxiliary errors θ_a − θ, ψ_a − ψ (48)"),
-    Signal("eps_hat", ("x", "y", "z", "phi", "theta", "psi"), ("m/s",) * 3 + ("rad/s",) * 3,
-           "ESO estimate ε̂ of the error velocity d(η_c − η)/dt"),
-    Signal("d_hat", ("x", "y", "z", "phi", "theta", "psi"), ("m/s²",) * 3 + ("rad/s²",) * 3,
-           "ESO estimate d̂ of the total disturbance"),
+    Signal(
+        "e_o",
+        ("e_phi", "e_theta", "e_psi"),
+        ("rad",) * 3,
+        "orientation error [φ_d − φ, θ_d − θ, wrap(ψ_d − ψ)] (20)",
+    ),
+    Signal(
+        "e_aux", ("e_theta_a", "e_psi_a"), ("rad", "rad"), "auxiliary errors θ_a − θ, ψ_a − ψ (48)"
+    ),
+    Signal(
+        "eps_hat",
+        ("x", "y", "z", "phi", "theta", "psi"),
+        ("m/s",) * 3 + ("rad/s",) * 3,
+        "ESO estimate ε̂ of the error velocity d(η_c − η)/dt",
+    ),
+    Signal(
+        "d_hat",
+        ("x", "y", "z", "phi", "theta", "psi"),
+        ("m/s²",) * 3 + ("rad/s²",) * 3,
+        "ESO estimate d̂ of the total disturbance",
+    ),
     Signal("delta", ("delta_p", "delta_o"), ("-", "-"), "drift-compensation gains δ_p, δ_o"),
-    Signal("flags", ("frozen", "scale"), ("-", "-"),
-           "Remark-8 freeze (1 = held) and the command scaling factor s"),
+    Signal(
+        "flags",
+        ("frozen", "scale"),
+        ("-", "-"),
+        "Remark-8 freeze (1 = held) and the command scaling factor s",
+    ),
 )
 
 
@@ -130,12 +151,22 @@ def simulate_closed_loop(
             d = out.diagnostics
             acc.add(t, d.e_p, d.e_o, d.e_theta_a, d.e_psi_a, out.nu_c, out.tau_applied, d.frozen)
             if rec.wants(k) or k == n:
-                rec.record(t, {
-                    "eta": x[:6], "nu": x[6:], "tau": out.tau_applied, "nu_c": out.nu_c,
-                    "e_p": d.e_p, "e_o": d.e_o, "e_aux": (d.e_theta_a, d.e_psi_a),
-                    "eps_hat": d.eps_hat, "d_hat": d.d_hat, "delta": (d.delta_p, d.delta_o),
-                    "flags": (float(d.frozen), d.scale),
-                })
+                rec.record(
+                    t,
+                    {
+                        "eta": x[:6],
+                        "nu": x[6:],
+                        "tau": out.tau_applied,
+                        "nu_c": out.nu_c,
+                        "e_p": d.e_p,
+                        "e_o": d.e_o,
+                        "e_aux": (d.e_theta_a, d.e_psi_a),
+                        "eps_hat": d.eps_hat,
+                        "d_hat": d.d_hat,
+                        "delta": (d.delta_p, d.delta_o),
+                        "flags": (float(d.frozen), d.scale),
+                    },
+                )
             if k == n:
                 break
             tau_k = out.tau_applied

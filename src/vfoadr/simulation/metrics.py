@@ -44,10 +44,24 @@ METRIC_LABELS: dict[str, str] = {
 #: The paper's Table 2 (its vehicle is unknown: compare orders and trends, not digits).
 PAPER_TABLE2: dict[str, Any] = {
     "window_means": {
-        "(40, 50]": {"e_p": 0.0865, "e_o": 0.5375, "e_phi": 0.0001, "e_theta_a": 2.0562,
-                     "e_psi_a": 1.0280, "nu_c": 0.2043, "tau": 0.2313},
-        "(90, 100]": {"e_p": 0.0083, "e_o": 0.5750, "e_phi": 0.0001, "e_theta_a": 0.0117,
-                      "e_psi_a": 0.0063, "nu_c": 0.1340, "tau": 0.0906},
+        "(40, 50]": {
+            "e_p": 0.0865,
+            "e_o": 0.5375,
+            "e_phi": 0.0001,
+            "e_theta_a": 2.0562,
+            "e_psi_a": 1.0280,
+            "nu_c": 0.2043,
+            "tau": 0.2313,
+        },
+        "(90, 100]": {
+            "e_p": 0.0083,
+            "e_o": 0.5750,
+            "e_phi": 0.0001,
+            "e_theta_a": 0.0117,
+            "e_psi_a": 0.0063,
+            "nu_c": 0.1340,
+            "tau": 0.0906,
+        },
     },
     "sup": {"e_2pi": 0.6034, "e_p": 0.0135},
     "notes": {"(90, 100].e_phi": "< 0.0001 in the paper"},
@@ -113,8 +127,13 @@ class MetricAccumulator:
         for i, (t1, t2) in enumerate(self.windows.averages):
             if t1 < t <= t2:
                 self._sums[i] += (
-                    math.sqrt(ep2), math.sqrt(eo2), abs(e_o[0]), abs(e_theta_a), abs(e_psi_a),
-                    math.sqrt(float(nu_c @ nu_c)), math.sqrt(float(tau_applied @ tau_applied)),
+                    math.sqrt(ep2),
+                    math.sqrt(eo2),
+                    abs(e_o[0]),
+                    abs(e_theta_a),
+                    abs(e_psi_a),
+                    math.sqrt(float(nu_c @ nu_c)),
+                    math.sqrt(float(tau_applied @ tau_applied)),
                 )
                 self._counts[i] += 1
         s1, s2 = self.windows.sup
@@ -138,8 +157,11 @@ class MetricAccumulator:
         nan_if_empty = lambda v: v if v != -math.inf else math.nan  # noqa: E731
         return {
             "window_means": means,
-            "sup": {"e_2pi": nan_if_empty(self._sup_e2pi), "e_p": nan_if_empty(self._sup_ep),
-                    "window": window_label(*self.windows.sup).replace("(", "[")},
+            "sup": {
+                "e_2pi": nan_if_empty(self._sup_e2pi),
+                "e_p": nan_if_empty(self._sup_ep),
+                "window": window_label(*self.windows.sup).replace("(", "["),
+            },
             "freeze_count": int(self.freeze_count),
             "freeze_after_t_off": int(self.freeze_after_t_off),
         }

@@ -1,0 +1,592 @@
+"""Figures of a closed-loop run, after Fig. 3 of Łakomy & Michałek (VFO-ADR path following).
+
+Each function takes a :class:`~vfoadr.simulation.results.SimulationResult` from
+:func:`~vfoadr.simulation.closed_loop.simulate_closed_loop` and returns a new
+:class:`matplotlib.figure.Figure`. The figures are built as plain ``Figure`` objects: no pyplot
+state is touched, no window is opened and no backend is selected, so the functions are safe in
+scripts, servers and notebooks alike (in a notebook, display the returned figure). Matplotlib is
+imported only when a figure is made.
+
+=============================  ==================================================================
+:func:`plot_path_3d`           trajectory, reference curve and body frames in {G} (Fig. 3a)
+:func:`plot_errors`            position errors s₁, s₂, ‖e_p‖ and orientation errors e_o (Fig. 3b)
+:func:`plot_auxiliary_errors`  auxiliary errors e_θa, e_ψa (Fig. 3c)
+:func:`plot_commands`          commanded velocities u_c, p_c, q_c, r_c, scaling factor (Fig. 3d)
+:func:`plot_controls`          applied control signals Γτ that are not all zero (Fig. 3e)
+:func:`save_figures`           all five as PNG files (:data:`FIGURE_NAMES`)
+=============================  ==================================================================
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .geometry import R
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .simulation.results import SimulationResult
+
+__all__ = [
+    "FIGURE_NAMES",
+    "delta_switch_time",
+    "plot_auxiliary_errors",
+    "plot_commands",
+    "plot_controls",
+    "plot_errors",
+    "plot_path_3d",
+    "save_figures",
+]
+
+Array = NDArray[np.float64]
+
+#: File names (without prefix) written by :func:`save_figures`, in order.
+FIGURE_NAMES: tuple[str, ...] = (
+    "fig3a_path3d.png",
+    "fig3b_errors.png",
+    "fig3c_auxiliary_errors.png",
+    "fig3d_commands.png",
+    "fig3e_controls.png",
+)
+
+# Body-frame axis colours: x_B red, y_B green, z_B blue.
+_FRAME_COLOURS = ("tab:red", "tab:green", "tab:blue")
+_FRAME_LABELS = (r"$x_B$", r"$y_B$", r"$z_B$")
+
+# Mathtext labels of the components the figures draw.
+_TEX = {
+    "x": "$x$",
+    "y": "$y$",
+    "z": "$z$",
+    "s1": "$s_1$",
+    "s2": "$s_2$",
+    "e_phi": r"$e_\phi$",
+    "e_theta": r"$e_\theta$",
+    "e_psi": r"$e_\psi$",
+    "e_theta_a": r"$e_{\theta a}$",
+    "e_psi_a": r"$e_{\psi a}$",
+    "u_c": "$u_c$",
+    "v_c": "$v_c$",
+    "w_c": "$w_c$",
+    "p_c": "$p_c$",
+    "q_c": "$q_c$",
+    "r_c": "$r_c$",
+    "X": "$X$",
+    "Y": "$Y$",
+    "Z": "$Z$",
+    "K": "$K$",
+    "M": "$M$",
+    "N": "$N$",
+}
+
+
+# --------------------------------------------------------------------------------------------
+# helpers
+
+
+def _new_figure(width: float, height: float) -> Figure:
+    """A pyplot-free figure with constrained ("tight") layout."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), layout="constrained")
+
+
+def _tex(component: str) -> str:
+    return _TEX.get(component, component)
+
+
+def _unit_label(quantity: str, units: Sequence[str]) -> str:
+    """``"quantity [unit]"`` when all ``units`` agree, else ``"quantity [u1, u2]"``."""
+    distinct = list(dict.fromkeys(u for u in units if u))
+    if not distinct:
+        return quantity
+    return f"{quantity} [{', '.join(distinct)}]"
+
+
+def _components(result: SimulationResult, name: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Component labels and units of a signal (generic ones if the result has no spec)."""
+    arr = result[name]
+    spec = result.specs.get(name)
+    if spec is not None and spec.size == arr.shape[1]:
+        return spec.components, spec.units
+    k = arr.shape[1]
+    return tuple(f"{name}[{i}]" for i in range(k)), ("",) * k
+
+
+def _suptitle(fig: Figure, result: SimulationResult, what: str) -> None:
+    """Figure title with the vehicle and path names, and the stop reason of a stopped run."""
+    bits = [str(result.attrs[k]) for k in ("vehicle", "path") if k in result.attrs]
+    title = what + (f" — {', '.join(bits)}" if bits else "")
+    if result.status != "completed":
+        reason = result.attrs.get("stop_reason")
+        title += f" (run {result.status}" + (f": {reason})" if reason else ")")
+    fig.suptitle(title)
+
+
+def delta_switch_time(result: SimulationResult) -> float | None:
+    """Time of the first logged sample with δ_p > 0, or ``None`` if δ_p stays zero.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A closed-loop result with a ``"delta"`` signal.
+
+    Returns
+    -------
+    float or None
+        Switch-on time (s) as seen in the log (the first logged sample after the scheduled
+        switch, so at most one logging interval late).
+    """
+    if "delta" not in result:
+        return None
+    on = np.flatnonzero(np.nan_to_num(result["delta"][:, 0]) > 0.0)
+    return float(result.t[on[0]]) if on.size else None
+
+
+def _mark_switch(axes: Sequence[Axes], t_switch: float | None) -> None:
+    """Vertical dotted line at the δ switch-on on every axes (legend entry on the first)."""
+    if t_switch is None:
+        return
+    for i, ax in enumerate(axes):
+        ax.axvline(
+            t_switch,
+            color="0.3",
+            linestyle=":",
+            linewidth=1.2,
+            label=r"$\delta$ on" if i == 0 else "_nolegend_",
+            gid="delta_switch",
+        )
+
+
+def _finish_time_axes(axes: Sequence[Axes], t: Array) -> None:
+    """Grid, legend, x range and the time label on the bottom axes."""
+    t_lo, t_hi = (float(t[0]), float(t[-1])) if t.size else (0.0, 1.0)
+    for ax in axes:
+        ax.grid(True, alpha=0.4)
+        if t_hi > t_lo:
+            ax.set_xlim(t_lo, t_hi)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(
+                loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0.0
+            )
+    axes[-1].set_xlabel("t [s]")
+
+
+def _plot_components(
+    ax: Axes, t: Array, data: Array, labels: Sequence[str], colours: Sequence[str] | None = None
+) -> None:
+    for i, label in enumerate(labels):
+        kw = {} if colours is None else {"color": colours[i]}
+        ax.plot(t, data[:, i], label=_tex(label), linewidth=1.3, **kw)
+
+
+# --------------------------------------------------------------------------------------------
+# Fig. 3a
+
+
+def _frame_indices(t: Array, frame_every: float | None) -> NDArray[np.intp]:
+    """Indices of the samples nearest to t₀, t₀ + Δ, t₀ + 2Δ, … ≤ t_end."""
+    if frame_every is None or t.size == 0:
+        return np.zeros(0, dtype=np.intp)
+    if not (math.isfinite(frame_every) and frame_every > 0):
+        raise ValueError(f"frame_every must be > 0 s or None, got {frame_every!r}")
+    span = float(t[-1] - t[0])
+    n = math.floor(span / frame_every + 1e-9) + 1
+    targets = t[0] + frame_every * np.arange(n)
+    idx = np.clip(np.searchsorted(t, targets), 0, t.size - 1)
+    # nearest of the two neighbours
+    prev = np.clip(idx - 1, 0, t.size - 1)
+    take_prev = np.abs(t[prev] - targets) < np.abs(t[idx] - targets)
+    return np.where(take_prev, prev, idx)
+
+
+def plot_path_3d(
+    result: SimulationResult,
+    reference: ArrayLike | None = None,
+    frame_every: float | None = 1.0,
+    frame_scale: float | None = None,
+) -> Figure:
+    """The vehicle's trajectory in {G} with body frames, and the reference curve (Fig. 3a).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with an ``"eta"`` signal (x, y, z, φ, θ, ψ; NED, z down).
+    reference : array_like, shape (M, 3), optional
+        Points of the reference curve (for example ``path.trace(...)``), drawn dashed.
+    frame_every : float or None
+        Interval (s) between drawn body frames, starting at the first sample; ``None`` draws
+        none. Each frame is drawn at the logged sample nearest to its time.
+    frame_scale : float, optional
+        Length (m) of the body-frame axes; default 6 % of the largest extent of the plotted
+        points (at least 0.05 m).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One 3D axes. Its lines are, in order: the trajectory (``gid="trajectory"``), the
+        reference (``gid="reference"``, if given), the start marker (``gid="start"``) and three
+        lines per body frame (``gid`` ``"frame_x"``, ``"frame_y"``, ``"frame_z"``). The z axis is
+        inverted so that "down" is drawn down, and all axes share one scale.
+
+    Raises
+    ------
+    ValueError
+        If ``reference`` is not an (M, 3) array or ``frame_every`` is not positive.
+    """
+    import mpl_toolkits.mplot3d  # noqa: F401  (registers the "3d" projection)
+    from matplotlib.ticker import MaxNLocator
+
+    eta = np.asarray(result["eta"], dtype=float)
+    t = np.asarray(result.t, dtype=float)
+    pos = eta[:, 0:3]
+    ref = None
+    if reference is not None:
+        ref = np.asarray(reference, dtype=float)
+        if ref.ndim != 2 or ref.shape[1] != 3:
+            raise ValueError(f"reference must be an (M, 3) array, got shape {ref.shape}")
+    idx = _frame_indices(t, frame_every)
+    _, units = _components(result, "eta")
+    unit = units[0] or "m"
+
+    finite = pos[np.all(np.isfinite(pos), axis=1)]
+    pts = finite if ref is None else np.vstack([finite, ref[np.all(np.isfinite(ref), axis=1)]])
+    if pts.size == 0:
+        pts = np.zeros((1, 3))
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    extent = float(np.max(hi - lo))
+    if frame_scale is None:
+        frame_scale = max(0.06 * extent, 0.05)
+
+    fig = _new_figure(8.0, 7.0)
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*pos.T, color="tab:purple", linewidth=1.6, label="vehicle", gid="trajectory")
+    if ref is not None:
+        ax.plot(
+            ref[:, 0],
+            ref[:, 1],
+            ref[:, 2],
+            color="k",
+            linestyle="--",
+            linewidth=1.1,
+            label="reference",
+            gid="reference",
+        )
+    if finite.size:
+        p0 = pos[0]
+        ax.plot(
+            [p0[0]],
+            [p0[1]],
+            [p0[2]],
+            linestyle="none",
+            marker="o",
+            markersize=7,
+            markerfacecolor="tab:orange",
+            markeredgecolor="k",
+            label="start",
+            gid="start",
+        )
+
+    if idx.size:
+        rot = R(eta[idx, 3], eta[idx, 4], eta[idx, 5])  # (n, 3, 3), columns = body axes in {G}
+        for j, k in enumerate(idx):
+            if not np.all(np.isfinite(eta[k])):
+                continue
+            for a in range(3):
+                tip = pos[k] + frame_scale * rot[j, :, a]
+                ax.plot(
+                    [pos[k, 0], tip[0]],
+                    [pos[k, 1], tip[1]],
+                    [pos[k, 2], tip[2]],
+                    color=_FRAME_COLOURS[a],
+                    linewidth=1.4,
+                    gid=f"frame_{'xyz'[a]}",
+                    label=_FRAME_LABELS[a] if j == 0 else "_nolegend_",
+                )
+
+    # Equal scale on all axes; no axis shorter than a quarter of the longest, so a flat or
+    # straight path still gives a readable box.
+    centre = 0.5 * (lo + hi)
+    half = 0.5 * np.maximum(hi - lo, 0.25 * extent) + 0.06 * extent + frame_scale
+    if extent == 0.0:
+        half = np.full(3, max(frame_scale, 0.5))
+    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
+    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
+    ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
+    ax.invert_zaxis()
+    ax.set_box_aspect(tuple(half / half.max()), zoom=0.92)
+    ax.set_xlabel(f"x [{unit}]")
+    ax.set_ylabel(f"y [{unit}]")
+    ax.set_zlabel(f"z (down) [{unit}]", labelpad=12)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(nbins=6))
+    ax.tick_params(axis="z", pad=6)
+    ax.set_title(
+        "Vehicle path in {G} (NED)" + (f", body frames every {frame_every:g} s" if idx.size else "")
+    )
+    ax.legend(loc="upper left", fontsize="small", framealpha=0.85)
+    _suptitle(fig, result, "Fig. 3a: path")
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# Fig. 3b, 3c
+
+
+def plot_errors(result: SimulationResult, log_norm: bool = True) -> Figure:
+    """Position errors s₁, s₂, their norm ‖e_p‖ and the orientation errors e_o (Fig. 3b).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A closed-loop run (signals ``"e_p"``, ``"e_o"``; ``"delta"`` optional).
+    log_norm : bool
+        Add the middle panel with ‖e_p‖ on a logarithmic scale.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three axes sharing t (two without ``log_norm``): s₁ and s₂; ‖e_p‖ (log scale); the
+        three components of e_o. The switch-on of δ (first logged δ_p > 0) is marked on each by
+        a vertical dotted line (``gid="delta_switch"``).
+    """
+    t = np.asarray(result.t, dtype=float)
+    e_p = np.asarray(result["e_p"], dtype=float)
+    e_o = np.asarray(result["e_o"], dtype=float)
+    p_comps, p_units = _components(result, "e_p")
+    o_comps, o_units = _components(result, "e_o")
+
+    n = 3 if log_norm else 2
+    fig = _new_figure(9.0, 2.6 * n + 0.6)
+    axes = list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+    ax_p, ax_o = axes[0], axes[-1]
+
+    _plot_components(ax_p, t, e_p, p_comps)
+    ax_p.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
+    ax_p.set_ylabel(_unit_label("$e_p$", p_units))
+    ax_p.set_title(r"Position errors $e_p = [s_1(p),\ s_2(p)]$")
+
+    if log_norm:
+        ax_n = axes[1]
+        norm = np.linalg.norm(e_p, axis=1)
+        ax_n.plot(t, norm, color="tab:purple", linewidth=1.3, label=r"$\Vert e_p \Vert$")
+        ax_n.set_yscale("log", nonpositive="mask")
+        ax_n.set_ylabel(_unit_label(r"$\Vert e_p \Vert$", p_units))
+        ax_n.set_title(r"Norm of the position error (log scale)")
+
+    _plot_components(ax_o, t, e_o, o_comps)
+    ax_o.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
+    ax_o.set_ylabel(_unit_label("$e_o$", o_units))
+    ax_o.set_title(
+        r"Orientation errors $e_o = [\phi_d - \phi,\ \theta_d - \theta,\ \psi_d - \psi]$"
+    )
+
+    _mark_switch(axes, delta_switch_time(result))
+    _finish_time_axes(axes, t)
+    _suptitle(fig, result, "Fig. 3b: errors")
+    return fig
+
+
+def plot_auxiliary_errors(result: SimulationResult) -> Figure:
+    """Auxiliary errors e_θa = θ_a − θ and e_ψa = ψ_a − ψ (Fig. 3c).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A closed-loop run (signal ``"e_aux"``; ``"delta"`` optional).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes with one line per component (plus the δ switch-on marker, if any).
+    """
+    t = np.asarray(result.t, dtype=float)
+    e_aux = np.asarray(result["e_aux"], dtype=float)
+    comps, units = _components(result, "e_aux")
+    fig = _new_figure(9.0, 3.6)
+    ax = fig.add_subplot()
+    _plot_components(ax, t, e_aux, comps, colours=("tab:orange", "tab:green"))
+    ax.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
+    ax.set_ylabel(_unit_label("auxiliary error", units))
+    ax.set_title(
+        r"Auxiliary errors $e_{\theta a} = \theta_a - \theta$, "
+        r"$e_{\psi a} = \psi_a - \psi$"
+    )
+    _mark_switch([ax], delta_switch_time(result))
+    _finish_time_axes([ax], t)
+    _suptitle(fig, result, "Fig. 3c: auxiliary errors")
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# Fig. 3d, 3e
+
+
+def plot_commands(result: SimulationResult) -> Figure:
+    """Commanded velocities u_c, p_c, q_c, r_c and the command scaling factor (Fig. 3d).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A closed-loop run (signal ``"nu_c"``; ``"flags"`` optional).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes sharing t: the surge command u_c; the angular-rate commands p_c, q_c, r_c; and,
+        only if some logged scaling factor differs from 1, the factor s (``gid="scale"``).
+    """
+    t = np.asarray(result.t, dtype=float)
+    nu_c = np.asarray(result["nu_c"], dtype=float)
+    comps, units = _components(result, "nu_c")
+    lookup = {c: i for i, c in enumerate(comps)}
+    lin = [lookup.get(c, i) for i, c in ((0, "u_c"),)]
+    ang = [lookup.get(c, i) for i, c in ((3, "p_c"), (4, "q_c"), (5, "r_c"))]
+
+    scale = None
+    if "flags" in result:
+        f_comps, _ = _components(result, "flags")
+        col = f_comps.index("scale") if "scale" in f_comps else 1
+        s = np.asarray(result["flags"], dtype=float)[:, col]
+        if np.any(np.isfinite(s) & (s != 1.0)):
+            scale = s
+
+    n = 3 if scale is not None else 2
+    fig = _new_figure(9.0, 2.6 * n + 0.6)
+    axes = list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+
+    _plot_components(axes[0], t, nu_c[:, lin], [comps[i] for i in lin], colours=("tab:blue",))
+    axes[0].set_ylabel(_unit_label("linear", [units[i] for i in lin]))
+    axes[0].set_title("Commanded surge velocity")
+    _plot_components(
+        axes[1],
+        t,
+        nu_c[:, ang],
+        [comps[i] for i in ang],
+        colours=("tab:orange", "tab:green", "tab:red"),
+    )
+    axes[1].set_ylabel(_unit_label("angular", [units[i] for i in ang]))
+    axes[1].set_title("Commanded angular velocities")
+    if scale is not None:
+        axes[2].plot(t, scale, color="tab:gray", linewidth=1.3, label="$s$", gid="scale")
+        axes[2].set_ylabel("scaling factor $s$ [-]")
+        axes[2].set_title("Command scaling factor (commands divided by $s$; $s = 1$: unscaled)")
+        axes[2].axhline(1.0, color="0.5", linewidth=0.8, zorder=1, gid="unscaled")
+    for ax in axes[:2]:
+        ax.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
+
+    _mark_switch(axes, delta_switch_time(result))
+    _finish_time_axes(axes, t)
+    _suptitle(fig, result, "Fig. 3d: commands")
+    return fig
+
+
+def plot_controls(result: SimulationResult) -> Figure:
+    """Applied control signals Γτ, one panel per channel that is not identically zero (Fig. 3e).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with a ``"tau"`` signal (X, Y, Z, K, M, N in {B}).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per channel with a non-zero (finite) sample, sharing t, each with one line
+        labelled by the channel, and the δ switch-on marker as in :func:`plot_errors`. If every
+        channel is zero, a single axes saying so.
+    """
+    t = np.asarray(result.t, dtype=float)
+    tau = np.asarray(result["tau"], dtype=float)
+    comps, units = _components(result, "tau")
+    active = [i for i in range(tau.shape[1]) if np.any(np.nan_to_num(tau[:, i]) != 0.0)]
+
+    n = max(len(active), 1)
+    fig = _new_figure(9.0, 1.9 * n + 1.0)
+    axes = list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+    if not active:
+        axes[0].text(
+            0.5,
+            0.5,
+            "all control signals are zero",
+            ha="center",
+            va="center",
+            transform=axes[0].transAxes,
+        )
+        axes[0].set_ylabel(r"$\Gamma\tau$")
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+    for ax, i in zip(axes, active, strict=False):
+        ax.plot(t, tau[:, i], color=colours[i % len(colours)], linewidth=1.2, label=_tex(comps[i]))
+        ax.set_ylabel(_unit_label(_tex(comps[i]), [units[i]]))
+    axes[0].set_title(r"Applied control signals $\Gamma\tau$")
+    _mark_switch(axes, delta_switch_time(result))
+    _finish_time_axes(axes, t)
+    _suptitle(fig, result, "Fig. 3e: controls")
+    return fig
+
+
+# --------------------------------------------------------------------------------------------
+# files
+
+
+def save_figures(
+    result: SimulationResult,
+    outdir: str | os.PathLike[str],
+    reference: ArrayLike | None = None,
+    dpi: int = 120,
+    prefix: str = "",
+) -> list[Path]:
+    """Write the five Fig. 3 panels as PNG files.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A closed-loop run.
+    outdir : path-like
+        Output folder (created if missing).
+    reference : array_like, shape (M, 3), optional
+        Reference curve for :func:`plot_path_3d`.
+    dpi : int
+        Resolution of the PNG files.
+    prefix : str
+        Prepended to each file name of :data:`FIGURE_NAMES`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of :data:`FIGURE_NAMES`.
+
+    Notes
+    -----
+    Each file is written to a temporary file in ``outdir`` and renamed onto its final name, so
+    a failure never leaves a partial PNG (an earlier file of the same name stays as it was).
+    """
+    from .simulation.results import atomic_write
+
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    makers = (
+        lambda: plot_path_3d(result, reference=reference),
+        lambda: plot_errors(result),
+        lambda: plot_auxiliary_errors(result),
+        lambda: plot_commands(result),
+        lambda: plot_controls(result),
+    )
+    written: list[Path] = []
+    for name, make in zip(FIGURE_NAMES, makers, strict=True):
+        fig = make()
+        path = out / f"{prefix}{name}"
+        with atomic_write(path) as tmp:
+            fig.savefig(tmp, format="png", dpi=dpi)
+        fig.clear()
+        written.append(path)
+    return written
