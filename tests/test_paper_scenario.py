@@ -33,8 +33,12 @@ def cli_paper_helix(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def synthetic_runs():
+    # the 1 ms run on the numpy reference (the oracle), the others on the default engine
     return {
-        h: run_scenario(load_scenario("paper-helix-synthetic", {"simulation.h": h}))
+        h: run_scenario(
+            load_scenario("paper-helix-synthetic", {"simulation.h": h}),
+            engine="reference" if h == 0.001 else "auto",
+        )
         for h in (0.0005, 0.001, 0.002)
     }
 
@@ -82,7 +86,7 @@ def test_paper_helix_on_airship_reproduces_the_claims(cli_paper_helix):
 
 def test_paper_helix_synthetic_reproduces_the_claims(synthetic_runs):
     run = synthetic_runs[0.001]
-    assert run.completed
+    assert run.completed and run.engine == "reference"
     check_paper_claims(run.metrics)
 
 

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TextIO
@@ -92,32 +94,39 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
 def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .progress import TqdmProgress
     from .scenarios import load_scenario, parse_overrides, run_scenario, write_outputs
+    from .scenarios.runner import choose_engine
 
     scenario = load_scenario(args.scenario, parse_overrides(args.set or []))
     outdir = Path(args.out) if args.out else Path("vfoadr-out") / scenario.name
     b = scenario.build()  # validate everything before the long run
+    which, note = choose_engine(b, args.engine)
     n = round(b.t_final / b.params.h)
-    if not args.quiet:
-        print(
-            f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
-            f"{b.t_final:g} s at h = {b.params.h:g} s ({n} steps), engine: {args.engine}",
-            file=out,
-            flush=True,
-        )
-    run = run_scenario(
-        scenario, engine=args.engine, progress=None if args.quiet else TqdmProgress(disable=None)
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=out, flush=True))
+    say(
+        f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
+        f"{b.t_final:g} s at h = {b.params.h:g} s ({n} steps)"
     )
+    if which == "fast":
+        from .engine import prepare
+
+        say("engine: fast (compiled numba kernel; compiling on first use, then cached) ...")
+        seconds, cached = prepare(b.path)
+        say(f"  kernel {'loaded from cache' if cached else 'compiled'} in {seconds:.1f} s")
+    else:
+        say(
+            "engine: reference (numpy)"
+            + (f"; the fast engine does not apply: {note}" if note else "")
+        )
+    t0 = time.perf_counter()
+    run = run_scenario(
+        scenario, engine=which, built=b, progress=None if args.quiet else TqdmProgress(disable=None)
+    )
+    say(f"  simulated in {time.perf_counter() - t0:.2f} s")
     files = write_outputs(run, outdir, figures=False if args.no_figures else None)
-    if not args.quiet:
-        print("", file=out)
-        print(
-            format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")),
-            file=out,
-        )
-        print("", file=out)
-        print(
-            f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files), file=out
-        )
+    say("")
+    say(format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")))
+    say("")
+    say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
     if run.error is not None:
         print(f"vfoadr: run stopped: {run.error}", file=err)
         return 1
@@ -194,9 +203,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     r.add_argument(
         "--engine",
-        choices=["reference"],
-        default="reference",
-        help="implementation to run (default: reference)",
+        choices=["auto", "fast", "reference"],
+        default="auto",
+        help="auto (default): the compiled engine where it applies, else the numpy reference",
     )
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
@@ -259,6 +268,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("vfoadr: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader went away (``vfoadr run ... | head``): stop quietly, like other tools
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -18,6 +18,7 @@ from .errors import ParameterError
 
 __all__ = [
     "ConstantCurrent",
+    "ConstantWrench",
     "Current",
     "Environment",
     "GaussMarkovCurrent",
@@ -211,6 +212,30 @@ class GaussMarkovCurrent:
         frac = x - k
         v0, v1 = self._grid[k], self._grid[k + 1]
         return v0 + frac * (v1 - v0), (v1 - v0) / self.dt
+
+
+@dataclass(frozen=True)
+class ConstantWrench:
+    """A constant external force and moment in {B}.
+
+    Parameters
+    ----------
+    wrench : array_like, shape (6,)
+        [X, Y, Z, K, M, N] (N, N m).
+    """
+
+    wrench: Array
+
+    def __post_init__(self) -> None:
+        w = np.array(self.wrench, dtype=float)
+        if w.shape != (6,) or not np.all(np.isfinite(w)):
+            raise ParameterError("wrench", f"must be 6 finite numbers, got {self.wrench!r}")
+        w.setflags(write=False)
+        object.__setattr__(self, "wrench", w)
+
+    def __call__(self, t: float, eta: Array, nu: Array) -> Array:
+        """The wrench (independent of time and state)."""
+        return self.wrench
 
 
 @dataclass(frozen=True)

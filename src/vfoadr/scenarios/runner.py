@@ -19,7 +19,15 @@ from ..simulation.metrics import METRIC_LABELS, PAPER_TABLE2
 from ..simulation.results import SimulationResult
 from .schema import BuiltScenario, Scenario
 
-__all__ = ["MARKER", "ScenarioRun", "metrics_rows", "run_scenario", "write_outputs"]
+__all__ = [
+    "ENGINES",
+    "MARKER",
+    "ScenarioRun",
+    "choose_engine",
+    "metrics_rows",
+    "run_scenario",
+    "write_outputs",
+]
 
 #: File that marks a folder as written by vfoadr (so a re-run may replace it).
 MARKER = "vfoadr-run.json"
@@ -50,6 +58,7 @@ class ScenarioRun:
     error: SimulationError | None = None
     engine: str = "reference"
     files: list[Path] = field(default_factory=list)
+    engine_note: str | None = None
 
     @property
     def completed(self) -> bool:
@@ -57,8 +66,50 @@ class ScenarioRun:
         return self.error is None
 
 
+ENGINES = ("auto", "fast", "reference")
+
+
+def choose_engine(built: BuiltScenario, engine: str = "auto") -> tuple[str, str | None]:
+    """Which engine runs a scenario, and why the fast one does not when it does not.
+
+    Parameters
+    ----------
+    built : BuiltScenario
+    engine : str
+        ``"auto"`` (fast where it applies), ``"fast"`` or ``"reference"``.
+
+    Returns
+    -------
+    engine : str
+        ``"fast"`` or ``"reference"``.
+    reason : str or None
+        Why the reference was chosen by ``"auto"``.
+
+    Raises
+    ------
+    ScenarioError
+        For an unknown engine, or ``"fast"`` on a case it cannot run.
+    """
+    if engine not in ENGINES:
+        raise ScenarioError(f"engine: unknown engine {engine!r}; choose from {', '.join(ENGINES)}")
+    if engine == "reference":
+        return "reference", None
+    from ..engine import unsupported_reason
+
+    reason = unsupported_reason(built.path, built.env, built.measurement_model(), built.windows)
+    if reason is None:
+        return "fast", None
+    if engine == "fast":
+        raise ScenarioError(f"engine: the fast engine cannot run this scenario: {reason}")
+    return "reference", reason
+
+
 def run_scenario(
-    scenario: Scenario, *, progress: ProgressMeter | None = None, engine: str = "reference"
+    scenario: Scenario,
+    *,
+    progress: ProgressMeter | None = None,
+    engine: str = "auto",
+    built: BuiltScenario | None = None,
 ) -> ScenarioRun:
     """Build and simulate a scenario; a stopped run is returned with its error, not raised.
 
@@ -67,42 +118,51 @@ def run_scenario(
     scenario : Scenario
         Validated scenario.
     progress : ProgressMeter, optional
-        Receives progress in steps.
+        Receives progress in steps (reference engine).
     engine : str
-        ``"reference"`` (the numpy implementation).
+        ``"auto"`` (default: the compiled engine where it applies, else the reference),
+        ``"fast"`` or ``"reference"``.
+    built : BuiltScenario, optional
+        The result of ``scenario.build()`` when the caller already has it.
 
     Returns
     -------
     ScenarioRun
+        ``run.engine`` says which engine ran, ``run.engine_note`` why the reference was used.
 
     Raises
     ------
     ScenarioError
         When the scenario is inconsistent (see :meth:`Scenario.build`) or the engine unknown.
     """
-    if engine != "reference":
-        raise ScenarioError(f"engine: unknown engine {engine!r}; available: reference")
-    b = scenario.build()
+    b = built if built is not None else scenario.build()
+    which, note = choose_engine(b, engine)
+    args = (b.vehicle, b.path, b.params, b.eta0, b.nu0)
     try:
-        result = simulate_closed_loop(
-            b.vehicle,
-            b.path,
-            b.params,
-            b.eta0,
-            b.nu0,
-            t_final=b.t_final,
-            env=b.env,
-            measurement=b.measurement_model(),
-            decimation=b.decimation,
-            windows=b.windows,
-            progress=progress,
-        )
+        if which == "fast":
+            from ..engine import simulate_fast
+
+            result = simulate_fast(
+                *args, t_final=b.t_final, env=b.env, decimation=b.decimation, windows=b.windows
+            )
+        else:
+            result = simulate_closed_loop(
+                *args,
+                t_final=b.t_final,
+                env=b.env,
+                measurement=b.measurement_model(),
+                decimation=b.decimation,
+                windows=b.windows,
+                progress=progress,
+            )
         error = None
     except SimulationError as exc:
         result = exc.result  # type: ignore[assignment]
         error = exc
     result.attrs["scenario"] = scenario.name
-    return ScenarioRun(scenario, b, result, dict(result.attrs["metrics"]), error, engine)
+    run = ScenarioRun(scenario, b, result, dict(result.attrs["metrics"]), error, which)
+    run.engine_note = note
+    return run
 
 
 def metrics_rows(metrics: dict[str, Any], paper: bool = True) -> list[dict[str, Any]]:

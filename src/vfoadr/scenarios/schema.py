@@ -377,6 +377,7 @@ class Scenario(_Model):
 def _environment(d: DisturbanceSpec, duration: float) -> Any:
     from ..environment import (
         ConstantCurrent,
+        ConstantWrench,
         Environment,
         GaussMarkovCurrent,
         current_from_speed_direction,
@@ -404,10 +405,7 @@ def _environment(d: DisturbanceSpec, duration: float) -> Any:
                 dt=cs.dt,
                 seed=cs.seed,
             )
-    wrench = None
-    if d.wrench is not None:
-        w = np.array(d.wrench, dtype=float)
-        wrench = lambda t, eta, nu: w  # noqa: E731
+    wrench = None if d.wrench is None else ConstantWrench(np.array(d.wrench, dtype=float))
     if current is None and wrench is None:
         return None
     return Environment(current=current, wrench=wrench)
