@@ -36,6 +36,7 @@ def test_public_api_documented():
 
 def test_library_never_prints_or_shows():
     import pathlib
+    import re
 
     root = pathlib.Path(vfoadr.__file__).parent
     offenders = []
@@ -43,7 +44,7 @@ def test_library_never_prints_or_shows():
         if f.name == "cli.py":
             continue
         text = f.read_text("utf-8")
-        for bad in ("print(", "plt.show(", "sys.exit("):
-            if bad in text:
+        for bad in (r"(?<![\w.])print\(", r"plt\.show\(", r"sys\.exit\("):
+            if re.search(bad, text):
                 offenders.append(f"{f.name}: {bad}")
     assert not offenders, offenders
