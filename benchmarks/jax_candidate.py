@@ -25,8 +25,8 @@ jax.config.update("jax_enable_x64", True)
 import jax.numpy as jnp  # noqa: E402
 from jax import lax  # noqa: E402
 
-from vfoadr.engine import _layout as L  # noqa: E402
 from vfoadr.engine import Case, prepare, run_batch  # noqa: E402
+from vfoadr.engine import _layout as L  # noqa: E402
 from vfoadr.engine._pack import pack_run  # noqa: E402
 from vfoadr.scenarios import load_scenario  # noqa: E402
 
