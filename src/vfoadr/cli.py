@@ -160,6 +160,59 @@ def _cmd_check_path(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return 0 if check.ok else 1
 
 
+def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from .progress import TqdmProgress
+    from .studies import load_study, make_executor, plan_study, resume_plan, run_study
+    from .studies.study import format_summary
+
+    if args.study_command == "resume":
+        plan = resume_plan(args.dir)
+        outdir = Path(args.dir)
+    else:
+        spec = load_study(args.study)
+        plan = plan_study(spec)
+        outdir = Path(args.out) if args.out else Path("vfoadr-out") / f"study-{spec.study.name}"
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=out, flush=True))
+    executor = make_executor(
+        args.executor, scheduler=args.scheduler, workers=args.workers, timeout=args.timeout
+    )
+    where = getattr(executor, "address", None)
+    say(
+        f"study {plan.spec.study.name}: {len(plan.runs)} runs of {plan.spec.study.base} "
+        f"into {outdir}/ on executor {executor.name}" + (f" ({where})" if where else "")
+    )
+    try:
+        outcome = run_study(
+            plan,
+            outdir,
+            executor,
+            figures=not args.no_figures,
+            progress=None if args.quiet else TqdmProgress(unit="run"),
+        )
+    except KeyboardInterrupt:
+        print(
+            f"vfoadr: interrupted; finished runs are saved: vfoadr study resume {outdir}", file=err
+        )
+        return 130
+    except Exception as exc:
+        from .errors import VfoadrError
+
+        if isinstance(exc, VfoadrError):
+            raise
+        print(
+            f"vfoadr: study stopped ({type(exc).__name__}: {exc}); finished runs are saved: "
+            f"vfoadr study resume {outdir}",
+            file=err,
+        )
+        return 1
+    finally:
+        executor.close()
+    say(f"ran {outcome.ran} runs ({outcome.skipped} were already done)")
+    say(format_summary(outcome.summary))
+    say(f"wrote {outdir}/: " + ", ".join(f.name for f in outcome.files))
+    return 0
+
+
 def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .scenarios import scenario_json_schema
     from .simulation.results import atomic_write
@@ -176,9 +229,11 @@ def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .paths import builtin_paths
     from .scenarios import builtin_scenarios
+    from .studies import builtin_studies
     from .vehicles import builtin_vehicles
 
     print("scenarios: " + ", ".join(builtin_scenarios()), file=out)
+    print("studies:   " + ", ".join(builtin_studies()), file=out)
     print("vehicles:  " + ", ".join(builtin_vehicles()), file=out)
     print("paths:     " + ", ".join(builtin_paths()), file=out)
     return 0
@@ -239,6 +294,41 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("schema", help="print (or write) the JSON schema of scenario files")
     s.add_argument("-o", "--out", help="write to this file")
     s.set_defaults(func=_cmd_schema)
+
+    st = sub.add_parser("study", help="robustness studies (Monte Carlo) over a scenario")
+    st_sub = st.add_subparsers(dest="study_command", required=True)
+    for name in ("run", "resume"):
+        q = st_sub.add_parser(
+            name,
+            help="run a study" if name == "run" else "finish an interrupted study in its folder",
+        )
+        if name == "run":
+            q.add_argument("study", help="built-in study (paper-robustness) or a TOML file")
+            q.add_argument("-o", "--out", help="study folder (default vfoadr-out/study-<name>)")
+        else:
+            q.add_argument("dir", help="the study folder")
+        q.add_argument(
+            "--executor",
+            choices=["serial", "local", "dask"],
+            default="local",
+            help="serial, local processes (default) or a Dask cluster",
+        )
+        q.add_argument(
+            "--scheduler",
+            metavar="ADDRESS",
+            help="Dask scheduler address (implies --executor dask); without it "
+            "--executor dask starts a local cluster",
+        )
+        q.add_argument("--workers", type=int, default=None, help="processes / local workers")
+        q.add_argument(
+            "--timeout",
+            type=float,
+            default=10.0,
+            help="seconds to wait for a Dask scheduler (default 10)",
+        )
+        q.add_argument("--no-figures", action="store_true", help="skip the study figures")
+        q.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+        q.set_defaults(func=_cmd_study)
 
     ls = sub.add_parser("list", help="list built-in scenarios, vehicles and paths")
     ls.set_defaults(func=_cmd_list)

@@ -130,6 +130,7 @@ def test_unsupported_cases_are_named():
     )
     assert "callable" in unsupported_reason(helix_like, None, None, None)
     assert "measurement" in unsupported_reason(line(), None, lambda t, e: e, None)
+    assert "callable" in unsupported_reason(helix_like, None, None, None)
     env = Environment(wrench=lambda t, eta, nu: np.zeros(6))
     assert "wrench" in unsupported_reason(line(), env, None, None)
     assert unsupported_reason(line(), None, None, None) is None
@@ -146,11 +147,43 @@ def test_cli_engine_choice(tmp_path, capsys):
     f = tmp_path / "noisy.toml"
     f.write_text(text)
     assert main(["run", str(f), "--out", str(tmp_path / "o1"), "--no-figures"]) == 0
-    out = capsys.readouterr().out
-    assert "engine: reference" in out and "measurement model" in out
-    assert main(["run", str(f), "--out", str(tmp_path / "o2"), "--engine", "fast"]) == 2
-    assert "fast engine cannot run" in capsys.readouterr().err
-    assert not (tmp_path / "o2").exists()
-    f.write_text(text.replace("[disturbances.noise]\nwhite_std = 0.001\n", ""))
-    assert main(["run", str(f), "--out", str(tmp_path / "o3"), "--no-figures"]) == 0
     assert "engine: fast" in capsys.readouterr().out
+    text_callable = text.replace('builtin = "helix"', 'builtin = "helix"\nsigma = -1')
+    f.write_text(text_callable)
+    assert (
+        main(
+            ["run", str(f), "--out", str(tmp_path / "o3"), "--engine", "reference", "--no-figures"]
+        )
+        == 0
+    )
+    assert "engine: reference" in capsys.readouterr().out
+
+
+def test_counter_based_noise_is_identical_in_both_engines():
+    from vfoadr.engine._kernel import normal_at as nb_normal
+    from vfoadr.measurement import normal_at
+
+    vals = [normal_at(123, k, i) for k in range(2000) for i in range(6)]
+    assert vals == [nb_normal(123.0, k, i) for k in range(2000) for i in range(6)]
+    arr = np.array(vals)
+    assert abs(arr.mean()) < 0.05 and abs(arr.std() - 1) < 0.05
+    assert normal_at(124, 5, 0) != normal_at(123, 5, 0)
+
+
+def test_noisy_measurement_matches_reference():
+    from vfoadr.measurement import MeasurementNoise
+
+    b = load_scenario("paper-helix-synthetic").build()
+    meas = MeasurementNoise(
+        np.array([0.01, 0.01, 0.01, 0.002, 0.002, 0.002]),
+        np.array([0.0, 0.02, 0.0, 0.0, 0.0, 0.01]),
+        seed=77,
+        h=b.params.h,
+        wrap_yaw=True,
+    )
+    args = (b.vehicle, b.path, b.params, b.eta0, b.nu0)
+    ref = simulate_closed_loop(*args, t_final=3.0, measurement=meas, windows=SHORT)
+    fast = simulate_fast(*args, t_final=3.0, measurement=meas, windows=SHORT)
+    assert_signals_close(ref, fast, rtol=1e-8)
+    clean = simulate_fast(*args, t_final=3.0, windows=SHORT)
+    assert np.abs(clean["tau"] - fast["tau"]).max() > 1e-3  # the noise did something

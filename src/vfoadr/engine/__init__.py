@@ -65,6 +65,8 @@ class Case:
         Constant or Gauss-Markov current, constant wrench.
     windows : Windows, optional
         Two averaging windows and a sup window (default the paper's).
+    measurement : MeasurementNoise, optional
+        Noise, bias and wrapped yaw on the measured η.
     """
 
     vehicle: Any
@@ -75,6 +77,7 @@ class Case:
     t_final: float = 100.0
     env: Any = None
     windows: Windows | None = None
+    measurement: Any = None
 
 
 @dataclass
@@ -186,12 +189,12 @@ def run_batch(
     grids_list = []
     windows_list = []
     for b, c in enumerate(cases):
-        reason = unsupported_reason(c.path, c.env, None, c.windows)
+        reason = unsupported_reason(c.path, c.env, c.measurement, c.windows)
         if reason is not None:
             raise ValueError(f"case {b}: the compiled engine cannot run it: {reason}")
         eta0, nu0, _ = _check_common(c.eta0, c.nu0, c.t_final, c.params.h)
         rows_P[b], grid = pack_run(
-            c.vehicle, c.path, c.params, eta0, nu0, c.t_final, c.env, c.windows
+            c.vehicle, c.path, c.params, eta0, nu0, c.t_final, c.env, c.windows, c.measurement
         )
         grids_list.append(grid)
         windows_list.append(c.windows or Windows())
@@ -271,12 +274,14 @@ def simulate_fast(
     *,
     t_final: float,
     env: Any = None,
+    measurement: Any = None,
     decimation: int = 1,
     windows: Windows | None = None,
 ) -> SimulationResult:
     """The compiled counterpart of :func:`~vfoadr.simulation.closed_loop.simulate_closed_loop`.
 
-    Same arguments (without a measurement model) and the same result; raises the same
+    Same arguments (the measurement model must be a
+    :class:`~vfoadr.measurement.MeasurementNoise`) and the same result; raises the same
     :class:`~vfoadr.errors.SingularityError` / :class:`~vfoadr.errors.DivergenceError`.
 
     Returns
@@ -284,7 +289,7 @@ def simulate_fast(
     SimulationResult
     """
     br = run_batch(
-        [Case(vehicle, path, params, eta0, nu0, t_final, env, windows)],
+        [Case(vehicle, path, params, eta0, nu0, t_final, env, windows, measurement)],
         log=True,
         decimation=decimation,
     )

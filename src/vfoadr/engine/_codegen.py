@@ -122,7 +122,7 @@ def compile_path(path: Any) -> CompiledPath:
         "import math\n\nimport numpy as np\nfrom numba import njit, prange\n\n"
         "from vfoadr.engine import _layout as L\n"
         "from vfoadr.engine._kernel import (\n    controller_core,\n    init_controller_state,\n"
-        "    metrics_add,\n    rk4_step,\n    state_status,\n)\n\n\n"
+        "    measure,\n    metrics_add,\n    rk4_step,\n    state_status,\n)\n\n\n"
     )
     text = header + body + "\n" + _template()
     # the key covers everything the machine code depends on, kernel sources included

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from . import _layout as L
@@ -488,13 +489,53 @@ def controller_core(P, t, eta, pe, cs, tau_app, nu_c, diag, xd):
 
 
 @njit(cache=True, error_model="numpy")
-def init_controller_state(P, cs):
-    """η_c(0) = η(0), x̂ᵢ(0) = [−ηᵢ(0), 0, 0], nothing started."""
+def init_controller_state(eta_m, cs):
+    """η_c(0) = η(0), x̂ᵢ(0) = [−ηᵢ(0), 0, 0] from the measured η(0), nothing started."""
     for i in range(36):
         cs[i] = 0.0
     for i in range(6):
-        cs[3 * i] = -P[L.ETA0 + i]
-        cs[18 + i] = P[L.ETA0 + i]
+        cs[3 * i] = -eta_m[i]
+        cs[18 + i] = eta_m[i]
+
+
+_SM_ADD = np.uint64(0x9E3779B97F4A7C15)
+_SM_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_SM_M2 = np.uint64(0x94D049BB133111EB)
+
+
+@njit(cache=True, error_model="numpy")
+def _splitmix64(x):
+    z = x + _SM_ADD
+    z = (z ^ (z >> np.uint64(30))) * _SM_M1
+    z = (z ^ (z >> np.uint64(27))) * _SM_M2
+    return z ^ (z >> np.uint64(31))
+
+
+@njit(cache=True, error_model="numpy")
+def normal_at(seed, k, i):
+    """Counter-based standard normal, bit-identical to :func:`vfoadr.measurement.normal_at`."""
+    s = np.uint64(seed) * _SM_ADD + np.uint64(k) * _SM_M1 + np.uint64(i) * _SM_M2
+    a = _splitmix64(s)
+    b = _splitmix64(a)
+    u1 = (float(a >> np.uint64(11)) + 0.5) * (1.0 / 9007199254740992.0)
+    u2 = float(b >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@njit(cache=True, error_model="numpy")
+def measure(P, k, x, eta):
+    """η measured at sample k from the plant state x (noise, bias, wrapped yaw)."""
+    for i in range(6):
+        eta[i] = x[i]
+    if P[L.NOISE_ON] != 0.0:
+        seed = int(P[L.NOISE_SEED])
+        for i in range(6):
+            eta[i] += P[L.NOISE_BIAS + i]
+            sd = P[L.NOISE_STD + i]
+            if sd > 0.0:
+                eta[i] += sd * normal_at(seed, k, i)
+        if P[L.WRAP_YAW] != 0.0:
+            eta[5] = (eta[5] + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @njit(cache=True, error_model="numpy")

@@ -58,6 +58,12 @@ _fields: list[tuple[str, int]] = [
     ("CUR_DT", 1),
     ("WRENCH_ON", 1),
     ("WRENCH", 6),
+    # measurement model of η (counter-based noise, see vfoadr.measurement)
+    ("NOISE_ON", 1),
+    ("NOISE_STD", 6),
+    ("NOISE_BIAS", 6),
+    ("NOISE_SEED", 1),
+    ("WRAP_YAW", 1),
     # metrics: two averaging windows, one sup window
     ("WIN", 4),
     ("SUP", 2),
@@ -116,6 +122,11 @@ CUR_V = _offsets["CUR_V"][0]
 CUR_DT = _offsets["CUR_DT"][0]
 WRENCH_ON = _offsets["WRENCH_ON"][0]
 WRENCH = _offsets["WRENCH"][0]
+NOISE_ON = _offsets["NOISE_ON"][0]
+NOISE_STD = _offsets["NOISE_STD"][0]
+NOISE_BIAS = _offsets["NOISE_BIAS"][0]
+NOISE_SEED = _offsets["NOISE_SEED"][0]
+WRAP_YAW = _offsets["WRAP_YAW"][0]
 WIN = _offsets["WIN"][0]
 SUP = _offsets["SUP"][0]
 

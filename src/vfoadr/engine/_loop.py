@@ -15,6 +15,7 @@ from vfoadr.engine import _layout as L
 from vfoadr.engine._kernel import (
     controller_core,
     init_controller_state,
+    measure,
     metrics_add,
     rk4_step,
     state_status,
@@ -53,8 +54,9 @@ def run_one(P, grid, decimation, log, metrics):
         x[i] = P[L.ETA0 + i]
         x[6 + i] = P[L.NU0 + i]
     cs = np.zeros(36)
-    init_controller_state(P, cs)
     eta = np.empty(6)
+    measure(P, 0, x, eta)
+    init_controller_state(eta, cs)
     pe = np.empty(26)
     tau_app = np.zeros(6)
     nu_c = np.zeros(6)
@@ -76,8 +78,7 @@ def run_one(P, grid, decimation, log, metrics):
     t_stop = n * h
     for k in range(n + 1):
         t = k * h
-        for i in range(6):
-            eta[i] = x[i]
+        measure(P, k, x, eta)
         path_eval(eta[0], eta[1], eta[2], pe)
         controller_core(P, t, eta, pe, cs, tau_app, nu_c, diag, xd)
         metrics_add(P, t, diag, nu_c, tau_app, metrics)

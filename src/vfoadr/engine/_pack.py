@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..environment import ConstantCurrent, ConstantWrench, Environment, GaussMarkovCurrent
+from ..measurement import MeasurementNoise
 from . import _layout as L
 
 __all__ = ["pack_run", "unsupported_reason"]
@@ -30,8 +31,8 @@ def unsupported_reason(
     """
     if getattr(path, "sympy_expressions", None) is None:
         return "the path is a Python callable (only expression paths are compiled)"
-    if measurement is not None:
-        return "a measurement model (noise, bias, wrapped yaw) is set"
+    if measurement is not None and not isinstance(measurement, MeasurementNoise):
+        return "the measurement model is a user function"
     if env is not None:
         if env.current is not None and not isinstance(
             env.current, ConstantCurrent | GaussMarkovCurrent
@@ -53,6 +54,7 @@ def pack_run(
     t_final: float,
     env: Environment | None,
     windows: Any,
+    measurement: MeasurementNoise | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """One parameter row and the current grid of one run.
 
@@ -120,6 +122,12 @@ def pack_run(
     if env is not None and env.wrench is not None:
         P[L.WRENCH_ON] = 1.0
         P[L.WRENCH : L.WRENCH + 6] = env.wrench.wrench
+    if measurement is not None:
+        P[L.NOISE_ON] = 1.0
+        P[L.NOISE_STD : L.NOISE_STD + 6] = measurement.white_std
+        P[L.NOISE_BIAS : L.NOISE_BIAS + 6] = measurement.bias
+        P[L.NOISE_SEED] = float(measurement.seed)
+        P[L.WRAP_YAW] = 1.0 if measurement.wrap_yaw else 0.0
     if windows is None:
         from ..simulation.metrics import Windows
 

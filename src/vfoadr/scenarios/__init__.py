@@ -9,12 +9,11 @@ from .loader import (
     scenario_json_schema,
 )
 from .runner import MARKER, ScenarioRun, metrics_rows, run_scenario, write_outputs
-from .schema import BuiltScenario, MeasurementNoise, Scenario
+from .schema import BuiltScenario, Scenario
 
 __all__ = [
     "MARKER",
     "BuiltScenario",
-    "MeasurementNoise",
     "Scenario",
     "ScenarioRun",
     "builtin_scenarios",

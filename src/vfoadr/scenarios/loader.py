@@ -63,7 +63,9 @@ def _set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
     node = data
     parts = key.split(".")
     for p in parts[:-1]:
-        node = node.setdefault(p, {})
+        if node.get(p) is None:  # an absent or null (defaulted) table
+            node[p] = {}
+        node = node[p]
         if not isinstance(node, dict):
             raise ScenarioError(f"{key}: {p} is not a table")
     node[parts[-1]] = value

@@ -143,7 +143,12 @@ def run_scenario(
             from ..engine import simulate_fast
 
             result = simulate_fast(
-                *args, t_final=b.t_final, env=b.env, decimation=b.decimation, windows=b.windows
+                *args,
+                t_final=b.t_final,
+                env=b.env,
+                measurement=b.measurement_model(),
+                decimation=b.decimation,
+                windows=b.windows,
             )
         else:
             result = simulate_closed_loop(

@@ -103,9 +103,12 @@ class VehicleSpec(_Model):
     """``[vehicle]``: a built-in vehicle, optionally with scale factors (for robustness studies)."""
 
     name: str = Field("paper-airship", description="built-in vehicle name (vfoadr list)")
-    mass_scale: PosNum = Field(1.0, description="scales M_RB (mass and inertia)")
+    mass_scale: PosNum = Field(
+        1.0, description="scales the mass: the translational and coupling blocks of M_RB, W and B"
+    )
+    inertia_scale: PosNum = Field(1.0, description="scales the rotational block of M_RB")
     added_mass_scale: NonNegNum = Field(1.0, description="scales M_A")
-    damping_scale: NonNegNum = Field(1.0, description="scales D_l and D_q")
+    damping_scale: NonNegNum = Field(1.0, description="scales D_l, D_q and the cross-flow drag")
 
 
 class PathSpec(_Model):
@@ -301,15 +304,30 @@ class Scenario(_Model):
         except ParameterError as exc:
             raise ScenarioError(f"vehicle.name: {exc.problem}") from None
         vs = self.vehicle
-        if (vs.mass_scale, vs.added_mass_scale, vs.damping_scale) != (1.0, 1.0, 1.0):
-            v = v.with_(
-                M_RB=v.M_RB * vs.mass_scale,
-                M_A=v.M_A * vs.added_mass_scale,
-                D_l=v.D_l * vs.damping_scale,
-                D_q=v.D_q * vs.damping_scale,
-                W=v.W * vs.mass_scale,
-                B=v.B * vs.mass_scale,
-            )
+        scales = (vs.mass_scale, vs.inertia_scale, vs.added_mass_scale, vs.damping_scale)
+        if scales != (1.0, 1.0, 1.0, 1.0):
+            import dataclasses
+
+            M_RB = v.M_RB.copy()
+            M_RB[:3, :] *= vs.mass_scale
+            M_RB[3:, :3] *= vs.mass_scale
+            M_RB[3:, 3:] *= vs.inertia_scale
+            cf = v.crossflow
+            if cf is not None:
+                cf = dataclasses.replace(cf, cd=cf.cd * vs.damping_scale)
+            try:
+                # W and B scale together: the body stays as buoyant as the nominal one
+                v = v.with_(
+                    M_RB=M_RB,
+                    M_A=v.M_A * vs.added_mass_scale,
+                    D_l=v.D_l * vs.damping_scale,
+                    D_q=v.D_q * vs.damping_scale,
+                    W=v.W * vs.mass_scale,
+                    B=v.B * vs.mass_scale,
+                    crossflow=cf,
+                )
+            except ParameterError as exc:
+                raise ScenarioError(f"vehicle: scaled parameters invalid: {exc}") from None
         ps = self.path
         try:
             if ps.s1 is not None:
@@ -411,41 +429,6 @@ def _environment(d: DisturbanceSpec, duration: float) -> Any:
     return Environment(current=current, wrench=wrench)
 
 
-@dataclass(frozen=True)
-class MeasurementNoise:
-    """η measurement model: white noise and bias, drawn per sample from a seeded generator.
-
-    The noise of sample k depends only on (seed, k), so a run is reproducible whatever the
-    engine or executor.
-
-    Parameters
-    ----------
-    white_std, bias : ndarray, shape (6,)
-    seed : int
-    h : float
-        Sample time (s), to turn t back into k.
-    wrap_yaw : bool
-        Report ψ wrapped to [-π, π) (the controller unwraps it).
-    """
-
-    white_std: np.ndarray
-    bias: np.ndarray
-    seed: int
-    h: float
-    wrap_yaw: bool
-
-    def __call__(self, t: float, eta: np.ndarray) -> np.ndarray:
-        """The measured η at time t."""
-        k = round(t / self.h)
-        out = eta + self.bias
-        if np.any(self.white_std > 0):
-            rng = np.random.default_rng((self.seed, k))
-            out = out + self.white_std * rng.standard_normal(6)
-        if self.wrap_yaw:
-            out[5] = (out[5] + math.pi) % (2 * math.pi) - math.pi
-        return out
-
-
 def _measurement(n: NoiseSpec | None) -> Any:
     if n is None:
         return None
@@ -473,9 +456,11 @@ class BuiltScenario:
     windows: Any
     decimation: int
 
-    def measurement_model(self) -> MeasurementNoise | None:
+    def measurement_model(self) -> Any:
         """The measurement model bound to the step, or ``None`` for exact measurements."""
         if self.measurement is None:
             return None
+        from ..measurement import MeasurementNoise
+
         std, bias, seed, wrap = self.measurement
         return MeasurementNoise(std, bias, seed, self.params.h, wrap)

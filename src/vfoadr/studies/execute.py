@@ -1,0 +1,337 @@
+"""Running planned runs: a pure ``run_chunk`` and swappable executors (serial, processes, Dask).
+
+``run_chunk(base, tasks, series_every, trajectories)`` is a plain top-level function of plain
+data, so it can be shipped to a process pool or a Dask worker unchanged. Inside, the runs of a
+chunk that the compiled engine covers go through one batched kernel call; the others run on the
+numpy reference. Each run comes back as a row (inputs, metrics, status) plus its e_p(t) series.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import multiprocessing
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+import numpy as np
+
+from ..errors import ScenarioError, SimulationError, VfoadrError
+
+__all__ = [
+    "DaskExecutor",
+    "ProcessExecutor",
+    "SerialExecutor",
+    "flatten_metrics",
+    "make_executor",
+    "run_chunk",
+]
+
+Task = tuple[int, int, dict[str, Any], dict[str, Any]]  # index, seed, inputs, overrides
+
+
+def flatten_metrics(metrics: dict[str, Any] | None) -> dict[str, float]:
+    """Metrics as flat columns: ``e_p_40_50``, ..., ``sup_e_p``, ``sup_e_2pi``, freezes.
+
+    Parameters
+    ----------
+    metrics : dict or None
+        As in ``result.attrs["metrics"]``.
+
+    Returns
+    -------
+    dict
+    """
+    out: dict[str, float] = {}
+    if not metrics:
+        return out
+    for win, vals in metrics["window_means"].items():
+        tag = win.strip("()[]").replace(", ", "_").replace(".", "p")
+        for k, v in vals.items():
+            out[f"{k}_{tag}"] = float(v)
+    out["sup_e_p"] = float(metrics["sup"]["e_p"])
+    out["sup_e_2pi"] = float(metrics["sup"]["e_2pi"])
+    out["freeze_after_t_off"] = float(metrics["freeze_after_t_off"])
+    return out
+
+
+def _series(result: Any, every: float) -> dict[str, np.ndarray]:
+    t = result.t
+    if len(t) == 0:
+        return {"t": t, "e_p": t, "x": t, "y": t, "z": t}
+    dt = float(t[1] - t[0]) if len(t) > 1 else every
+    sel = slice(None, None, max(1, round(every / dt)))
+    e_p = np.linalg.norm(result["e_p"], axis=1)
+    p = result["eta"][:, :3]
+    return {"t": t[sel], "e_p": e_p[sel], "x": p[sel, 0], "y": p[sel, 1], "z": p[sel, 2]}
+
+
+def _row(
+    task: Task,
+    status: str,
+    reason: str | None,
+    stop_time: float | None,
+    engine: str,
+    metrics: dict[str, Any] | None,
+) -> dict[str, Any]:
+    index, seed, inputs, _ = task
+    row: dict[str, Any] = {
+        "index": index,
+        "seed": seed,
+        "status": status,
+        "reason": reason,
+        "stop_time": stop_time,
+        "engine": engine,
+    }
+    for k, v in inputs.items():
+        row[f"in.{k}"] = v if not isinstance(v, list) else json_list(v)
+    row.update(flatten_metrics(metrics))
+    return row
+
+
+def json_list(v: list[Any]) -> str:
+    """A list input as a compact JSON string (one table cell)."""
+    import json
+
+    return json.dumps(v)
+
+
+def run_chunk(
+    base: dict[str, Any],
+    tasks: Sequence[Task],
+    series_every: float = 0.1,
+    trajectories: bool = False,
+) -> list[dict[str, Any]]:
+    """Run a chunk of planned runs.
+
+    Parameters
+    ----------
+    base : dict
+        Base scenario tables.
+    tasks : sequence of (index, seed, inputs, overrides)
+    series_every : float
+        Sampling of the returned e_p(t) and position series (s).
+    trajectories : bool
+        Also return the decimated result (``"_result"``) for NetCDF output.
+
+    Returns
+    -------
+    list of dict
+        One row per task, in task order; ``"_series"`` (and ``"_result"``) hold arrays.
+    """
+    from ..engine import Case, run_batch
+    from ..scenarios.loader import scenario_from_dict
+    from ..scenarios.runner import choose_engine, run_scenario
+
+    rows: list[dict[str, Any] | None] = [None] * len(tasks)
+    fast: list[tuple[int, Any]] = []
+    for j, task in enumerate(tasks):
+        try:
+            sc = scenario_from_dict(base, task[3], source=f"run {task[0]}")
+            b = sc.build()
+            which, _ = choose_engine(b, "auto")
+        except VfoadrError as exc:
+            rows[j] = _row(task, "invalid", str(exc), None, "-", None)
+            rows[j]["_series"] = None  # type: ignore[index]
+            continue
+        if which == "fast":
+            fast.append((j, b))
+            continue
+        run = run_scenario(sc, engine="reference", built=b)
+        err: SimulationError | None = run.error
+        rows[j] = _row(
+            task,
+            "completed" if err is None else err.cause,
+            None if err is None else str(err),
+            None if err is None else err.time,
+            "reference",
+            run.metrics,
+        )
+        rows[j]["_series"] = _series(run.result, series_every)  # type: ignore[index]
+        if trajectories:
+            rows[j]["_result"] = run.result  # type: ignore[index]
+    if fast:
+        dec = max(1, min(round(series_every / b.params.h) for _, b in fast))
+        cases = [
+            Case(
+                b.vehicle,
+                b.path,
+                b.params,
+                b.eta0,
+                b.nu0,
+                b.t_final,
+                b.env,
+                b.windows,
+                b.measurement_model(),
+            )
+            for _, b in fast
+        ]
+        br = run_batch(cases, log=True, decimation=dec)
+        for (j, _b), st, t_stop, m, res in zip(
+            fast, br.status, br.stop_time, br.metrics, br.results or [], strict=True
+        ):
+            reason = (
+                None
+                if st == "completed"
+                else (f"{st} at t = {t_stop:.4f} s" if math.isfinite(t_stop) else st)
+            )
+            rows[j] = _row(
+                tasks[j], st, reason, None if st == "completed" else float(t_stop), "fast", m
+            )
+            rows[j]["_series"] = _series(res, series_every)  # type: ignore[index]
+            if trajectories:
+                rows[j]["_result"] = res  # type: ignore[index]
+    return [r for r in rows if r is not None]
+
+
+class SerialExecutor:
+    """Runs chunks one after the other in this process, on one core."""
+
+    name = "serial"
+
+    def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
+        """Yield ``fn(*job)`` for each job, in order."""
+        import numba
+
+        old = numba.get_num_threads()
+        numba.set_num_threads(1)
+        try:
+            for job in jobs:
+                yield fn(*job)
+        finally:
+            numba.set_num_threads(old)
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def _init_worker() -> None:
+    import numba
+
+    numba.set_num_threads(1)  # one process per core: no nested threads
+
+
+class ProcessExecutor:
+    """Local worker processes (one per core by default), results as they complete.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Number of processes (default: the number of cores).
+    """
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None) -> None:
+        n = workers or multiprocessing.cpu_count()
+        # spawn, not fork: forking after numba's threads started is unsafe
+        self._pool = cf.ProcessPoolExecutor(
+            max_workers=n,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_init_worker,
+        )
+
+    def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
+        """Yield results as the jobs complete (any order)."""
+        futures = [self._pool.submit(fn, *job) for job in jobs]
+        try:
+            for fut in cf.as_completed(futures):
+                yield fut.result()
+        finally:
+            for fut in futures:
+                fut.cancel()
+
+    def close(self) -> None:
+        """Shut the pool down."""
+        self._pool.shutdown(wait=False, cancel_futures=True)
+
+
+class DaskExecutor:
+    """A Dask cluster: an existing scheduler, or a local ``dask.distributed`` cluster.
+
+    Parameters
+    ----------
+    address : str, optional
+        Scheduler address (``tcp://host:8786``); ``None`` starts a local cluster.
+    workers : int, optional
+        Workers of the local cluster (default: the number of cores).
+    timeout : float
+        Seconds to wait for the scheduler to answer.
+    """
+
+    name = "dask"
+
+    def __init__(
+        self, address: str | None = None, workers: int | None = None, timeout: float = 10.0
+    ) -> None:
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise ScenarioError(
+                "the Dask executor needs dask.distributed: pip install 'vfoadr[study]'"
+            ) from None
+        self._cluster = None
+        if address is None:
+            self._cluster = LocalCluster(
+                n_workers=workers or multiprocessing.cpu_count(),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+            )
+            address = self._cluster.scheduler_address
+        try:
+            self._client = Client(address, timeout=timeout)
+        except (OSError, TimeoutError) as exc:
+            if self._cluster is not None:
+                self._cluster.close()
+            raise ScenarioError(
+                f"--scheduler {address}: no Dask scheduler answered within {timeout:g} s ({exc})"
+            ) from None
+        self.address = address
+
+    def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
+        """Yield results as the jobs complete (any order)."""
+        from dask.distributed import as_completed
+
+        futures = [self._client.submit(fn, *job, pure=False) for job in jobs]
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        finally:
+            for fut in futures:
+                fut.cancel()
+
+    def close(self) -> None:
+        """Close the client (and the local cluster it started)."""
+        self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+def make_executor(
+    kind: str, *, scheduler: str | None = None, workers: int | None = None, timeout: float = 10.0
+) -> Any:
+    """An executor by name: ``serial``, ``local`` (processes) or ``dask``.
+
+    Parameters
+    ----------
+    kind : str
+    scheduler : str, optional
+        Dask scheduler address (implies ``dask``).
+    workers : int, optional
+    timeout : float
+        Dask connection timeout (s).
+
+    Returns
+    -------
+    SerialExecutor or ProcessExecutor or DaskExecutor
+    """
+    if scheduler is not None:
+        kind = "dask"
+    if kind == "serial":
+        return SerialExecutor()
+    if kind == "local":
+        return ProcessExecutor(workers)
+    if kind == "dask":
+        return DaskExecutor(scheduler, workers, timeout)
+    raise ScenarioError(f"executor: unknown executor {kind!r}; choose serial, local or dask")

@@ -1,0 +1,205 @@
+"""Planning a study: every run's drawn inputs and seed, derived from one master seed.
+
+``numpy.random.SeedSequence(master).spawn(runs + 1)`` gives one child per run (its generator
+draws that run's independent parameters and seeds its noise and Gauss-Markov current) and one
+for the joint quasi-random (Sobol / LHS) design. A run's draws therefore depend only on the
+master seed and its index: the plan is the same whatever executes it.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import ScenarioError
+from ..scenarios.loader import load_scenario, scenario_from_dict
+from .spec import StudySpec, VarySpec
+
+__all__ = ["RunPlan", "StudyPlan", "plan_study"]
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """One planned run.
+
+    Attributes
+    ----------
+    index : int
+    seed : int
+        The run's own seed (noise stream, Gauss-Markov current), from the master seed.
+    inputs : dict
+        The drawn value of each varied parameter (after ``mode = "scale"``).
+    overrides : dict
+        Dotted keys applied to the base scenario for this run.
+    """
+
+    index: int
+    seed: int
+    inputs: dict[str, Any]
+    overrides: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class StudyPlan:
+    """All runs of a study and the base scenario they modify.
+
+    Attributes
+    ----------
+    spec : StudySpec
+    base : dict
+        The base scenario's tables (resolved, so a resume does not need the original file).
+    runs : tuple of RunPlan
+    fingerprint : str
+        Hash of the spec and the base: identifies the study in its output folder.
+    """
+
+    spec: StudySpec
+    base: dict[str, Any]
+    runs: tuple[RunPlan, ...]
+    fingerprint: str
+
+
+def _get(data: dict[str, Any], dotted: str) -> Any:
+    node: Any = data
+    for part in dotted.split("."):
+        if isinstance(node, list) and part.isdigit():
+            node = node[int(part)]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
+            return None
+    return node
+
+
+def _scaled(base_value: Any, factor: float, param: str) -> Any:
+    if isinstance(base_value, list):
+        return [float(v) * factor for v in base_value]
+    if isinstance(base_value, int | float) and not isinstance(base_value, bool):
+        return float(base_value) * factor
+    raise ScenarioError(
+        f"vary.param {param!r}: mode = 'scale' needs a numeric base value, got {base_value!r}"
+    )
+
+
+def _draw(v: VarySpec, rng: np.random.Generator, index: int) -> Any:
+    if v.dist == "uniform":
+        return float(rng.uniform(v.low, v.high))
+    if v.dist == "log-uniform":
+        return float(math.exp(rng.uniform(math.log(v.low), math.log(v.high))))  # type: ignore[arg-type]
+    if v.dist == "normal":
+        x = float(rng.normal(v.mean, v.std))
+        if v.low is not None:
+            x = max(x, v.low)
+        if v.high is not None:
+            x = min(x, v.high)
+        return x
+    if v.dist == "list":
+        vals = v.values or []
+        return vals[index % len(vals)] if v.cycle else vals[int(rng.integers(len(vals)))]
+    raise AssertionError(v.dist)
+
+
+def _fingerprint(spec: StudySpec, base: dict[str, Any]) -> str:
+    blob = json.dumps(
+        {"spec": spec.model_dump(mode="json"), "base": base}, sort_keys=True, default=str
+    )
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan:
+    """Draw every run of a study.
+
+    Parameters
+    ----------
+    spec : StudySpec
+    base : dict, optional
+        Base scenario tables; by default loaded from ``spec.study.base``.
+
+    Returns
+    -------
+    StudyPlan
+
+    Raises
+    ------
+    ScenarioError
+        If the base scenario with the fixed overrides is invalid.
+    """
+    if base is None:
+        base = load_scenario(spec.study.base).model_dump(mode="json")
+    base = copy.deepcopy(base)
+    effective = scenario_from_dict(base, spec.overrides, source="study base + overrides")
+    eff = effective.model_dump(mode="json")
+    n = spec.study.runs
+    children = np.random.SeedSequence(spec.study.seed).spawn(n + 1)
+    joint = [v for v in spec.vary if v.dist in ("sobol", "lhs")]
+    design = None
+    if joint:
+        from scipy.stats import qmc
+
+        kinds = {v.dist for v in joint}
+        if len(kinds) > 1:
+            raise ScenarioError("vary: use either sobol or lhs for the joint design, not both")
+        qrng = np.random.default_rng(children[n])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # Sobol balance warning for non-powers of 2
+            sampler = (
+                qmc.Sobol(len(joint), scramble=True, seed=qrng)
+                if "sobol" in kinds
+                else qmc.LatinHypercube(len(joint), seed=qrng)
+            )
+            unit = sampler.random(n)
+        lows = np.array([v.low for v in joint], dtype=float)
+        highs = np.array([v.high for v in joint], dtype=float)
+        design = qmc.scale(unit, lows, highs)
+    has_noise = _get(eff, "disturbances.noise") is not None
+    gm_current = _get(eff, "disturbances.current.type") == "gauss-markov"
+    runs = []
+    for i in range(n):
+        rng = np.random.default_rng(children[i])
+        seed = int(children[i].generate_state(1, dtype=np.uint32)[0])
+        inputs: dict[str, Any] = {}
+        ji = 0
+        for v in spec.vary:
+            if v.dist in ("sobol", "lhs"):
+                x: Any = float(design[i, ji])  # type: ignore[index]
+                ji += 1
+            else:
+                x = _draw(v, rng, i)
+            if v.mode == "scale":
+                x = _scaled(_get(eff, v.param), float(x), v.param)
+            inputs[v.param] = x
+        overrides = dict(spec.overrides)
+        overrides.update(_expand(inputs, eff))
+        if has_noise:
+            overrides["disturbances.noise.seed"] = seed
+        if gm_current:
+            overrides["disturbances.current.seed"] = seed
+        runs.append(RunPlan(i, seed, inputs, overrides))
+    return StudyPlan(spec, base, tuple(runs), _fingerprint(spec, base))
+
+
+def _expand(inputs: dict[str, Any], eff: dict[str, Any]) -> dict[str, Any]:
+    # "initial.eta.5" = v becomes the whole list with element 5 replaced
+    out: dict[str, Any] = {}
+    lists: dict[str, list[Any]] = {}
+    for key, val in inputs.items():
+        head, _, last = key.rpartition(".")
+        if last.isdigit():
+            cur = lists.setdefault(head, list(_get(eff, head) or []))
+            idx = int(last)
+            if idx >= len(cur):
+                raise ScenarioError(
+                    f"vary.param {key!r}: index {idx} out of range (length {len(cur)})"
+                )
+            cur[idx] = val
+        else:
+            out[key] = val
+    out.update(lists)
+    return out

@@ -1,0 +1,152 @@
+"""Figures of a study: metric distributions, the e_p(t) envelope, the worst runs' 3D paths."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .store import StudyStore
+
+__all__ = ["plot_distributions", "plot_envelope", "plot_worst_paths", "save_study_figures"]
+
+
+def plot_distributions(table: Any) -> Figure:
+    """Histograms of the ‖e_p‖ and ‖Γτ‖ window averages over the completed runs.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study table.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    ok = table[table["status"] == "completed"]
+    panels = [("e_p", "‖e_p‖ window average [-]"), ("tau", "‖Γτ‖ window average")]
+    fig = Figure(figsize=(10, 4), layout="constrained")
+    axes = fig.subplots(1, 2)
+    for ax, (key, label) in zip(axes, panels, strict=True):
+        for col in sorted(c for c in ok.columns if c.startswith(f"{key}_")):
+            vals = ok[col].to_numpy(dtype=float)
+            vals = vals[np.isfinite(vals)]
+            if vals.size:
+                win = col[len(key) + 1 :].replace("_", ", ")
+                ax.hist(vals, bins=min(30, max(5, vals.size // 4)), alpha=0.6, label=f"({win}]")
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        ax.grid(alpha=0.3)
+        ax.legend(title="window (s)")
+    fig.suptitle(f"Distribution over {len(ok)} completed runs")
+    return fig
+
+
+def plot_envelope(store: StudyStore, table: Any) -> Figure:
+    """Envelope of ‖e_p‖(t) over the runs: median, 5-95 % band and maximum (log scale).
+
+    Parameters
+    ----------
+    store : StudyStore
+    table : pandas.DataFrame
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    series = [store.series(int(i)) for i in table["index"]]
+    series = [s for s in series if s is not None and len(s["t"]) > 1]
+    fig = Figure(figsize=(10, 4), layout="constrained")
+    ax = fig.subplots()
+    if series:
+        n = min(len(s["t"]) for s in series)
+        t = series[0]["t"][:n]
+        E = np.vstack([s["e_p"][:n] for s in series])
+        ax.fill_between(
+            t, np.percentile(E, 5, 0), np.percentile(E, 95, 0), alpha=0.3, label="5-95 %"
+        )
+        ax.plot(t, np.median(E, 0), label="median")
+        ax.plot(t, E.max(0), lw=0.8, ls="--", label="max")
+        ax.set_yscale("log")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("‖e_p‖ [-]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
+    ax.set_title(f"Envelope of ‖e_p‖(t) over {len(series)} runs")
+    return fig
+
+
+def plot_worst_paths(store: StudyStore, table: Any, n: int = 3) -> Figure:
+    """3D paths of the worst runs (failed first, then by ‖e_p‖ over the last window).
+
+    Parameters
+    ----------
+    store : StudyStore
+    table : pandas.DataFrame
+    n : int
+        How many runs.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    ep_cols = [c for c in table.columns if c.startswith("e_p_")]
+    key = ep_cols[-1] if ep_cols else None
+    failed = table[table["status"] != "completed"]
+    ok = table[table["status"] == "completed"]
+    if key:
+        ok = ok.sort_values(key, ascending=False)
+    worst = list(failed["index"]) + list(ok["index"])
+    fig = Figure(figsize=(7, 6), layout="constrained")
+    ax = fig.add_subplot(projection="3d")
+    for idx in worst[:n]:
+        s = store.series(int(idx))
+        if s is None or len(s["t"]) == 0:
+            continue
+        row = table[table["index"] == idx].iloc[0]
+        ax.plot(s["x"], s["y"], s["z"], lw=1, label=f"run {idx} ({row['status']})")
+    ax.invert_zaxis()
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z (down) [m]")
+    ax.legend(fontsize=8)
+    ax.set_title("Worst runs")
+    return fig
+
+
+def save_study_figures(store: StudyStore, table: Any, dpi: int = 110) -> list[Path]:
+    """Write ``fig_distributions.png``, ``fig_envelope.png``, ``fig_worst_paths.png``.
+
+    Parameters
+    ----------
+    store : StudyStore
+    table : pandas.DataFrame
+    dpi : int
+
+    Returns
+    -------
+    list of Path
+    """
+    from ..simulation.results import atomic_write
+
+    out = []
+    for name, fig in (
+        ("fig_distributions.png", plot_distributions(table)),
+        ("fig_envelope.png", plot_envelope(store, table)),
+        ("fig_worst_paths.png", plot_worst_paths(store, table)),
+    ):
+        path = store.root / name
+        with atomic_write(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format="png")
+        out.append(path)
+    return out

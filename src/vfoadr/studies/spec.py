@@ -1,0 +1,212 @@
+"""Study definitions: a base scenario and what varies across runs (TOML, validated by pydantic).
+
+```toml
+[study]
+name = "my-study"
+base = "paper-helix"          # built-in scenario or a TOML file (relative to this file)
+runs = 100
+seed = 2024                   # master seed: every draw of every run derives from it
+
+[overrides]                   # fixed changes to the base scenario (dotted keys)
+"disturbances.current.speed" = 0.05
+
+[[vary]]
+param = "vehicle.mass_scale"  # any numeric scenario key; ".N" picks a list element
+dist = "uniform"              # normal | uniform | log-uniform | list | sobol | lhs
+low = 0.5
+high = 1.5
+```
+
+``mode = "scale"`` multiplies the base value (element-wise for vectors) instead of setting it.
+``sobol`` and ``lhs`` draw all such parameters jointly as one scrambled quasi-random design over
+their [low, high] boxes.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+import typing
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from ..errors import ScenarioError
+from ..scenarios.loader import format_validation_error
+from ..scenarios.schema import Num, Scenario
+
+__all__ = ["StudySpec", "VarySpec", "check_param", "load_study", "study_from_dict"]
+
+DISTRIBUTIONS = ("normal", "uniform", "log-uniform", "list", "sobol", "lhs")
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class VarySpec(_Model):
+    """One varied parameter (``[[vary]]``)."""
+
+    param: str = Field(description="dotted scenario key, e.g. vehicle.mass_scale or initial.eta.5")
+    dist: Literal["normal", "uniform", "log-uniform", "list", "sobol", "lhs"]
+    low: Num | None = None
+    high: Num | None = None
+    mean: Num | None = None
+    std: Num | None = None
+    values: list[Any] | None = Field(None, description="for dist = 'list'")
+    cycle: bool = Field(True, description="list: run i takes values[i % n] (else random)")
+    mode: Literal["set", "scale"] = Field("set", description="set the value or scale the base")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> VarySpec:
+        d = self.dist
+        if d in ("uniform", "log-uniform", "sobol", "lhs"):
+            if self.low is None or self.high is None:
+                raise ValueError(f"{d} needs low and high")
+            if not (math.isfinite(self.low) and math.isfinite(self.high)):
+                raise ValueError("low and high must be finite")
+            if not self.low < self.high:
+                raise ValueError(f"need low < high, got low = {self.low}, high = {self.high}")
+            if d == "log-uniform" and self.low <= 0:
+                raise ValueError(f"log-uniform needs low > 0, got {self.low}")
+        elif d == "normal":
+            if self.mean is None or self.std is None:
+                raise ValueError("normal needs mean and std")
+            if not (math.isfinite(self.mean) and math.isfinite(self.std) and self.std >= 0):
+                raise ValueError(f"normal needs a finite mean and std >= 0, got std = {self.std}")
+            if self.low is not None and self.high is not None and not self.low < self.high:
+                raise ValueError("clip bounds need low < high")
+        elif d == "list" and not self.values:
+            raise ValueError("list needs a non-empty values array")
+        return self
+
+
+class StudyHeader(_Model):
+    """``[study]``."""
+
+    name: str = "study"
+    description: str = ""
+    base: str = Field(description="built-in scenario name or TOML file")
+    runs: int = Field(ge=1, le=1_000_000)
+    seed: int = Field(0, ge=0, description="master seed (numpy SeedSequence)")
+    chunk: int = Field(8, ge=1, description="runs per task (one compiled batch)")
+    series_every: float = Field(0.1, gt=0, description="sampling of the saved e_p(t) series (s)")
+    trajectories: bool = Field(False, description="also save decimated trajectories (NetCDF)")
+
+
+class StudySpec(_Model):
+    """A complete study file."""
+
+    study: StudyHeader
+    overrides: dict[str, Any] = Field(default_factory=dict)
+    vary: list[VarySpec] = Field(default_factory=list)
+
+
+def _unwrap(tp: Any) -> Any:
+    args = [a for a in typing.get_args(tp) if a is not type(None)]
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)) and args:
+        models = [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+        return models[0] if models else args[0]
+    return tp
+
+
+def check_param(param: str) -> None:
+    """Raise :class:`ScenarioError` unless ``param`` names a numeric scenario key.
+
+    Parameters
+    ----------
+    param : str
+        Dotted key; a trailing integer selects an element of a list-valued key.
+    """
+    parts = param.split(".")
+    model: Any = Scenario
+    for i, part in enumerate(parts):
+        if isinstance(model, type) and issubclass(model, BaseModel):
+            fields = model.model_fields
+            if part not in fields:
+                raise ScenarioError(
+                    f"vary.param {param!r}: unknown parameter {part!r}; allowed here: "
+                    f"{', '.join(sorted(fields))}"
+                )
+            model = _unwrap(fields[part].annotation)
+        elif part.isdigit() and i == len(parts) - 1:
+            return
+        else:
+            raise ScenarioError(f"vary.param {param!r}: {'.'.join(parts[:i])} has no field {part}")
+    if isinstance(model, type) and issubclass(model, BaseModel):
+        raise ScenarioError(f"vary.param {param!r} is a table, not a number")
+
+
+def study_from_dict(
+    data: dict[str, Any], *, source: str = "study", folder: Path | None = None
+) -> StudySpec:
+    """Validate a study given as a dict.
+
+    Parameters
+    ----------
+    data : dict
+    source : str
+        For messages.
+    folder : Path, optional
+        Folder of the study file (to resolve a relative ``base`` file).
+
+    Returns
+    -------
+    StudySpec
+    """
+    try:
+        spec = StudySpec.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(f"{source}:\n{format_validation_error(exc)}") from None
+    for v in spec.vary:
+        check_param(v.param)
+    for key in spec.overrides:
+        check_param(key) if key.split(".")[-1].isdigit() else None
+    if folder is not None:
+        base = Path(spec.study.base)
+        if not base.is_absolute() and (folder / base).is_file():
+            header = spec.study.model_copy(update={"base": str((folder / base).resolve())})
+            spec = spec.model_copy(update={"study": header})
+    return spec
+
+
+def load_study(spec: str | Path) -> StudySpec:
+    """Load a built-in study by name or a TOML file.
+
+    Parameters
+    ----------
+    spec : str or Path
+
+    Returns
+    -------
+    StudySpec
+    """
+    from importlib import resources
+
+    name = str(spec)
+    builtin = resources.files("vfoadr.studies") / "builtin" / f"{name}.toml"
+    if builtin.is_file():
+        text, source, folder = builtin.read_text("utf-8"), f"built-in study {name}", None
+    else:
+        path = Path(name)
+        if not path.is_file():
+            raise ScenarioError(
+                f"{name}: no such study file, and not a built-in study "
+                f"({', '.join(builtin_studies())})"
+            )
+        text, source, folder = path.read_text("utf-8"), name, path.parent
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{source}: not valid TOML: {exc}") from None
+    return study_from_dict(data, source=source, folder=folder)
+
+
+def builtin_studies() -> tuple[str, ...]:
+    """Names of the built-in studies."""
+    from importlib import resources
+
+    folder = resources.files("vfoadr.studies") / "builtin"
+    return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml")))

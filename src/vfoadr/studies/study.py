@@ -1,0 +1,270 @@
+"""Plan → run → reduce: running a study into its folder, resuming it, and summarising it."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..progress import NoProgress, ProgressMeter
+from .execute import run_chunk
+from .plan import StudyPlan, plan_study
+from .spec import StudySpec, study_from_dict
+from .store import StudyStore, _atomic_bytes, _clean
+
+__all__ = ["KEY_METRICS", "StudyOutcome", "reduce_study", "resume_plan", "run_study"]
+
+#: Prefixes of the metric columns summarised (every averaging window, and the sups).
+KEY_METRICS = ("e_p_", "tau_", "sup_e_p", "sup_e_2pi")
+
+
+class StudyOutcome:
+    """What :func:`run_study` did.
+
+    Attributes
+    ----------
+    store : StudyStore
+    ran : int
+        Runs computed in this call.
+    skipped : int
+        Runs already on disk (a resume).
+    summary : dict
+        As written to ``summary.json``.
+    table : pandas.DataFrame
+        One row per run.
+    files : list of Path
+    """
+
+    def __init__(
+        self,
+        store: StudyStore,
+        ran: int,
+        skipped: int,
+        summary: dict[str, Any],
+        table: Any,
+        files: list[Path],
+    ) -> None:
+        self.store, self.ran, self.skipped = store, ran, skipped
+        self.summary, self.table, self.files = summary, table, files
+
+
+def resume_plan(root: str | Path) -> StudyPlan:
+    """Rebuild the plan of an existing study folder from its ``study.json``.
+
+    Parameters
+    ----------
+    root : path-like
+
+    Returns
+    -------
+    StudyPlan
+    """
+    doc = StudyStore(root).load_definition()
+    spec = study_from_dict(doc["spec"], source=f"{root}/study.json")
+    plan = plan_study(spec, doc["base"])
+    if plan.fingerprint != doc["fingerprint"]:
+        # the same definition must draw the same plan: anything else is a version mismatch
+        from ..errors import ScenarioError
+
+        raise ScenarioError(
+            f"{root}: the study definition no longer reproduces its plan "
+            "(written by another vfoadr version?)"
+        )
+    return plan
+
+
+def run_study(
+    plan: StudyPlan,
+    outdir: str | Path,
+    executor: Any,
+    *,
+    progress: ProgressMeter | None = None,
+    figures: bool = True,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
+) -> StudyOutcome:
+    """Run every run of ``plan`` that its folder does not hold yet, persisting each as it ends.
+
+    Parameters
+    ----------
+    plan : StudyPlan
+    outdir : path-like
+        Study folder (created, or resumed when it holds the same study).
+    executor
+        From :func:`~vfoadr.studies.execute.make_executor`.
+    progress : ProgressMeter, optional
+        Receives the number of finished runs.
+    figures : bool
+        Write the study figures in the reduction.
+    on_row : callable, optional
+        Called with each finished row (after it is on disk).
+
+    Returns
+    -------
+    StudyOutcome
+    """
+    store = StudyStore(outdir)
+    store.initialise(plan)
+    done = store.done()
+    todo = [r for r in plan.runs if r.index not in done]
+    h = plan.spec.study
+    chunks = [todo[i : i + h.chunk] for i in range(0, len(todo), h.chunk)]
+    jobs = [
+        (
+            plan.base,
+            [(r.index, r.seed, r.inputs, r.overrides) for r in c],
+            h.series_every,
+            h.trajectories,
+        )
+        for c in chunks
+    ]
+    meter = progress or NoProgress()
+    meter.start(len(plan.runs), "runs")
+    finished = len(done)
+    meter.update(finished)
+    try:
+        for rows in executor.map(run_chunk, jobs):
+            for row in rows:
+                store.write_run(row)
+                finished += 1
+                if on_row is not None:
+                    on_row(row)
+            meter.update(finished)
+    finally:
+        meter.close()
+    summary, table, files = reduce_study(store, plan.spec, figures=figures)
+    return StudyOutcome(store, len(todo), len(done), summary, table, files)
+
+
+def _percentiles(x: np.ndarray) -> dict[str, float | None]:
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        return {k: None for k in ("p5", "p25", "p50", "p75", "p95", "max", "mean")}
+    q = np.percentile(x, [5, 25, 50, 75, 95])
+    return {
+        "p5": float(q[0]),
+        "p25": float(q[1]),
+        "p50": float(q[2]),
+        "p75": float(q[3]),
+        "p95": float(q[4]),
+        "max": float(x.max()),
+        "mean": float(x.mean()),
+    }
+
+
+def reduce_study(
+    store: StudyStore, spec: StudySpec, *, figures: bool = True
+) -> tuple[dict[str, Any], Any, list[Path]]:
+    """Collect the rows into the table, the summary and the figures.
+
+    Parameters
+    ----------
+    store : StudyStore
+    spec : StudySpec
+    figures : bool
+
+    Returns
+    -------
+    summary : dict
+    table : pandas.DataFrame
+    files : list of Path
+    """
+    import pandas as pd
+
+    rows = store.rows()
+    table = pd.DataFrame(rows)
+    files = []
+    root = store.root
+    csv = root / "runs.csv"
+    _atomic_bytes(csv, table.to_csv(index=False).encode())
+    files.append(csv)
+    notes = []
+    try:
+        import pyarrow  # noqa: F401
+
+        pq = root / "runs.parquet"
+        tmp = pq.with_name(".runs.parquet.tmp")
+        table.to_parquet(tmp, index=False)
+        tmp.replace(pq)
+        files.append(pq)
+    except ImportError:
+        notes.append(
+            "runs.parquet not written: Parquet needs pyarrow (pip install 'vfoadr[study]')"
+        )
+    status = table["status"].value_counts().to_dict() if len(table) else {}
+    key_cols = [c for c in table.columns if c.startswith(KEY_METRICS)]
+    stats = {m: _percentiles(table[m].to_numpy(dtype=float)) for m in key_cols}
+    # the worst runs are ranked by ‖e_p‖ over the last averaging window
+    ep_cols = [c for c in key_cols if c.startswith("e_p_")]
+    worst_key = ep_cols[-1] if ep_cols else None
+    worst = []
+    if len(table):
+        failed = table[table["status"] != "completed"]
+        ok = table[table["status"] == "completed"]
+        if worst_key:
+            ok = ok.sort_values(worst_key, ascending=False)
+        in_cols = [c for c in table.columns if c.startswith("in.")]
+        for _, r in pd.concat([failed, ok]).head(5).iterrows():
+            worst.append(
+                {
+                    "index": int(r["index"]),
+                    "seed": int(r["seed"]),
+                    "status": r["status"],
+                    "reason": r["reason"] if isinstance(r["reason"], str) else None,
+                    "metric": worst_key,
+                    "value": None if worst_key is None else r.get(worst_key),
+                    "inputs": {c[3:]: r[c] for c in in_cols},
+                }
+            )
+    summary = {
+        "study": spec.study.name,
+        "runs_planned": spec.study.runs,
+        "runs_done": len(rows),
+        "status": {str(k): int(v) for k, v in status.items()},
+        "metrics": stats,
+        "worst": worst,
+        "notes": notes,
+    }
+    _atomic_bytes(root / "summary.json", (json.dumps(_clean(summary), indent=2) + "\n").encode())
+    _atomic_bytes(root / "summary.txt", (format_summary(summary) + "\n").encode())
+    files += [root / "summary.json", root / "summary.txt"]
+    if figures and len(rows):
+        from .plots import save_study_figures
+
+        files += save_study_figures(store, table)
+    return summary, table, files
+
+
+def format_summary(summary: dict[str, Any]) -> str:
+    """The summary as a text table.
+
+    Parameters
+    ----------
+    summary : dict
+
+    Returns
+    -------
+    str
+    """
+    lines = [
+        f"study {summary['study']}: {summary['runs_done']}/{summary['runs_planned']} runs; "
+        + ", ".join(f"{k}: {v}" for k, v in summary["status"].items())
+    ]
+    cols = ("p5", "p50", "p95", "max", "mean")
+    lines.append(f"{'metric':14s}" + "".join(f"{c:>10s}" for c in cols))
+    for m, st in summary["metrics"].items():
+        cells = "".join(f"{'—':>10s}" if st[c] is None else f"{st[c]:10.4g}" for c in cols)
+        lines.append(f"{m:14s}{cells}")
+    if summary["worst"]:
+        lines.append("worst runs (failed first, then by ‖e_p‖ over the last window):")
+        for w in summary["worst"]:
+            val = w.get("value")
+            ok = val is not None and not (isinstance(val, float) and math.isnan(val))
+            txt = f" {w['metric']} = {val:.4g}" if ok else ""
+            why = f" ({w['reason']})" if w.get("reason") else ""
+            lines.append(f"  run {w['index']:4d} seed {w['seed']:10d} {w['status']}{txt}{why}")
+    lines += summary.get("notes", [])
+    return "\n".join(lines)
