@@ -34,12 +34,24 @@ def plot_distributions(table: Any) -> Figure:
     fig = Figure(figsize=(10, 4), layout="constrained")
     axes = fig.subplots(1, 2)
     for ax, (key, label) in zip(axes, panels, strict=True):
-        for col in sorted(c for c in ok.columns if c.startswith(f"{key}_")):
-            vals = ok[col].to_numpy(dtype=float)
-            vals = vals[np.isfinite(vals)]
+        cols = sorted(c for c in ok.columns if c.startswith(f"{key}_"))
+        data = {c: ok[c].to_numpy(dtype=float) for c in cols}
+        data = {c: v[np.isfinite(v)] for c, v in data.items()}
+        allv = np.concatenate(list(data.values())) if data else np.array([])
+        # heavy tails are common (a few poor runs): log-spaced bins once values span decades
+        logx = allv.size > 0 and allv.min() > 0 and allv.max() / allv.min() > 30
+        nb = min(30, max(5, allv.size // 4)) if allv.size else 5
+        bins = (
+            np.geomspace(allv.min(), allv.max(), nb + 1)
+            if logx
+            else (np.linspace(allv.min(), allv.max(), nb + 1) if allv.size else nb)
+        )
+        for col, vals in data.items():
             if vals.size:
-                win = col[len(key) + 1 :].replace("_", ", ")
-                ax.hist(vals, bins=min(30, max(5, vals.size // 4)), alpha=0.6, label=f"({win}]")
+                win = col[len(key) + 1 :].replace("_", ", ").replace("p", ".")
+                ax.hist(vals, bins=bins, alpha=0.6, label=f"({win}]")
+        if logx:
+            ax.set_xscale("log")
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
         ax.grid(alpha=0.3)
@@ -67,14 +79,17 @@ def plot_envelope(store: StudyStore, table: Any) -> Figure:
     fig = Figure(figsize=(10, 4), layout="constrained")
     ax = fig.subplots()
     if series:
-        n = min(len(s["t"]) for s in series)
-        t = series[0]["t"][:n]
-        E = np.vstack([s["e_p"][:n] for s in series])
+        # runs that stopped early are padded with NaN: the band covers the runs still going
+        longest = max(series, key=lambda s: len(s["t"]))
+        t = longest["t"]
+        E = np.full((len(series), len(t)), np.nan)
+        for i, s in enumerate(series):
+            E[i, : len(s["e_p"])] = s["e_p"][: len(t)]
         ax.fill_between(
-            t, np.percentile(E, 5, 0), np.percentile(E, 95, 0), alpha=0.3, label="5-95 %"
+            t, np.nanpercentile(E, 5, 0), np.nanpercentile(E, 95, 0), alpha=0.3, label="5-95 %"
         )
-        ax.plot(t, np.median(E, 0), label="median")
-        ax.plot(t, E.max(0), lw=0.8, ls="--", label="max")
+        ax.plot(t, np.nanmedian(E, 0), label="median")
+        ax.plot(t, np.nanmax(E, 0), lw=0.8, ls="--", label="max")
         ax.set_yscale("log")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("‖e_p‖ [-]")
