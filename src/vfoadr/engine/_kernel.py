@@ -76,6 +76,22 @@ def _damping_add(P, nu_r, sign, out, a):
 
 
 @njit(cache=True, error_model="numpy")
+def _rotation(cphi, sphi, cth, sth, cpsi, spsi):
+    # R(φ, θ, ψ) row-major from shared sines and cosines (Fossen eq. 2.18)
+    return (
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    )
+
+
+@njit(cache=True, error_model="numpy")
 def current_at(P, grid, t, vc, vc_dot):
     """Current velocity and acceleration in {G} at time t (0: none, 1: constant, 2: grid)."""
     typ = P[L.CUR_TYPE]
@@ -113,16 +129,7 @@ def plant_rhs(t, x, tau, P, grid, out, w):
     cth, sth = math.cos(th), math.sin(th)
     cpsi, spsi = math.cos(psi), math.sin(psi)
     u, v, ww, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    # R (Fossen eq. 2.18)
-    r00 = cpsi * cth
-    r01 = -spsi * cphi + cpsi * sth * sphi
-    r02 = spsi * sphi + cpsi * cphi * sth
-    r10 = spsi * cth
-    r11 = cpsi * cphi + sphi * sth * spsi
-    r12 = -cpsi * sphi + sth * spsi * cphi
-    r20 = -sth
-    r21 = cth * sphi
-    r22 = cth * cphi
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(cphi, sphi, cth, sth, cpsi, spsi)
     out[0] = r00 * u + r01 * v + r02 * ww
     out[1] = r10 * u + r11 * v + r12 * ww
     out[2] = r20 * u + r21 * v + r22 * ww
@@ -262,15 +269,7 @@ def controller_core(P, t, eta, pe, cs, tau_app, nu_c, diag, xd):
     cth, sth = math.cos(th), math.sin(th)
     cpsi, spsi = math.cos(psi), math.sin(psi)
     tth = math.tan(th)
-    r00 = cpsi * cth
-    r01 = -spsi * cphi + cpsi * sth * sphi
-    r02 = spsi * sphi + cpsi * cphi * sth
-    r10 = spsi * cth
-    r11 = cpsi * cphi + sphi * sth * spsi
-    r12 = -cpsi * sphi + sth * spsi * cphi
-    r20 = -sth
-    r21 = cth * sphi
-    r22 = cth * cphi
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(cphi, sphi, cth, sth, cpsi, spsi)
 
     eps = diag[7:13]
     dh = diag[13:19]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 import os
 import shutil
 import tempfile
@@ -12,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._json import finite_or_none
 from ..errors import ScenarioError, SimulationError
 from ..progress import ProgressMeter
 from ..simulation.closed_loop import simulate_closed_loop
@@ -214,17 +214,6 @@ def metrics_rows(metrics: dict[str, Any], paper: bool = True) -> list[dict[str, 
     return rows
 
 
-def _finite_or_none(o: Any) -> Any:
-    # JSON has no NaN: an empty window is written as null
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    if isinstance(o, dict):
-        return {k: _finite_or_none(v) for k, v in o.items()}
-    if isinstance(o, list | tuple):
-        return [_finite_or_none(v) for v in o]
-    return o
-
-
 def write_outputs(
     run: ScenarioRun,
     outdir: str | os.PathLike[str],
@@ -282,7 +271,7 @@ def write_outputs(
         }
         (tmp / "metrics.json").write_text(
             json.dumps(
-                _finite_or_none({**status, "metrics": run.metrics, "paper": PAPER_TABLE2}),
+                finite_or_none({**status, "metrics": run.metrics, "paper": PAPER_TABLE2}),
                 indent=2,
                 allow_nan=False,
             )

@@ -16,13 +16,13 @@ either a whole record or none.
 from __future__ import annotations
 
 import json
-import math
 import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .._json import finite_or_none
 from ..errors import ScenarioError
 from .plan import StudyPlan
 
@@ -38,18 +38,6 @@ def _atomic_bytes(path: Path, data: bytes) -> None:
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
-
-
-def _clean(o: Any) -> Any:
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    if isinstance(o, dict):
-        return {k: _clean(v) for k, v in o.items()}
-    if isinstance(o, list | tuple):
-        return [_clean(v) for v in o]
-    if isinstance(o, np.generic):
-        return _clean(o.item())
-    return o
 
 
 class StudyStore:
@@ -106,7 +94,7 @@ class StudyStore:
             "spec": plan.spec.model_dump(mode="json"),
             "base": plan.base,
         }
-        _atomic_bytes(meta, (json.dumps(_clean(doc), indent=2) + "\n").encode())
+        _atomic_bytes(meta, (json.dumps(finite_or_none(doc), indent=2) + "\n").encode())
         return False
 
     def load_definition(self) -> dict[str, Any]:
@@ -141,7 +129,7 @@ class StudyStore:
             traj = self.root / "trajectories"
             traj.mkdir(exist_ok=True)
             result.to_netcdf(traj / f"{stem.name}.nc")
-        _atomic_bytes(stem.with_suffix(".json"), json.dumps(_clean(row)).encode())
+        _atomic_bytes(stem.with_suffix(".json"), json.dumps(finite_or_none(row)).encode())
 
     def rows(self) -> list[dict[str, Any]]:
         """All finished rows, sorted by index."""

@@ -10,11 +10,12 @@ from typing import Any
 
 import numpy as np
 
+from .._json import finite_or_none
 from ..progress import NoProgress, ProgressMeter
 from .execute import run_chunk
 from .plan import StudyPlan, plan_study
 from .spec import StudySpec, study_from_dict
-from .store import StudyStore, _atomic_bytes, _clean
+from .store import StudyStore, _atomic_bytes
 
 __all__ = ["KEY_METRICS", "StudyOutcome", "reduce_study", "resume_plan", "run_study"]
 
@@ -228,7 +229,9 @@ def reduce_study(
         "worst": worst,
         "notes": notes,
     }
-    _atomic_bytes(root / "summary.json", (json.dumps(_clean(summary), indent=2) + "\n").encode())
+    _atomic_bytes(
+        root / "summary.json", (json.dumps(finite_or_none(summary), indent=2) + "\n").encode()
+    )
     _atomic_bytes(root / "summary.txt", (format_summary(summary) + "\n").encode())
     files += [root / "summary.json", root / "summary.txt"]
     if figures and len(rows):
