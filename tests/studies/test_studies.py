@@ -309,3 +309,19 @@ def test_builtin_paper_robustness_study_plans_200_runs():
 def test_study_from_dict_validates():
     with pytest.raises(ScenarioError, match="runs"):
         study_from_dict({"study": {"base": "paper-helix", "runs": 0}})
+
+
+def test_optional_trajectories_are_written_as_netcdf(tmp_path):
+    from vfoadr.simulation import SimulationResult
+
+    text = textwrap.dedent(study_text(runs=2, chunk=2, t_final=10.0)).replace(
+        "chunk = 2", "chunk = 2\ntrajectories = true"
+    )
+    f = tmp_path / "s.toml"
+    f.write_text(text)
+    out = run_study(plan_study(load_study(f)), tmp_path / "o", SerialExecutor(), figures=False)
+    files = sorted((out.store.root / "trajectories").glob("run_*.nc"))
+    assert [p.name for p in files] == ["run_000000.nc", "run_000001.nc"]
+    res = SimulationResult.from_netcdf(files[0])
+    assert res.t[-1] == pytest.approx(10.0) and res["eta"].shape[1] == 6
+    assert res.attrs["engine"] == "fast"

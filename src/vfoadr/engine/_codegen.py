@@ -135,7 +135,14 @@ def compile_path(path: Any) -> CompiledPath:
             mod = _LOADED[key]
             return CompiledPath(mod, key, Path(str(mod.__file__)))
         folder = cache_dir()
-        folder.mkdir(parents=True, exist_ok=True)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            # a read-only home: fall back to a per-user temporary folder
+            import tempfile
+
+            folder = Path(tempfile.gettempdir()) / f"vfoadr-{os.getuid()}"
+            folder.mkdir(parents=True, exist_ok=True)
         file = folder / f"vfoadr_kernel_{key}.py"
         if not file.is_file() or file.read_text("utf-8") != text:
             tmp = file.with_suffix(f".{os.getpid()}.tmp")
