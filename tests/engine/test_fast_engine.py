@@ -187,3 +187,23 @@ def test_noisy_measurement_matches_reference():
     assert_signals_close(ref, fast, rtol=1e-8)
     clean = simulate_fast(*args, t_final=3.0, windows=SHORT)
     assert np.abs(clean["tau"] - fast["tau"]).max() > 1e-3  # the noise did something
+
+
+@pytest.mark.parametrize(
+    ("sigma", "xi_d", "a_max"),
+    [(-1, 1.0, (0.2, 0.5, 0.5)), (1, -1.0, None), (1, 1.0, None)],
+    ids=["sigma-", "backward", "velocity-only-scaling"],
+)
+def test_options_agree_with_reference(sigma, xi_d, a_max):
+    from vfoadr.control import CommandScaling
+    from vfoadr.paths import circle
+    from vfoadr.vehicles import paper_ellipsoid
+
+    path = circle(radius=5.0, depth=2.0, sigma=sigma)
+    params = ControllerParams(xi_d=xi_d, scaling=CommandScaling((0.3, 1.0, 1.0), a_max, 0.05))
+    eta0 = np.array([6.0, 0.5, 2.2, 0.1, -0.1, 2.5])
+    args = (paper_ellipsoid(), path, params, eta0)
+    ref = simulate_closed_loop(*args, t_final=4.0, windows=SHORT)
+    fast = simulate_fast(*args, t_final=4.0, windows=SHORT)
+    assert_signals_close(ref, fast)
+    assert np.abs(ref["nu_c"][:, 0]).max() > 0.05
