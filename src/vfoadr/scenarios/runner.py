@@ -138,28 +138,20 @@ def run_scenario(
     b = built if built is not None else scenario.build()
     which, note = choose_engine(b, engine)
     args = (b.vehicle, b.path, b.params, b.eta0, b.nu0)
+    common = {
+        "t_final": b.t_final,
+        "env": b.env,
+        "measurement": b.measurement_model(),
+        "decimation": b.decimation,
+        "windows": b.windows,
+    }
     try:
         if which == "fast":
             from ..engine import simulate_fast
 
-            result = simulate_fast(
-                *args,
-                t_final=b.t_final,
-                env=b.env,
-                measurement=b.measurement_model(),
-                decimation=b.decimation,
-                windows=b.windows,
-            )
+            result = simulate_fast(*args, **common)
         else:
-            result = simulate_closed_loop(
-                *args,
-                t_final=b.t_final,
-                env=b.env,
-                measurement=b.measurement_model(),
-                decimation=b.decimation,
-                windows=b.windows,
-                progress=progress,
-            )
+            result = simulate_closed_loop(*args, **common, progress=progress)
         error = None
     except SimulationError as exc:
         result = exc.result  # type: ignore[assignment]
