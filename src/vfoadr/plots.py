@@ -23,7 +23,7 @@ import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -185,7 +185,7 @@ def _plot_components(
     ax: Axes, t: Array, data: Array, labels: Sequence[str], colours: Sequence[str] | None = None
 ) -> None:
     for i, label in enumerate(labels):
-        kw = {} if colours is None else {"color": colours[i]}
+        kw: dict[str, Any] = {} if colours is None else {"color": colours[i]}
         ax.plot(t, data[:, i], label=_tex(label), linewidth=1.3, **kw)
 
 

@@ -1,9 +1,13 @@
-"""Generation and on-disk caching of the compiled closed loop of one path.
+"""Building the loop of one path from :mod:`vfoadr.core.loop`, compiled and cached on disk.
 
 A path given by expression strings is turned into scalar code (sympy common-subexpression
-elimination, ``math`` functions), written with the loop template of :mod:`._loop` into a module
-file in the cache folder, imported, and compiled by numba with ``cache=True``: a second process
-that needs the same path loads the machine code from disk instead of compiling it.
+elimination, ``math`` functions) and put in place of the template's ``path_eval``; the module is
+written to the cache folder, imported, and compiled by numba with ``cache=True``, so that a second
+process that needs the same path loads the machine code from disk instead of compiling it.
+
+A loop whose slots are Python functions (a callable path, a user measurement function, a user
+wrench) is the same template source executed as Python, with the slots bound in its namespace;
+the core pieces it calls (controller step, plant right-hand side, sensor, metrics) stay compiled.
 """
 
 from __future__ import annotations
@@ -15,16 +19,22 @@ import os
 import sys
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-__all__ = ["CompiledPath", "cache_dir", "compile_path", "path_source"]
+import numpy as np
 
-_MARKER = "# --- loop (everything below is copied into generated modules) ---"
+__all__ = ["CompiledLoop", "cache_dir", "compile_path", "path_source", "python_loop"]
+
+_PATH_MARK = "# --- path (replaced in generated modules) ---"
+_SLOTS_MARK = "# --- slots"
+_JIT_IMPORT = "from vfoadr.core._jit import inline_kernel, kernel, parallel_kernel, prange"
 _LOCK = threading.Lock()
 _LOADED: dict[str, ModuleType] = {}
+_SOURCES: dict[str, str] = {}
 
 
 def cache_dir() -> Path:
@@ -42,7 +52,7 @@ def cache_dir() -> Path:
 
 
 def path_source(path: Any) -> str:
-    """Source of a numba ``path_eval(x, y, z, out)`` writing s (2), ∇s (6), H (18) of a path.
+    """Source of ``path_eval(x, y, z, out)`` writing s (2), ∇s (6), H (18) of a path.
 
     Parameters
     ----------
@@ -53,12 +63,15 @@ def path_source(path: Any) -> str:
     -------
     str
     """
+    exprs = getattr(path, "sympy_expressions", None)
+    if exprs is None:
+        raise TypeError("the compiled engine needs a path with symbolic surfaces")
+    key = f"{getattr(path, 'name', '')}|{exprs[0]}|{exprs[1]}"
+    if key in _SOURCES:
+        return _SOURCES[key]
     import sympy
     from sympy.printing.pycode import PythonCodePrinter
 
-    exprs = path.sympy_expressions
-    if exprs is None:
-        raise TypeError("the compiled engine needs a path with symbolic surfaces")
     grads, hessians = path.sympy_derivatives
     flat = list(exprs)
     flat += [c for g in grads for c in g]
@@ -66,7 +79,7 @@ def path_source(path: Any) -> str:
     repl, reduced = sympy.cse(flat, symbols=sympy.numbered_symbols("c_"))
     printer = PythonCodePrinter({"fully_qualified_modules": True, "standard": "python3"})
     lines = [
-        '@njit(cache=True, error_model="numpy")',
+        "@kernel",
         "def path_eval(x, y, z, out):",
         f'    """{path.name}: s1 = {sympy.sstr(exprs[0])}, s2 = {sympy.sstr(exprs[1])}."""',
     ]
@@ -74,37 +87,69 @@ def path_source(path: Any) -> str:
         lines.append(f"    {sym} = {printer.doprint(e)}")
     for i, e in enumerate(reduced):
         lines.append(f"    out[{i}] = {printer.doprint(sympy.sympify(e))}")
-    return "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n"
+    _SOURCES[key] = text
+    return text
 
 
-def _template() -> str:
-    from . import _loop
+def _template() -> tuple[str, str]:
+    from ..core import loop
 
-    src = inspect.getsource(_loop)
-    return src.split(_MARKER, 1)[1]
+    src = inspect.getsource(loop)
+    head, rest = src.split(_PATH_MARK, 1)
+    body = rest[rest.index(_SLOTS_MARK) :]
+    return head, body
+
+
+def _core_digest() -> str:
+    from ..core import _jit, layout, metrics, outputs, rigid_body, sensor, status, vfo_adr
+
+    digest = hashlib.sha256()
+    for mod in (_jit, layout, metrics, outputs, rigid_body, sensor, status, vfo_adr):
+        digest.update(inspect.getsource(mod).encode())
+    return digest.hexdigest()
 
 
 @dataclass(frozen=True)
-class CompiledPath:
-    """The compiled loop of one path.
+class CompiledLoop:
+    """The loop of one path.
 
     Attributes
     ----------
     module : module
-        The generated module (``run_one``, ``run_batch``, ``path_eval``).
+        ``run_one``, ``run_batch``, ``controller_update``, ``path_eval`` and the template's
+        constants (``N_LOG``, ``RUN_SIZE``, ...).
     key : str
-        Hash of the generated source.
-    file : Path
-        The generated file.
+        Hash of the generated source and of the core sources it calls.
+    file : Path or None
+        The generated file (None for a Python-slot loop).
+    compiled : bool
+        Whether ``run_one`` is machine code (False for Python slots or ``VFOADR_JIT=0``).
     """
 
     module: ModuleType
     key: str
-    file: Path
+    file: Path | None
+    compiled: bool
 
 
-def compile_path(path: Any) -> CompiledPath:
-    """Generate (or find) and import the kernel module of a path; compilation is lazy.
+def _cache_folder() -> Path:
+    folder = cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        if not os.access(folder, os.W_OK):
+            raise PermissionError(str(folder))
+    except OSError:
+        # a read-only home: fall back to a per-user temporary folder
+        import tempfile
+
+        folder = Path(tempfile.gettempdir()) / f"vfoadr-{os.getuid()}"
+        folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def compile_path(path: Any) -> CompiledLoop:
+    """Generate (or find) and import the loop module of an expression path; compilation is lazy.
 
     Parameters
     ----------
@@ -112,66 +157,123 @@ def compile_path(path: Any) -> CompiledPath:
 
     Returns
     -------
-    CompiledPath
+    CompiledLoop
     """
-    from . import _kernel, _layout
+    from ..core._jit import JIT
 
-    body = path_source(path)
-    header = (
-        '"""Generated by vfoadr: the compiled closed loop for one path. Do not edit."""\n\n'
-        "import math\n\nimport numpy as np\nfrom numba import njit, prange\n\n"
-        "from vfoadr.engine import _layout as L\n"
-        "from vfoadr.engine._kernel import (\n    controller_core,\n    init_controller_state,\n"
-        "    measure,\n    metrics_add,\n    rk4_step,\n    state_status,\n)\n\n\n"
+    head, body = _template()
+    text = (
+        '"""Generated by vfoadr from vfoadr/core/loop.py: the loop of one path. Do not edit."""\n'
+        + head
+        + path_source(path)
+        + "\n\n"
+        + body
     )
-    text = header + body + "\n" + _template()
-    # the key covers everything the machine code depends on, kernel sources included
-    digest = hashlib.sha256()
-    for part in (text, inspect.getsource(_kernel), inspect.getsource(_layout)):
-        digest.update(part.encode())
+    digest = hashlib.sha256((text + _core_digest()).encode())
     key = digest.hexdigest()[:20]
     with _LOCK:
         if key in _LOADED:
             mod = _LOADED[key]
-            return CompiledPath(mod, key, Path(str(mod.__file__)))
-        folder = cache_dir()
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-        except OSError:
-            # a read-only home: fall back to a per-user temporary folder
-            import tempfile
-
-            folder = Path(tempfile.gettempdir()) / f"vfoadr-{os.getuid()}"
-            folder.mkdir(parents=True, exist_ok=True)
-        file = folder / f"vfoadr_kernel_{key}.py"
+            return CompiledLoop(mod, key, Path(str(mod.__file__)), JIT)
+        file = _cache_folder() / f"vfoadr_loop_{key}.py"
         if not file.is_file() or file.read_text("utf-8") != text:
             tmp = file.with_suffix(f".{os.getpid()}.tmp")
             tmp.write_text(text, "utf-8")
             os.replace(tmp, file)
-        name = f"vfoadr_kernel_{key}"
+        name = f"vfoadr_loop_{key}"
         spec = importlib.util.spec_from_file_location(name, file)
         assert spec is not None and spec.loader is not None
         mod = importlib.util.module_from_spec(spec)
         sys.modules[name] = mod
         spec.loader.exec_module(mod)
         _LOADED[key] = mod
-    return CompiledPath(mod, key, file)
+    return CompiledLoop(mod, key, file, JIT)
 
 
-def _layout_n_steps() -> int:
-    from . import _layout
+def _python_path_eval(path: Any) -> Callable[..., None]:
+    def path_eval(x: float, y: float, z: float, out: np.ndarray) -> None:
+        s, grad, hess = path.evaluate(np.array([x, y, z], dtype=float))
+        out[0:2] = s
+        out[2:8] = np.ravel(grad)
+        out[8:26] = np.ravel(hess)
 
-    return _layout.N_STEPS
+    return path_eval
 
 
-def warm_up(compiled: CompiledPath, P: Any, grids: Any) -> tuple[float, bool]:
-    """Compile (or load from the cache) the batch loop for these argument types.
+def _python_sensor(measurement: Callable[[float, Any], Any]) -> Callable[..., None]:
+    def sensor_measure(Ps: Any, k: int, t: float, x: np.ndarray, ss: Any, eta: np.ndarray) -> None:
+        eta[:] = np.asarray(measurement(t, x[:6].copy()), dtype=float).reshape(6)
+
+    return sensor_measure
+
+
+def _python_wrench(wrench: Callable[..., Any]) -> Callable[..., None]:
+    from ..core.rigid_body import ROW
+
+    sl = ROW.slice("WRENCH")
+
+    def env_hook(Pp: np.ndarray, t: float, x: np.ndarray) -> None:
+        # a user wrench is sampled at t_k and held over the step, like the command
+        Pp[sl] = np.asarray(wrench(t, x[:6].copy(), x[6:12].copy()), dtype=float).reshape(6)
+
+    return env_hook
+
+
+def python_loop(
+    path: Any,
+    measurement: Callable[[float, Any], Any] | None = None,
+    wrench: Callable[..., Any] | None = None,
+) -> CompiledLoop:
+    """The template loop run as Python, with Python functions in some of its slots.
 
     Parameters
     ----------
-    compiled : CompiledPath
-    P, grids : ndarray
-        Example arguments (shapes do not matter, dtypes do).
+    path : Path
+        Any path with ``evaluate(p) -> (s, grad, hess)``; an expression path keeps its
+        generated ``path_eval``.
+    measurement : callable, optional
+        ``measurement(t, eta) -> eta_measured`` in place of the core sensor.
+    wrench : callable, optional
+        ``wrench(t, eta, nu) -> (6,)``, sampled at every step.
+
+    Returns
+    -------
+    CompiledLoop
+    """
+    head, body = _template()
+    head = head.replace(
+        _JIT_IMPORT, "kernel = inline_kernel = parallel_kernel = (lambda f: f)\nprange = range"
+    )
+    if getattr(path, "sympy_expressions", None) is not None:
+        text = head + path_source(path) + "\n\n" + body
+    else:
+        text = head + "\n\n" + body
+    name = f"vfoadr_pyloop_{id(path):x}"
+    mod = ModuleType(name)
+    mod.__dict__["__name__"] = name
+    exec(
+        compile(text, f"<vfoadr python loop of {getattr(path, 'name', 'path')}>", "exec"),
+        mod.__dict__,
+    )  # noqa: S102
+    if getattr(path, "sympy_expressions", None) is None:
+        mod.__dict__["path_eval"] = _python_path_eval(path)
+    if measurement is not None:
+        mod.__dict__["sensor_measure"] = _python_sensor(measurement)
+    if wrench is not None:
+        mod.__dict__["env_hook"] = _python_wrench(wrench)
+    return CompiledLoop(mod, name, None, False)
+
+
+def warm_up(loop: CompiledLoop, rows: tuple[Any, ...], batch: bool = True) -> tuple[float, bool]:
+    """Compile (or load from the cache) the loop for these argument types.
+
+    Parameters
+    ----------
+    loop : CompiledLoop
+    rows : tuple of ndarray
+        Example plant, controller, sensor, metrics and run rows (2-D) and grids (3-D).
+    batch : bool
+        The parallel batch loop (else the single-run loop).
 
     Returns
     -------
@@ -180,25 +282,44 @@ def warm_up(compiled: CompiledPath, P: Any, grids: Any) -> tuple[float, bool]:
     from_cache : bool
         Whether the machine code came from the disk cache.
     """
-    import numpy as np
-
-    fn = compiled.module.run_batch
-    before = sum(fn.stats.cache_hits.values()) if hasattr(fn, "stats") else 0
+    if not loop.compiled:
+        return 0.0, False
+    mod = loop.module
+    fn = mod.run_batch if batch else mod.run_one
+    before = sum(fn.stats.cache_hits.values())
     t0 = time.perf_counter()
     if not fn.signatures:
         # a zero-step call with the real dtypes triggers compilation (or the cache load)
-        P0 = P[:1].copy()
-        P0[0, _layout_n_steps()] = 0.0
-        fn(
-            P0,
-            grids[:1],
-            1,
-            np.zeros((1, 0, 48)),
-            np.zeros((1, 20)),
-            np.zeros(1, dtype=np.int64),
-            np.zeros(1),
-            np.zeros(1, dtype=np.int64),
-        )
+        Pp, Pc, Ps, Pm, Pr, grids = (np.ascontiguousarray(a[:1]) for a in rows)
+        Pr = Pr.copy()
+        Pr[0, mod.RUN_N] = 0.0
+        if batch:
+            fn(
+                Pp,
+                Pc,
+                Ps,
+                Pm,
+                Pr,
+                grids,
+                1,
+                np.zeros((1, 0, mod.N_LOG)),
+                np.zeros((1, mod.N_METRICS)),
+                np.zeros(1, dtype=np.int64),
+                np.zeros(1),
+                np.zeros(1, dtype=np.int64),
+            )
+        else:
+            fn(
+                Pp[0],
+                Pc[0],
+                Ps[0],
+                Pm[0],
+                Pr[0],
+                grids[0],
+                1,
+                np.zeros((0, mod.N_LOG)),
+                np.zeros(mod.N_METRICS),
+            )
     seconds = time.perf_counter() - t0
-    after = sum(fn.stats.cache_hits.values()) if hasattr(fn, "stats") else 0
+    after = sum(fn.stats.cache_hits.values())
     return seconds, after > before

@@ -110,7 +110,7 @@ class ExpressionPath(Path):
         return flat
 
     @cached_property
-    def _vectorized(self) -> Callable[..., list[object]]:
+    def _vectorized(self) -> Callable[..., list[FloatArray | float]]:
         return sympy.lambdify(SYMBOLS, self._flat, modules="numpy", cse=True)
 
     @property

@@ -83,13 +83,14 @@ class Windows:
         Half-open windows (t1, t2] for the averages.
     sup : (t1, t2)
         Closed window [t1, t2] of the ultimate bounds.
-    t_off : float
-        Remark-8 freezes are counted separately after this time (s).
+    t_off : float or None
+        Remark-8 freezes are counted separately after this time (s); None (default): after
+        the controller's own ``t_off``.
     """
 
     averages: Sequence[tuple[float, float]] = ((40.0, 50.0), (90.0, 100.0))
     sup: tuple[float, float] = (90.0, 100.0)
-    t_off: float = 1.0
+    t_off: float | None = None
 
 
 class MetricAccumulator:

@@ -89,11 +89,15 @@ def _scaled(base_value: Any, factor: float, param: str) -> Any:
 
 
 def _draw(v: VarySpec, rng: np.random.Generator, index: int) -> Any:
+    # VarySpec's validator guarantees the bounds / moments each distribution needs.
     if v.dist == "uniform":
+        assert v.low is not None and v.high is not None
         return float(rng.uniform(v.low, v.high))
     if v.dist == "log-uniform":
-        return float(math.exp(rng.uniform(math.log(v.low), math.log(v.high))))  # type: ignore[arg-type]
+        assert v.low is not None and v.high is not None
+        return float(math.exp(rng.uniform(math.log(v.low), math.log(v.high))))
     if v.dist == "normal":
+        assert v.mean is not None and v.std is not None
         x = float(rng.normal(v.mean, v.std))
         if v.low is not None:
             x = max(x, v.low)

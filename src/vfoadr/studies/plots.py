@@ -74,8 +74,8 @@ def plot_envelope(store: StudyStore, table: Any) -> Figure:
     """
     from matplotlib.figure import Figure
 
-    series = [store.series(int(i)) for i in table["index"]]
-    series = [s for s in series if s is not None and len(s["t"]) > 1]
+    loaded = [store.series(int(i)) for i in table["index"]]
+    series = [s for s in loaded if s is not None and len(s["t"]) > 1]
     fig = Figure(figsize=(10, 4), layout="constrained")
     ax = fig.subplots()
     if series:

@@ -310,7 +310,7 @@ class VehicleParams:
                 ", ".join(sorted(unknown)), f"unknown field; allowed: {sorted(fields)}"
             )
         fields.update(changes)
-        return VehicleParams(**fields)  # type: ignore[arg-type]
+        return VehicleParams(**fields)
 
 
 def m2c(M: ArrayLike, nu: ArrayLike) -> Array:
@@ -330,11 +330,11 @@ def m2c(M: ArrayLike, nu: ArrayLike) -> Array:
     -------
     ndarray, shape (6, 6)
     """
-    M = np.asarray(M, dtype=float)
-    M = 0.5 * (M + M.T)
-    nu = np.asarray(nu, dtype=float)
-    a1 = M[:3, :3] @ nu[:3] + M[:3, 3:] @ nu[3:]
-    a2 = M[3:, :3] @ nu[:3] + M[3:, 3:] @ nu[3:]
+    M_arr = np.asarray(M, dtype=float)
+    M_sym = 0.5 * (M_arr + M_arr.T)
+    v = np.asarray(nu, dtype=float)
+    a1 = M_sym[:3, :3] @ v[:3] + M_sym[:3, 3:] @ v[3:]
+    a2 = M_sym[3:, :3] @ v[:3] + M_sym[3:, 3:] @ v[3:]
     C = np.zeros((6, 6))
     C[:3, 3:] = -skew(a1)
     C[3:, :3] = -skew(a1)

@@ -1,0 +1,54 @@
+"""The one switch between compiled and plain-Python execution of the core.
+
+Every numeric function of :mod:`vfoadr.core` is decorated with :func:`kernel`. By default it is
+``numba.njit(cache=True, error_model="numpy")``; with the environment variable ``VFOADR_JIT=0``
+(read once, at import) it is the identity, so the same source runs as ordinary Python for
+debugging, stepping through with a debugger, and coverage.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+__all__ = ["JIT", "kernel", "parallel_kernel", "prange"]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+#: Whether the core is compiled (``VFOADR_JIT`` unset, or anything but 0/false/no/off).
+JIT: bool = os.environ.get("VFOADR_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
+
+if JIT:
+    from numba import njit
+    from numba import prange as _prange
+
+    def kernel(fn: F) -> F:
+        """Compile ``fn`` with numba (cached on disk, numpy error model)."""
+        return njit(cache=True, error_model="numpy")(fn)  # type: ignore[no-any-return]
+
+    def parallel_kernel(fn: F) -> F:
+        """Compile ``fn`` with numba, with ``prange`` loops run on all cores."""
+        return njit(cache=True, parallel=True, error_model="numpy")(fn)  # type: ignore[no-any-return]
+
+    prange = _prange
+else:
+
+    def kernel(fn: F) -> F:
+        """Identity: ``VFOADR_JIT=0`` runs the core as plain Python."""
+        return fn
+
+    parallel_kernel = kernel
+    prange = range
+
+
+if JIT:
+
+    def inline_kernel(fn: F) -> F:
+        """Compile ``fn`` inlined into its callers (small helpers on the hot path)."""
+        return njit(cache=True, error_model="numpy", inline="always")(fn)  # type: ignore[no-any-return]
+
+else:
+    inline_kernel = kernel
+
+__all__ += ["inline_kernel"]

@@ -1,0 +1,144 @@
+"""Metrics of the paper's Table 2 (SPEC §6), accumulated over every controller sample.
+
+Window averages are means over the samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖, |e_φ|, |e_θa|,
+|e_ψa|, ‖ν_c‖ and ‖u‖ (the applied Γτ); ultimate bounds are the sup over t ∈ [t₁, t₂] of ‖e_2π‖ =
+‖[e_p; e_o]‖ and ‖e_p‖; Remark-8 freezes are counted, in all and after t_off. The inputs are the
+common head of the controller's output (:mod:`vfoadr.core.outputs`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._jit import kernel
+from .layout import Layout
+from .outputs import COMMON
+
+__all__ = ["ACC", "LABELS", "MAX_WINDOWS", "ROW", "add", "decode", "pack", "reset", "window_label"]
+
+#: Signal keys of the window averages, in accumulator order.
+LABELS = ("e_p", "e_o", "e_phi", "e_theta_a", "e_psi_a", "nu_c", "tau")
+
+#: Most averaging windows one run accumulates.
+MAX_WINDOWS = 4
+
+ROW = Layout("Metrics", [("N_WIN", 1), ("WIN", 2 * MAX_WINDOWS), ("SUP", 2), ("T_OFF", 1)])
+#: Accumulator: 7 sums and a count per window, 2 sups, 2 freeze counts.
+ACC = Layout(
+    "MetricsAcc",
+    [("SUMS", 7 * MAX_WINDOWS), ("COUNTS", MAX_WINDOWS), ("SUP", 2), ("FREEZES", 2)],
+)
+R = ROW.at
+A = ACC.at
+C = COMMON.at
+
+
+@kernel
+def reset(m):  # type: ignore[no-untyped-def]
+    """Empty accumulator."""
+    for i in range(m.shape[0]):
+        m[i] = 0.0
+    m[A.SUP] = -math.inf
+    m[A.SUP + 1] = -math.inf
+
+
+@kernel
+def add(P, t, out, m):  # type: ignore[no-untyped-def]
+    """Account for the sample at time t (``out``: a controller output, COMMON head)."""
+    ep2 = out[C.E_P] * out[C.E_P] + out[C.E_P + 1] * out[C.E_P + 1]
+    eo2 = (
+        out[C.E_O] * out[C.E_O] + out[C.E_O + 1] * out[C.E_O + 1] + out[C.E_O + 2] * out[C.E_O + 2]
+    )
+    for wi in range(int(P[R.N_WIN])):
+        if P[R.WIN + 2 * wi] < t <= P[R.WIN + 2 * wi + 1]:
+            o = A.SUMS + 7 * wi
+            m[o] += math.sqrt(ep2)
+            m[o + 1] += math.sqrt(eo2)
+            m[o + 2] += abs(out[C.E_O])
+            m[o + 3] += abs(out[C.E_AUX])
+            m[o + 4] += abs(out[C.E_AUX + 1])
+            nn = 0.0
+            tt = 0.0
+            for i in range(6):
+                nn += out[C.NU_C + i] * out[C.NU_C + i]
+                tt += out[C.U + i] * out[C.U + i]
+            m[o + 5] += math.sqrt(nn)
+            m[o + 6] += math.sqrt(tt)
+            m[A.COUNTS + wi] += 1.0
+    if P[R.SUP] <= t <= P[R.SUP + 1]:
+        m[A.SUP] = max(m[A.SUP], math.sqrt(ep2 + eo2))
+        m[A.SUP + 1] = max(m[A.SUP + 1], math.sqrt(ep2))
+    if out[C.FLAGS] != 0.0:
+        m[A.FREEZES] += 1.0
+        if t > P[R.T_OFF]:
+            m[A.FREEZES + 1] += 1.0
+
+
+def pack(windows: Any, t_off: float) -> NDArray[np.float64]:
+    """The metrics row of the averaging windows, the sup window and the freeze-count time.
+
+    Parameters
+    ----------
+    windows : Windows
+    t_off : float
+        Freezes are counted separately after this time (s).
+
+    Returns
+    -------
+    ndarray, shape (ROW.size,)
+    """
+    P = ROW.zeros()
+    avg = [(float(a), float(b)) for a, b in windows.averages]
+    if not 0 < len(avg) <= MAX_WINDOWS:
+        from ..errors import ParameterError
+
+        raise ParameterError(
+            "windows.averages", f"need 1 to {MAX_WINDOWS} averaging windows, got {len(avg)}"
+        )
+    P[R.N_WIN] = len(avg)
+    for i, (a, b) in enumerate(avg):
+        P[R.WIN + 2 * i] = a
+        P[R.WIN + 2 * i + 1] = b
+    ROW.put(P, "SUP", windows.sup)
+    P[R.T_OFF] = t_off
+    return P
+
+
+def window_label(t1: float, t2: float) -> str:
+    """Label ``"(t1, t2]"`` of an averaging window."""
+    return f"({t1:g}, {t2:g}]"
+
+
+def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
+    """The accumulator as the metrics dict of ``result.attrs["metrics"]`` (NaN where empty).
+
+    Parameters
+    ----------
+    m : ndarray, shape (ACC.size,)
+    windows : Windows
+
+    Returns
+    -------
+    dict
+    """
+    means = {}
+    for wi, (t1, t2) in enumerate(windows.averages):
+        c = m[A.COUNTS + wi]
+        o = A.SUMS + 7 * wi
+        vals = m[o : o + 7] / c if c else np.full(7, math.nan)
+        means[window_label(t1, t2)] = {k: float(v) for k, v in zip(LABELS, vals, strict=True)}
+    sup = [float(v) if v != -math.inf else math.nan for v in m[A.SUP : A.SUP + 2]]
+    return {
+        "window_means": means,
+        "sup": {
+            "e_2pi": sup[0],
+            "e_p": sup[1],
+            "window": window_label(*windows.sup).replace("(", "["),
+        },
+        "freeze_count": int(m[A.FREEZES]),
+        "freeze_after_t_off": int(m[A.FREEZES + 1]),
+    }

@@ -1,0 +1,384 @@
+"""Plant: the Fossen 6-DoF rigid body with added mass, damping, restoring forces and currents.
+
+The one implementation of the plant's equations (SPEC §1-§2):
+
+    η̇ = J(η) ν
+    M_RB ν̇ + C_RB(ν) ν + M_A ν̇_r + C_A(ν_r) ν_r + D(ν_r) ν_r + g(η) = Γ u + w_ext
+
+with ν_r = ν − ν_c, ν_c = [Rᵀ V_c; 0] and ν̇_c = [−ω × (Rᵀ V_c) + Rᵀ V̇_c; 0] (Fossen 2021,
+eqs. 10.1-10.4, 2.18, 4.6, 3.46, 6.99). The controller's command ``u`` (six generalised forces) is
+held over the step and mapped to the body by the actuated axes Γ.
+
+Plant contract (what :mod:`vfoadr.core.loop` needs of a plant module):
+
+``NX``
+    State size; ``x[0:12] = [η, ν]`` always, further entries are the plant's own (actuator
+    states of an actuated vehicle).
+``NU``
+    Size of the controller's command.
+``N_WORK``
+    Work space of :func:`rhs` (floats).
+``ROW``
+    :class:`~vfoadr.core.layout.Layout` of the plant's parameter row.
+``rhs(P, grid, t, X, xo, u, D, do, w)``
+    Writes ẋ of the state ``X[xo:xo+NX]`` into ``D[do:do+NX]``; ``grid`` holds sampled
+    environment data (current samples), ``w`` is work space.
+``pack(vehicle, env, h, t_final)``
+    The parameter row and the environment grid of one run (Python).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._jit import inline_kernel, kernel
+from .layout import Layout
+
+__all__ = ["NU", "NX", "N_WORK", "ROW", "pack", "rhs", "rotation"]
+
+Array = NDArray[np.float64]
+
+NX = 12
+NU = 6
+N_WORK = 1
+
+#: Current types in the row: none, constant, Gauss-Markov grid (linear interpolation between
+#: samples of step dt), and a user function of time sampled at the integrator's stage times.
+CUR_NONE, CUR_CONSTANT, CUR_GRID, CUR_STAGES = 0.0, 1.0, 2.0, 3.0
+
+ROW = Layout(
+    "RigidBody",
+    [
+        # all at the body origin, row-major 6x6 matrices
+        ("M_INV", 36),
+        ("M_RB", 36),
+        ("M_A", 36),
+        ("D_L", 36),
+        ("D_Q", 6),
+        ("W", 1),
+        ("B", 1),
+        ("R_G", 3),
+        ("R_B", 3),
+        ("GAMMA", 6),
+        # strip-theory cross-flow drag: on, length, 0.5 ρ D C_d dx, strips
+        ("CF_ON", 1),
+        ("CF_L", 1),
+        ("CF_K", 1),
+        ("CF_N", 1),
+        # environment: current type (CUR_*), constant velocity, grid step; external wrench
+        ("CUR_TYPE", 1),
+        ("CUR_V", 3),
+        ("CUR_DT", 1),
+        ("WRENCH_ON", 1),
+        ("WRENCH", 6),
+    ],
+)
+R = ROW.at
+
+
+@kernel
+def rotation(cphi, sphi, cth, sth, cpsi, spsi):  # type: ignore[no-untyped-def]
+    """R(φ, θ, ψ), row-major, from shared sines and cosines (Fossen 2021, eq. 2.18)."""
+    return (
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    )
+
+
+@kernel
+def _matvec(P, o, a0, a1, a2, a3, a4, a5):  # type: ignore[no-untyped-def]
+    # the row-major 6x6 matrix at P[o] times a
+    return (
+        P[o] * a0 + P[o + 1] * a1 + P[o + 2] * a2 + P[o + 3] * a3 + P[o + 4] * a4 + P[o + 5] * a5,
+        P[o + 6] * a0
+        + P[o + 7] * a1
+        + P[o + 8] * a2
+        + P[o + 9] * a3
+        + P[o + 10] * a4
+        + P[o + 11] * a5,
+        P[o + 12] * a0
+        + P[o + 13] * a1
+        + P[o + 14] * a2
+        + P[o + 15] * a3
+        + P[o + 16] * a4
+        + P[o + 17] * a5,
+        P[o + 18] * a0
+        + P[o + 19] * a1
+        + P[o + 20] * a2
+        + P[o + 21] * a3
+        + P[o + 22] * a4
+        + P[o + 23] * a5,
+        P[o + 24] * a0
+        + P[o + 25] * a1
+        + P[o + 26] * a2
+        + P[o + 27] * a3
+        + P[o + 28] * a4
+        + P[o + 29] * a5,
+        P[o + 30] * a0
+        + P[o + 31] * a1
+        + P[o + 32] * a2
+        + P[o + 33] * a3
+        + P[o + 34] * a4
+        + P[o + 35] * a5,
+    )
+
+
+@kernel
+def _coriolis(P, o, u, v, w, p, q, r):  # type: ignore[no-untyped-def]
+    # C(ν)ν of the mass matrix at P[o]: [ω × a₁; v × a₁ + ω × a₂], a = M ν (Fossen eq. 3.46)
+    a0, a1, a2, a3, a4, a5 = _matvec(P, o, u, v, w, p, q, r)
+    return (
+        q * a2 - r * a1,
+        r * a0 - p * a2,
+        p * a1 - q * a0,
+        (v * a2 - w * a1) + (q * a5 - r * a4),
+        (w * a0 - u * a2) + (r * a3 - p * a5),
+        (u * a1 - v * a0) + (p * a4 - q * a3),
+    )
+
+
+@kernel
+def _crossflow(P, vr, wr, qr, rr):  # type: ignore[no-untyped-def]
+    # strip-theory drag on the body: (Y, Z, M, N) summed over the strips
+    length = P[R.CF_L]
+    k = P[R.CF_K]
+    n = int(P[R.CF_N])
+    dx = length / n
+    fy_s = 0.0
+    fz_s = 0.0
+    m_s = 0.0
+    n_s = 0.0
+    for i in range(n):
+        x = -0.5 * length + dx * (i + 0.5)
+        vl = vr + x * rr
+        wl = wr - x * qr
+        sp = math.sqrt(vl * vl + wl * wl)
+        fy = -k * sp * vl
+        fz = -k * sp * wl
+        fy_s += fy
+        fz_s += fz
+        m_s += -(x * fz)
+        n_s += x * fy
+    return fy_s, fz_s, m_s, n_s
+
+
+@kernel
+def _current(P, grid, t):  # type: ignore[no-untyped-def]
+    # V_c and V̇_c in {G} at time t
+    typ = P[R.CUR_TYPE]
+    if typ == CUR_CONSTANT:
+        return P[R.CUR_V], P[R.CUR_V + 1], P[R.CUR_V + 2], 0.0, 0.0, 0.0
+    dt = P[R.CUR_DT]
+    n = grid.shape[0]
+    x = max(t, 0.0) / dt
+    if typ == CUR_STAGES:
+        # samples of the user's (V_c, V̇_c) at every stage time t_k, t_k + h/2
+        j = min(int(x + 0.5), n - 1)
+        return grid[j, 0], grid[j, 1], grid[j, 2], grid[j, 3], grid[j, 4], grid[j, 5]
+    k = int(x)
+    if k >= n - 1:
+        return grid[n - 1, 0], grid[n - 1, 1], grid[n - 1, 2], 0.0, 0.0, 0.0
+    frac = x - k
+    a0, a1, a2 = grid[k, 0], grid[k, 1], grid[k, 2]
+    b0, b1, b2 = grid[k + 1, 0], grid[k + 1, 1], grid[k + 1, 2]
+    return (
+        a0 + frac * (b0 - a0),
+        a1 + frac * (b1 - a1),
+        a2 + frac * (b2 - a2),
+        (b0 - a0) / dt,
+        (b1 - a1) / dt,
+        (b2 - a2) / dt,
+    )
+
+
+@kernel
+def rhs(P, grid, t, X, xo, u, D, do, w):  # type: ignore[no-untyped-def]
+    """ẋ of the plant state ``X[xo:xo+12]`` with the held command ``u``, into ``D[do:do+12]``."""
+    phi, th, psi = X[xo + 3], X[xo + 4], X[xo + 5]
+    cphi, sphi = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(th), math.sin(th)
+    cpsi, spsi = math.cos(psi), math.sin(psi)
+    nu0, nu1, nu2 = X[xo + 6], X[xo + 7], X[xo + 8]
+    p, q, r = X[xo + 9], X[xo + 10], X[xo + 11]
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(cphi, sphi, cth, sth, cpsi, spsi)
+    D[do] = r00 * nu0 + r01 * nu1 + r02 * nu2
+    D[do + 1] = r10 * nu0 + r11 * nu1 + r12 * nu2
+    D[do + 2] = r20 * nu0 + r21 * nu1 + r22 * nu2
+    D[do + 3] = p + (sphi * q + cphi * r) * sth / cth
+    D[do + 4] = cphi * q - sphi * r
+    D[do + 5] = (sphi * q + cphi * r) / cth
+
+    # g(η) (Fossen eq. 4.6)
+    Wt, Bt = P[R.W], P[R.B]
+    xg, yg, zg = P[R.R_G], P[R.R_G + 1], P[R.R_G + 2]
+    xb, yb, zb = P[R.R_B], P[R.R_B + 1], P[R.R_B + 2]
+    g0 = (Wt - Bt) * sth
+    g1 = -(Wt - Bt) * cth * sphi
+    g2 = -(Wt - Bt) * cth * cphi
+    g3 = -(yg * Wt - yb * Bt) * cth * cphi + (zg * Wt - zb * Bt) * cth * sphi
+    g4 = (zg * Wt - zb * Bt) * sth + (xg * Wt - xb * Bt) * cth * cphi
+    g5 = -(xg * Wt - xb * Bt) * cth * sphi - (yg * Wt - yb * Bt) * sth
+    f0 = P[R.GAMMA] * u[0] - g0
+    f1 = P[R.GAMMA + 1] * u[1] - g1
+    f2 = P[R.GAMMA + 2] * u[2] - g2
+    f3 = P[R.GAMMA + 3] * u[3] - g3
+    f4 = P[R.GAMMA + 4] * u[4] - g4
+    f5 = P[R.GAMMA + 5] * u[5] - g5
+
+    # rigid-body Coriolis on ν; added-mass Coriolis and damping on ν_r
+    c0, c1, c2, c3, c4, c5 = _coriolis(P, R.M_RB, nu0, nu1, nu2, p, q, r)
+    f0 -= c0
+    f1 -= c1
+    f2 -= c2
+    f3 -= c3
+    f4 -= c4
+    f5 -= c5
+    vr0, vr1, vr2 = nu0, nu1, nu2
+    if P[R.CUR_TYPE] != CUR_NONE:
+        vc0, vc1, vc2, ac0, ac1, ac2 = _current(P, grid, t)
+        # ν_c = Rᵀ V_c (linear part), ν̇_c = −ω × ν_c + Rᵀ V̇_c
+        b0 = r00 * vc0 + r10 * vc1 + r20 * vc2
+        b1 = r01 * vc0 + r11 * vc1 + r21 * vc2
+        b2 = r02 * vc0 + r12 * vc1 + r22 * vc2
+        d0 = r00 * ac0 + r10 * ac1 + r20 * ac2
+        d1 = r01 * ac0 + r11 * ac1 + r21 * ac2
+        d2 = r02 * ac0 + r12 * ac1 + r22 * ac2
+        vr0 = nu0 - b0
+        vr1 = nu1 - b1
+        vr2 = nu2 - b2
+    c0, c1, c2, c3, c4, c5 = _coriolis(P, R.M_A, vr0, vr1, vr2, p, q, r)
+    f0 -= c0
+    f1 -= c1
+    f2 -= c2
+    f3 -= c3
+    f4 -= c4
+    f5 -= c5
+    # D(ν_r) ν_r: linear, quadratic and cross-flow
+    c0, c1, c2, c3, c4, c5 = _matvec(P, R.D_L, vr0, vr1, vr2, p, q, r)
+    f0 -= c0 + P[R.D_Q] * abs(vr0) * vr0
+    f1 -= c1 + P[R.D_Q + 1] * abs(vr1) * vr1
+    f2 -= c2 + P[R.D_Q + 2] * abs(vr2) * vr2
+    f3 -= c3 + P[R.D_Q + 3] * abs(p) * p
+    f4 -= c4 + P[R.D_Q + 4] * abs(q) * q
+    f5 -= c5 + P[R.D_Q + 5] * abs(r) * r
+    if P[R.CF_ON] != 0.0:
+        fy, fz, fm, fn = _crossflow(P, vr1, vr2, q, r)
+        f1 += fy
+        f2 += fz
+        f4 += fm
+        f5 += fn
+    if P[R.CUR_TYPE] != CUR_NONE:
+        # M_A ν̇_c: the added mass sees the accelerating current
+        c0, c1, c2, c3, c4, c5 = _matvec(
+            P,
+            R.M_A,
+            -(q * b2 - r * b1) + d0,
+            -(r * b0 - p * b2) + d1,
+            -(p * b1 - q * b0) + d2,
+            0.0,
+            0.0,
+            0.0,
+        )
+        f0 += c0
+        f1 += c1
+        f2 += c2
+        f3 += c3
+        f4 += c4
+        f5 += c5
+    if P[R.WRENCH_ON] != 0.0:
+        f0 += P[R.WRENCH]
+        f1 += P[R.WRENCH + 1]
+        f2 += P[R.WRENCH + 2]
+        f3 += P[R.WRENCH + 3]
+        f4 += P[R.WRENCH + 4]
+        f5 += P[R.WRENCH + 5]
+    a0, a1, a2, a3, a4, a5 = _matvec(P, R.M_INV, f0, f1, f2, f3, f4, f5)
+    D[do + 6] = a0
+    D[do + 7] = a1
+    D[do + 8] = a2
+    D[do + 9] = a3
+    D[do + 10] = a4
+    D[do + 11] = a5
+
+
+def pack(
+    vehicle: Any, env: Any = None, h: float = 1e-3, t_final: float = 0.0
+) -> tuple[Array, Array]:
+    """The parameter row and the environment grid of one run.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    env : Environment, optional
+        Constant, Gauss-Markov or time-function current; constant wrench. A wrench that is a
+        user function is written into the row by the caller at every step.
+    h : float
+        Step, for sampling a current given as a function of time at the stage times.
+    t_final : float
+        Horizon, likewise.
+
+    Returns
+    -------
+    row : ndarray, shape (ROW.size,)
+    grid : ndarray, shape (n, 6)
+        Sampled current (one zero row when unused).
+    """
+    from ..environment import ConstantCurrent, ConstantWrench, GaussMarkovCurrent
+
+    P = ROW.zeros()
+    ROW.put(P, "M_INV", vehicle.M_inv)
+    ROW.put(P, "M_RB", vehicle.M_RB)
+    ROW.put(P, "M_A", vehicle.M_A)
+    ROW.put(P, "D_L", vehicle.D_l)
+    ROW.put(P, "D_Q", vehicle.D_q)
+    P[R.W], P[R.B] = vehicle.W, vehicle.B
+    ROW.put(P, "R_G", vehicle.r_g)
+    ROW.put(P, "R_B", vehicle.r_b)
+    ROW.put(P, "GAMMA", vehicle.gamma)
+    cf = vehicle.crossflow
+    if cf is not None:
+        P[R.CF_ON] = 1.0
+        P[R.CF_L] = cf.length
+        P[R.CF_K] = 0.5 * cf.rho * cf.diameter * cf.cd * (cf.length / cf.n_strips)
+        P[R.CF_N] = cf.n_strips
+    grid = np.zeros((1, 6))
+    cur = None if env is None else env.current
+    if isinstance(cur, ConstantCurrent):
+        P[R.CUR_TYPE] = CUR_CONSTANT
+        ROW.put(P, "CUR_V", cur.velocity)
+    elif isinstance(cur, GaussMarkovCurrent):
+        P[R.CUR_TYPE] = CUR_GRID
+        P[R.CUR_DT] = cur.dt
+        grid = np.zeros((cur.samples.shape[0], 6))
+        grid[:, :3] = cur.samples
+    elif cur is not None:
+        # a function of time: sample it once at every time the integrator asks for
+        P[R.CUR_TYPE] = CUR_STAGES
+        P[R.CUR_DT] = 0.5 * h
+        n = round(2.0 * t_final / h) + 1
+        grid = np.empty((n, 6))
+        for j in range(n):
+            v, a = cur(j * 0.5 * h)
+            grid[j, :3] = v
+            grid[j, 3:] = a
+        if not np.all(np.isfinite(grid)):
+            from ..errors import ParameterError
+
+            raise ParameterError("env.current", "the current function returned a non-finite value")
+    if env is not None and isinstance(env.wrench, ConstantWrench):
+        P[R.WRENCH_ON] = 1.0
+        ROW.put(P, "WRENCH", env.wrench.wrench)
+    elif env is not None and env.wrench is not None:
+        P[R.WRENCH_ON] = 1.0  # the value is sampled per step by the caller
+    return P, np.ascontiguousarray(grid)

@@ -1,0 +1,109 @@
+"""Sensor: what the controller sees of the true state (SPEC §4, measurement of η).
+
+Today's model, per axis of η: the true value plus a constant bias plus white noise, sampled at
+every controller step, with the yaw optionally reported wrapped to [−π, π). The noise of sample k
+on axis i is a pure function of (seed, k, i): a splitmix64 hash gives two uniforms and Box-Muller
+a standard normal, so a run draws the same noise whatever executes it.
+
+Sensor contract (what :mod:`vfoadr.core.loop` needs of a sensor module):
+
+``ROW``, ``STATE``
+    Layouts of the parameter row and of the sensor's state (held samples, delay lines).
+``init(P, x, ss)``
+    Initial sensor state from the true initial state.
+``measure(P, k, t, x, ss, eta)``
+    The measured η of sample k at time t from the true plant state ``x`` into ``eta``.
+``pack(measurement)``
+    The parameter row (Python).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._jit import kernel
+from .layout import Layout
+
+__all__ = ["ROW", "STATE", "init", "measure", "normal_at", "pack", "splitmix64"]
+
+ROW = Layout(
+    "Sensor",
+    [("NOISE_ON", 1), ("STD", 6), ("BIAS", 6), ("SEED", 1), ("WRAP_YAW", 1)],
+)
+STATE = Layout("SensorState", [("UNUSED", 1)])
+R = ROW.at
+
+_SM_ADD = np.uint64(0x9E3779B97F4A7C15)
+_SM_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_SM_M2 = np.uint64(0x94D049BB133111EB)
+_S11 = np.uint64(11)
+_S27 = np.uint64(27)
+_S30 = np.uint64(30)
+_S31 = np.uint64(31)
+
+
+@kernel
+def splitmix64(x):  # type: ignore[no-untyped-def]
+    """The splitmix64 finaliser of a 64-bit unsigned integer (Steele, Lea & Flood 2014)."""
+    z = np.uint64(x) + _SM_ADD
+    z = (z ^ (z >> _S30)) * _SM_M1
+    z = (z ^ (z >> _S27)) * _SM_M2
+    return z ^ (z >> _S31)
+
+
+@kernel
+def normal_at(seed, k, i):  # type: ignore[no-untyped-def]
+    """Standard normal number of sample k, axis i, stream ``seed`` (0 <= seed < 2⁵³)."""
+    s = np.uint64(seed) * _SM_ADD + np.uint64(k) * _SM_M1 + np.uint64(i) * _SM_M2
+    a = splitmix64(s)
+    b = splitmix64(a)
+    u1 = (float(a >> _S11) + 0.5) * (1.0 / 9007199254740992.0)
+    u2 = float(b >> _S11) * (1.0 / 9007199254740992.0)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@kernel
+def init(P, x, ss):  # type: ignore[no-untyped-def]
+    """No state to set up for white noise and bias."""
+    ss[0] = 0.0
+
+
+@kernel
+def measure(P, k, t, x, ss, eta):  # type: ignore[no-untyped-def]
+    """η measured at sample k from the plant state x (bias, noise, wrapped yaw)."""
+    for i in range(6):
+        eta[i] = x[i]
+    if P[R.NOISE_ON] != 0.0:
+        seed = int(P[R.SEED])
+        for i in range(6):
+            eta[i] += P[R.BIAS + i]
+            sd = P[R.STD + i]
+            if sd > 0.0:
+                eta[i] += sd * normal_at(seed, k, i)
+        if P[R.WRAP_YAW] != 0.0:
+            eta[5] = (eta[5] + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def pack(measurement: Any) -> NDArray[np.float64]:
+    """The parameter row of a :class:`~vfoadr.measurement.MeasurementNoise` (or exact: None).
+
+    Parameters
+    ----------
+    measurement : MeasurementNoise or None
+
+    Returns
+    -------
+    ndarray, shape (ROW.size,)
+    """
+    P = ROW.zeros()
+    if measurement is not None:
+        P[R.NOISE_ON] = 1.0
+        ROW.put(P, "STD", measurement.white_std)
+        ROW.put(P, "BIAS", measurement.bias)
+        P[R.SEED] = float(measurement.seed)
+        P[R.WRAP_YAW] = 1.0 if measurement.wrap_yaw else 0.0
+    return P

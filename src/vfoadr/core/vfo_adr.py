@@ -1,0 +1,423 @@
+"""Controller: one VFO-ADR step (SPEC §5), the one implementation every face calls.
+
+Controller contract (what :mod:`vfoadr.core.loop` and the stateful faces need of a controller
+module):
+
+``ROW``, ``STATE``, ``OUT``
+    :class:`~vfoadr.core.layout.Layout` of the parameter row, of the state array (state and work
+    space) and of the output array (:data:`vfoadr.core.outputs.COMMON` first).
+``LOGGED``
+    Number of leading ``OUT`` entries that are logged every sample, described by
+    ``SIGNALS`` (names, components, units) after the plant's η and ν.
+``init(P, eta, cs)``
+    Initial state from the first measured configuration.
+``step(P, t, eta, pe, cs, out)``
+    One sample: measured η (yaw may be wrapped; unwrapped in place), the path values ``pe``
+    at the measured position (s (2), ∇s (6), Hessians (18), from the generated ``path_eval``),
+    the state ``cs`` updated in place, the outputs written to ``out``.
+``pack(params, sigma, gamma)``
+    The parameter row (Python).
+
+The step order inside :func:`step` is SPEC §5.2's: ADR law on the previous estimates, the ESO
+right-hand side before its update, the VFO field and its derivative (Appendix A), the auxiliary
+orientation with the Remark-8 freeze, command scaling (§5.1), the roll command, then the Euler
+updates of η_c and x̂.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._jit import inline_kernel, kernel
+from .layout import Layout
+from .outputs import extend
+from .rigid_body import rotation
+
+__all__ = ["LOGGED", "OUT", "ROW", "STATE", "init", "pack", "step"]
+
+Array = NDArray[np.float64]
+
+ROW = Layout(
+    "VfoAdr",
+    [
+        ("H", 1),
+        ("K", 6),
+        ("B_HAT", 6),
+        ("GAMMA", 6),
+        ("L1", 6),
+        ("L2", 6),
+        ("L3", 6),
+        ("K_PHI", 1),
+        ("K_P", 1),
+        ("K_THETA", 1),
+        ("K_PSI", 1),
+        ("XI_D", 1),
+        ("U_D", 1),
+        ("SIGMA", 1),
+        ("DELTA_P", 1),
+        ("DELTA_O", 1),
+        ("T_SWITCH", 1),
+        ("T_DELTA", 1),
+        ("T_OFF", 1),
+        ("EPS_FREEZE", 1),
+        ("SC_ON", 1),
+        ("NU_MAX", 3),
+        ("SC_ACC", 1),
+        ("A_MAX", 3),
+        ("T_F", 1),
+    ],
+)
+STATE = Layout(
+    "VfoAdrState",
+    [
+        # ESO state, row i of η: [x̂₁, x̂₂ = ε̂, x̂₃ = d̂] at 3i..3i+2
+        ("X_HAT", 18),
+        ("ETA_C", 6),
+        ("PSI_MEAS", 1),
+        # auxiliary orientation of the previous step: θ_a, ψ_a, θ̇_a, ψ̇_a
+        ("AUX", 4),
+        ("NU_BAR_PREV", 3),
+        ("NU_BAR_DOT_F", 3),
+        ("STARTED", 1),
+        # work space: x̂̇
+        ("XD", 18),
+    ],
+)
+OUT = extend(
+    "VfoAdrOut",
+    [
+        ("EPS_HAT", 6),
+        ("D_HAT", 6),
+        ("DELTA", 2),
+        # not logged: τ before Γ and the off-window, θ_a, ψ_a, the η used (yaw unwrapped)
+        ("TAU", 6),
+        ("THETA_A", 1),
+        ("PSI_A", 1),
+        ("ETA", 6),
+    ],
+)
+#: Leading entries of ``OUT`` logged every sample (through ``DELTA``).
+LOGGED = OUT.describe()["DELTA"][0] + 2
+R = ROW.at
+S = STATE.at
+O = OUT.at
+
+
+@kernel
+def _pitch_of(z, horizontal, xi_d):  # type: ignore[no-untyped-def]
+    # θ = atan(−z / horizontal), with the vertical case of Atan2c
+    if horizontal == 0.0:
+        return math.copysign(0.5 * math.pi, -z * xi_d)
+    return math.atan(-z / horizontal)
+
+
+@kernel
+def _unwrap_to(angle, reference):  # type: ignore[no-untyped-def]
+    # the representative of angle (mod 2π) nearest to reference
+    two_pi = 2.0 * math.pi
+    return angle + two_pi * math.floor((reference - angle) / two_pi + 0.5)
+
+
+@kernel
+def init(P, eta_m, cs):  # type: ignore[no-untyped-def]
+    """η_c(0) = η(0), x̂ᵢ(0) = [−ηᵢ(0), 0, 0] from the measured η(0) (SPEC §6), not started."""
+    for i in range(cs.shape[0]):
+        cs[i] = 0.0
+    for i in range(6):
+        cs[S.X_HAT + 3 * i] = -eta_m[i]
+        cs[S.ETA_C + i] = eta_m[i]
+
+
+@kernel
+def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
+    """One VFO-ADR sample at t_k: outputs into ``out``, state ``cs`` updated in place."""
+    started = cs[S.STARTED] != 0.0
+    if started:
+        eta[5] = _unwrap_to(eta[5], cs[S.PSI_MEAS])
+    phi, th, psi = eta[3], eta[4], eta[5]
+    h = P[R.H]
+    cphi, sphi = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(th), math.sin(th)
+    cpsi, spsi = math.cos(psi), math.sin(psi)
+    tth = math.tan(th)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(cphi, sphi, cth, sth, cpsi, spsi)
+
+    for i in range(6):
+        out[O.EPS_HAT + i] = cs[S.X_HAT + 3 * i + 1]
+        out[O.D_HAT + i] = cs[S.X_HAT + 3 * i + 2]
+        out[O.ETA + i] = eta[i]
+    e0, e1, e2 = out[O.EPS_HAT], out[O.EPS_HAT + 1], out[O.EPS_HAT + 2]
+    e3, e4, e5 = out[O.EPS_HAT + 3], out[O.EPS_HAT + 4], out[O.EPS_HAT + 5]
+    d0, d1, d2 = out[O.D_HAT], out[O.D_HAT + 1], out[O.D_HAT + 2]
+    d3, d4, d5 = out[O.D_HAT + 3], out[O.D_HAT + 4], out[O.D_HAT + 5]
+
+    # ADR (27)-(28): τ = B̂⁻¹ (J⁻¹ d̂ + K J⁻¹ ε̂), J⁻¹ = blkdiag(Rᵀ, T⁻¹)
+    t0 = r00 * d0 + r10 * d1 + r20 * d2
+    t1 = r01 * d0 + r11 * d1 + r21 * d2
+    t2 = r02 * d0 + r12 * d1 + r22 * d2
+    t3 = d3 - sth * d5
+    t4 = cphi * d4 + cth * sphi * d5
+    t5 = -sphi * d4 + cth * cphi * d5
+    t0 += P[R.K] * (r00 * e0 + r10 * e1 + r20 * e2)
+    t1 += P[R.K + 1] * (r01 * e0 + r11 * e1 + r21 * e2)
+    t2 += P[R.K + 2] * (r02 * e0 + r12 * e1 + r22 * e2)
+    t3 += P[R.K + 3] * (e3 - sth * e5)
+    t4 += P[R.K + 4] * (cphi * e4 + cth * sphi * e5)
+    t5 += P[R.K + 5] * (-sphi * e4 + cth * cphi * e5)
+    out[O.TAU] = t0 / P[R.B_HAT]
+    out[O.TAU + 1] = t1 / P[R.B_HAT + 1]
+    out[O.TAU + 2] = t2 / P[R.B_HAT + 2]
+    out[O.TAU + 3] = t3 / P[R.B_HAT + 3]
+    out[O.TAU + 4] = t4 / P[R.B_HAT + 4]
+    out[O.TAU + 5] = t5 / P[R.B_HAT + 5]
+    # the off-window zeroes only the applied input (§5.2)
+    on = t >= P[R.T_OFF]
+    for i in range(6):
+        out[O.U + i] = P[R.GAMMA + i] * out[O.TAU + i] if on else 0.0
+
+    # ESO (32)-(33) right-hand side with the state before this step's update; u_in = J B̂ Γτ
+    b0 = P[R.B_HAT] * out[O.U]
+    b1 = P[R.B_HAT + 1] * out[O.U + 1]
+    b2 = P[R.B_HAT + 2] * out[O.U + 2]
+    b3 = P[R.B_HAT + 3] * out[O.U + 3]
+    b4 = P[R.B_HAT + 4] * out[O.U + 4]
+    b5 = P[R.B_HAT + 5] * out[O.U + 5]
+    for i in range(6):
+        if i == 0:
+            ui = r00 * b0 + r01 * b1 + r02 * b2
+        elif i == 1:
+            ui = r10 * b0 + r11 * b1 + r12 * b2
+        elif i == 2:
+            ui = r20 * b0 + r21 * b1 + r22 * b2
+        elif i == 3:
+            ui = b3 + (sphi * b4 + cphi * b5) * tth
+        elif i == 4:
+            ui = cphi * b4 - sphi * b5
+        else:
+            ui = (sphi * b4 + cphi * b5) / cth
+        x = S.X_HAT + 3 * i
+        e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+        cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
+        cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
+        cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
+
+    # δ schedule (SPEC §5.2): 0 until t_switch, then 1 − (1 + x) e^(−x)
+    if t <= P[R.T_SWITCH]:
+        ramp = 0.0
+    else:
+        xr = (t - P[R.T_SWITCH]) / P[R.T_DELTA]
+        ramp = 1.0 - (1.0 + xr) * math.exp(-xr)
+    dp = P[R.DELTA_P] * ramp
+    do = P[R.DELTA_O] * ramp
+
+    # path frame (12)-(13)
+    s1, s2 = pe[0], pe[1]
+    g10, g11, g12 = pe[2], pe[3], pe[4]
+    g20, g21, g22 = pe[5], pe[6], pe[7]
+    n1 = math.sqrt(g10 * g10 + g11 * g11 + g12 * g12)
+    n2 = math.sqrt(g20 * g20 + g21 * g21 + g22 * g22)
+    t10, t11, t12 = -g10 / n1, -g11 / n1, -g12 / n1
+    t20, t21, t22 = -g20 / n2, -g21 / n2, -g22 / n2
+    w0 = g11 * g22 - g12 * g21
+    w1 = g12 * g20 - g10 * g22
+    w2 = g10 * g21 - g11 * g20
+    sig = P[R.SIGMA]
+    wn = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+    tg0, tg1, tg2 = sig * w0 / wn, sig * w1 / wn, sig * w2 / wn
+
+    # VFO field (44)-(46) with drift compensation
+    u_d = P[R.U_D]
+    k_p = P[R.K_P]
+    hp0 = u_d * tg0 + k_p * (s1 * t10 + s2 * t20)
+    hp1 = u_d * tg1 + k_p * (s1 * t11 + s2 * t21)
+    hp2 = u_d * tg2 + k_p * (s1 * t12 + s2 * t22)
+    hs0 = hp0 + dp * e0
+    hs1 = hp1 + dp * e1
+    hs2 = hp2 + dp * e2
+    u_c = hs0 * r00 + hs1 * r10 + hs2 * r20
+    v0 = u_c * r00 - e0
+    v1 = u_c * r10 - e1
+    v2 = u_c * r20 - e2
+
+    # Appendix A: ḣ*_p along v̂ = u_c x_B − ε̂_p
+    sd1 = g10 * v0 + g11 * v1 + g12 * v2
+    sd2 = g20 * v0 + g21 * v1 + g22 * v2
+    # d∇s_j = H_j v̂ (H row-major at pe[8:17], pe[17:26])
+    dg10 = pe[8] * v0 + pe[9] * v1 + pe[10] * v2
+    dg11 = pe[11] * v0 + pe[12] * v1 + pe[13] * v2
+    dg12 = pe[14] * v0 + pe[15] * v1 + pe[16] * v2
+    dg20 = pe[17] * v0 + pe[18] * v1 + pe[19] * v2
+    dg21 = pe[20] * v0 + pe[21] * v1 + pe[22] * v2
+    dg22 = pe[23] * v0 + pe[24] * v1 + pe[25] * v2
+    dn1 = (dg10 * g10 + dg11 * g11 + dg12 * g12) / n1
+    dn2 = (dg20 * g20 + dg21 * g21 + dg22 * g22) / n2
+    td10 = -(dg10 * n1 - g10 * dn1) / (n1 * n1)
+    td11 = -(dg11 * n1 - g11 * dn1) / (n1 * n1)
+    td12 = -(dg12 * n1 - g12 * dn1) / (n1 * n1)
+    td20 = -(dg20 * n2 - g20 * dn2) / (n2 * n2)
+    td21 = -(dg21 * n2 - g21 * dn2) / (n2 * n2)
+    td22 = -(dg22 * n2 - g22 * dn2) / (n2 * n2)
+    wd0 = (dg11 * g22 - dg12 * g21) + (g11 * dg22 - g12 * dg21)
+    wd1 = (dg12 * g20 - dg10 * g22) + (g12 * dg20 - g10 * dg22)
+    wd2 = (dg10 * g21 - dg11 * g20) + (g10 * dg21 - g11 * dg20)
+    ww = w0 * w0 + w1 * w1 + w2 * w2
+    wwd = w0 * wd0 + w1 * wd1 + w2 * wd2
+    den = ww**1.5
+    tgd0 = sig * (wd0 * ww - w0 * wwd) / den
+    tgd1 = sig * (wd1 * ww - w1 * wwd) / den
+    tgd2 = sig * (wd2 * ww - w2 * wwd) / den
+    hd0 = u_d * tgd0 + k_p * (sd1 * t10 + s1 * td10 + sd2 * t20 + s2 * td20)
+    hd1 = u_d * tgd1 + k_p * (sd1 * t11 + s1 * td11 + sd2 * t21 + s2 * td21)
+    hd2 = u_d * tgd2 + k_p * (sd1 * t12 + s1 * td12 + sd2 * t22 + s2 * td22)
+    hd0 += dp * cs[S.XD + 1]
+    hd1 += dp * cs[S.XD + 4]
+    hd2 += dp * cs[S.XD + 7]
+
+    # auxiliary orientation (49)-(54) with Remark 8
+    xi = P[R.XI_D]
+    frozen = started and hs0 * hs0 + hs1 * hs1 < P[R.EPS_FREEZE]
+    if frozen:
+        theta_a, psi_a = cs[S.AUX], cs[S.AUX + 1]
+        theta_a_dot, psi_a_dot = cs[S.AUX + 2], cs[S.AUX + 3]
+    else:
+        psi_a = math.atan2(xi * hs1, xi * hs0)
+        if started:
+            psi_a = _unwrap_to(psi_a, cs[S.AUX + 1])
+        ca, sa = math.cos(psi_a), math.sin(psi_a)
+        Dh = hs0 * ca + hs1 * sa
+        theta_a = _pitch_of(hs2, Dh, xi)
+        psi_a_dot = (hd1 * hs0 - hd0 * hs1) / (hs0 * hs0 + hs1 * hs1)
+        beta2 = hd2 * Dh - hs2 * (hd0 * ca + hd1 * sa - hs0 * psi_a_dot * sa + hs1 * psi_a_dot * ca)
+        beta3 = hs2 * hs2 + Dh * Dh
+        theta_a_dot = -beta2 / beta3
+    e_theta_a = theta_a - th
+    e_psi_a = psi_a - psi
+    q_c = theta_a_dot + P[R.K_THETA] * e_theta_a + do * e4
+    r_c = (psi_a_dot + P[R.K_PSI] * e_psi_a + do * e5) * cth
+
+    # command scaling (§5.1): s = max(1, |ν̄ᵢ|/ν̄ᵢmax, √(|ν̄̇ᵢ,f|/aᵢmax))
+    scale = 1.0
+    if P[R.SC_ON] != 0.0:
+        if started:
+            c = h / P[R.T_F]
+            f0 = cs[S.NU_BAR_DOT_F] + c * ((u_c - cs[S.NU_BAR_PREV]) / h - cs[S.NU_BAR_DOT_F])
+            f1 = cs[S.NU_BAR_DOT_F + 1] + c * (
+                (q_c - cs[S.NU_BAR_PREV + 1]) / h - cs[S.NU_BAR_DOT_F + 1]
+            )
+            f2 = cs[S.NU_BAR_DOT_F + 2] + c * (
+                (r_c - cs[S.NU_BAR_PREV + 2]) / h - cs[S.NU_BAR_DOT_F + 2]
+            )
+        else:
+            f0 = 0.0
+            f1 = 0.0
+            f2 = 0.0
+        scale = max(scale, abs(u_c) / P[R.NU_MAX])
+        if P[R.SC_ACC] != 0.0:
+            scale = max(scale, math.sqrt(abs(f0) / P[R.A_MAX]))
+        scale = max(scale, abs(q_c) / P[R.NU_MAX + 1])
+        if P[R.SC_ACC] != 0.0:
+            scale = max(scale, math.sqrt(abs(f1) / P[R.A_MAX + 1]))
+        scale = max(scale, abs(r_c) / P[R.NU_MAX + 2])
+        if P[R.SC_ACC] != 0.0:
+            scale = max(scale, math.sqrt(abs(f2) / P[R.A_MAX + 2]))
+        cs[S.NU_BAR_DOT_F] = f0
+        cs[S.NU_BAR_DOT_F + 1] = f1
+        cs[S.NU_BAR_DOT_F + 2] = f2
+    cs[S.NU_BAR_PREV] = u_c
+    cs[S.NU_BAR_PREV + 1] = q_c
+    cs[S.NU_BAR_PREV + 2] = r_c
+    u_s, q_s, r_s = u_c / scale, q_c / scale, r_c / scale
+    # roll (47)-(58): p_c = −k_φ φ − sφ tθ q_c − cφ tθ r_c
+    p_c = -P[R.K_PHI] * phi - sphi * tth * q_s - cphi * tth * r_s
+    out[O.NU_C] = u_s
+    out[O.NU_C + 1] = 0.0
+    out[O.NU_C + 2] = 0.0
+    out[O.NU_C + 3] = p_c
+    out[O.NU_C + 4] = q_s
+    out[O.NU_C + 5] = r_s
+
+    # updates: η_c ← η_c + h J ν_c; x̂ ← x̂ + h x̂̇
+    cs[S.ETA_C] += h * (r00 * u_s)
+    cs[S.ETA_C + 1] += h * (r10 * u_s)
+    cs[S.ETA_C + 2] += h * (r20 * u_s)
+    cs[S.ETA_C + 3] += h * (p_c + (sphi * q_s + cphi * r_s) * tth)
+    cs[S.ETA_C + 4] += h * (cphi * q_s - sphi * r_s)
+    cs[S.ETA_C + 5] += h * ((sphi * q_s + cphi * r_s) / cth)
+    for i in range(18):
+        cs[S.X_HAT + i] += h * cs[S.XD + i]
+    cs[S.PSI_MEAS] = psi
+    cs[S.AUX] = theta_a
+    cs[S.AUX + 1] = psi_a
+    cs[S.AUX + 2] = theta_a_dot
+    cs[S.AUX + 3] = psi_a_dot
+    cs[S.STARTED] = 1.0
+
+    # errors (19)-(20) and (48), flags
+    out[O.E_P] = s1
+    out[O.E_P + 1] = s2
+    psi_d = math.atan2(xi * tg1, xi * tg0)
+    beta1 = tg0 * math.cos(psi_d) + tg1 * math.sin(psi_d)
+    theta_d = _pitch_of(tg2, beta1, xi)
+    out[O.E_O] = -phi
+    out[O.E_O + 1] = theta_d - th
+    out[O.E_O + 2] = (psi_d - psi + math.pi) % (2.0 * math.pi) - math.pi
+    out[O.E_AUX] = e_theta_a
+    out[O.E_AUX + 1] = e_psi_a
+    out[O.DELTA] = dp
+    out[O.DELTA + 1] = do
+    out[O.FLAGS] = 1.0 if frozen else 0.0
+    out[O.FLAGS + 1] = scale
+    out[O.THETA_A] = theta_a
+    out[O.PSI_A] = psi_a
+
+
+def pack(params: Any, sigma: float, gamma: ArrayLike) -> Array:
+    """The parameter row of a :class:`~vfoadr.control.ControllerParams`.
+
+    Parameters
+    ----------
+    params : ControllerParams
+    sigma : float
+        The path's direction σ (±1).
+    gamma : array_like, shape (6,)
+        The actuated axes Γ the controller assumes (the vehicle's).
+
+    Returns
+    -------
+    ndarray, shape (ROW.size,)
+    """
+    P = ROW.zeros()
+    P[R.H] = params.h
+    ROW.put(P, "K", params.K)
+    ROW.put(P, "B_HAT", params.B_hat)
+    ROW.put(P, "GAMMA", gamma)
+    g = params.eso_gains
+    ROW.put(P, "L1", g[:, 0])
+    ROW.put(P, "L2", g[:, 1])
+    ROW.put(P, "L3", g[:, 2])
+    P[R.K_PHI], P[R.K_P], P[R.K_THETA], P[R.K_PSI] = (
+        params.k_phi,
+        params.k_p,
+        params.k_theta,
+        params.k_psi,
+    )
+    P[R.XI_D], P[R.U_D], P[R.SIGMA] = params.xi_d, params.u_d, float(sigma)
+    sch = params.schedule
+    P[R.DELTA_P], P[R.DELTA_O] = sch.delta_p, sch.delta_o
+    # numba compares fine with inf, but keep the row finite
+    P[R.T_SWITCH] = sch.t_switch if math.isfinite(sch.t_switch) else 1e300
+    P[R.T_DELTA] = sch.time_constant
+    P[R.T_OFF], P[R.EPS_FREEZE] = params.t_off, params.eps_freeze
+    if params.scaling is not None:
+        sc = params.scaling
+        P[R.SC_ON] = 1.0
+        ROW.put(P, "NU_MAX", sc.nu_max)
+        if sc.a_max is not None:
+            P[R.SC_ACC] = 1.0
+            ROW.put(P, "A_MAX", sc.a_max)
+        P[R.T_F] = sc.T_f
+    return P

@@ -1,0 +1,436 @@
+"""Running closed-loop cases on the core loop: packing, batches, results, stops.
+
+Every face (``simulate_closed_loop``, ``run_scenario``, studies, the CLI) comes through here, so
+a case is validated, run and reported in one way: the same parameter errors, the same stop
+reasons, the same result layout, whether the loop is compiled or runs as Python.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..core import metrics as core_metrics
+from ..core import rigid_body, sensor, vfo_adr
+from ..core.status import STATUS_NAMES, STATUS_OK, STATUS_SINGULAR, stop_message
+from ..environment import (
+    ConstantCurrent,
+    ConstantWrench,
+    Environment,
+    GaussMarkovCurrent,
+)
+from ..errors import DivergenceError, ParameterError, SingularityError
+from ..measurement import MeasurementNoise
+from ..progress import NoProgress, ProgressMeter
+from ..simulation.integrators import _check_common
+from ..simulation.metrics import Windows
+from ..simulation.results import SimulationResult
+from ._codegen import CompiledLoop, compile_path, python_loop, warm_up
+from ._signals import CLOSED_LOOP_SIGNALS
+
+__all__ = [
+    "ENGINES",
+    "BatchResult",
+    "Case",
+    "check_decimation",
+    "prepare",
+    "run_batch",
+    "run_case",
+    "unsupported_reason",
+]
+
+Array = NDArray[np.float64]
+
+#: Engine choices: ``auto`` (compiled where it applies), ``fast`` (compiled, or an error),
+#: ``python`` (the loop in Python around the compiled pieces).
+ENGINES = ("auto", "fast", "python")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One closed-loop run.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    path : Path
+        An expression path (compiled) or any path with ``evaluate`` (Python slot).
+    params : ControllerParams
+    eta0, nu0 : array_like, shape (6,)
+    t_final : float
+    env : Environment, optional
+        Currents (constant, Gauss-Markov, a function of time) and an external wrench (constant,
+        or a user function sampled at every step).
+    windows : Windows, optional
+        Averaging windows (1 to 4) and a sup window (default the paper's).
+    measurement : MeasurementNoise or callable, optional
+        Noise, bias and wrapped yaw on the measured η, or ``measurement(t, eta) -> eta_m``.
+    """
+
+    vehicle: Any
+    path: Any
+    params: Any
+    eta0: ArrayLike
+    nu0: ArrayLike = (0.0,) * 6
+    t_final: float = 100.0
+    env: Environment | None = None
+    windows: Windows | None = None
+    measurement: Any = None
+
+
+@dataclass
+class BatchResult:
+    """Per-run outcome of :func:`run_batch`.
+
+    Attributes
+    ----------
+    metrics : list of dict
+        Table-2 metrics of each run (same layout as ``result.attrs["metrics"]``).
+    status : list of str
+        ``"completed"`` or the stop cause (:data:`vfoadr.core.status.STATUS_NAMES`).
+    stop_time : ndarray
+        Time each run ended (its horizon when completed).
+    results : list of SimulationResult or None
+        Decimated trajectories, when asked for.
+    compile_seconds : float
+        Time spent compiling or loading kernels in this call.
+    run_seconds : float
+        Wall time of the loops themselves.
+    cache_hits : list of bool
+        Per compiled loop used, whether its machine code came from the disk cache.
+    reasons : list of str or None
+        The one-line stop reason of each run (None when completed).
+    engines : list of str
+        ``"fast"`` (compiled loop) or ``"python"`` per run.
+    """
+
+    metrics: list[dict[str, Any]]
+    status: list[str]
+    stop_time: Array
+    results: list[SimulationResult] | None = None
+    compile_seconds: float = 0.0
+    run_seconds: float = 0.0
+    cache_hits: list[bool] = field(default_factory=list)
+    reasons: list[str | None] = field(default_factory=list)
+    engines: list[str] = field(default_factory=list)
+
+
+def unsupported_reason(
+    path: Any, env: Environment | None, measurement: Any, windows: Windows | None = None
+) -> str | None:
+    """Why the loop of a case cannot be compiled whole, or ``None`` when it can.
+
+    Such a case runs with the loop in Python around the compiled core pieces.
+
+    Parameters
+    ----------
+    path, env, measurement, windows
+        As in :class:`Case` (``windows`` is accepted for symmetry; every window set compiles).
+
+    Returns
+    -------
+    str or None
+    """
+    if getattr(path, "sympy_expressions", None) is None:
+        return "the path is a Python callable (only expression paths are compiled)"
+    if measurement is not None and not isinstance(measurement, MeasurementNoise):
+        return "the measurement model is a user function"
+    if env is not None and env.wrench is not None and not isinstance(env.wrench, ConstantWrench):
+        return "the external wrench is a user function"
+    return None
+
+
+def check_decimation(decimation: Any) -> int:
+    """A validated log decimation (an integer >= 1).
+
+    Parameters
+    ----------
+    decimation : int
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ParameterError
+    """
+    if isinstance(decimation, bool) or not isinstance(decimation, int | np.integer):
+        raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
+    if decimation < 1:
+        raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
+    return int(decimation)
+
+
+@dataclass
+class _Packed:
+    rows: tuple[Array, Array, Array, Array, Array]
+    grid: Array
+    windows: Windows
+    n_steps: int
+
+
+def _pack(c: Case) -> _Packed:
+    eta0, nu0, n = _check_common(c.eta0, c.nu0, c.t_final, c.params.h)
+    h = c.params.h
+    windows = c.windows or Windows()
+    t_off = windows.t_off if windows.t_off is not None else c.params.t_off
+    meas = c.measurement
+    if isinstance(meas, MeasurementNoise) and not math.isclose(meas.h, h, rel_tol=1e-12):
+        raise ParameterError(
+            "measurement.h", f"must equal the controller's step h = {h:g} s, got {meas.h:g}"
+        )
+    cur = None if c.env is None else c.env.current
+    if cur is not None and not isinstance(cur, ConstantCurrent | GaussMarkovCurrent):
+        if not callable(cur):
+            raise ParameterError("env.current", f"must be a current object, got {cur!r}")
+    Pp, grid = rigid_body.pack(c.vehicle, c.env, h, float(c.t_final))
+    Pc = vfo_adr.pack(c.params, float(getattr(c.path, "sigma", 1)), c.vehicle.gamma)
+    Ps = sensor.pack(meas if isinstance(meas, MeasurementNoise) else None)
+    Pm = core_metrics.pack(windows, t_off)
+    Pr = np.zeros(14)
+    Pr[0] = h
+    Pr[1] = n
+    Pr[2:8] = eta0
+    Pr[8:14] = nu0
+    return _Packed((Pp, Pc, Ps, Pm, Pr), grid, windows, n)
+
+
+def _loop_of(c: Case, engine: str) -> CompiledLoop:
+    reason = unsupported_reason(c.path, c.env, c.measurement)
+    if engine == "fast" and reason is not None:
+        raise ParameterError("engine", f"the fast engine cannot run this case: {reason}")
+    if engine == "python" or reason is not None:
+        meas = c.measurement
+        wrench = None if c.env is None else c.env.wrench
+        return python_loop(
+            c.path,
+            None if meas is None or isinstance(meas, MeasurementNoise) else meas,
+            None if wrench is None or isinstance(wrench, ConstantWrench) else wrench,
+        )
+    return compile_path(c.path)
+
+
+def prepare(path: Any) -> tuple[float, bool]:
+    """Compile the loop of a path now (or load it from the disk cache).
+
+    Parameters
+    ----------
+    path : ExpressionPath
+
+    Returns
+    -------
+    seconds : float
+        Time taken.
+    from_cache : bool
+        Whether the machine code was loaded from the cache.
+    """
+    loop = compile_path(path)
+    rows = (
+        np.zeros((1, rigid_body.ROW.size)),
+        np.zeros((1, vfo_adr.ROW.size)),
+        np.zeros((1, sensor.ROW.size)),
+        np.zeros((1, core_metrics.ROW.size)),
+        np.zeros((1, loop.module.RUN_SIZE)),
+        np.zeros((1, 1, 6)),
+    )
+    rows[4][0, 0] = 1.0
+    return warm_up(loop, rows, batch=False)
+
+
+def _log_to_result(log: Array, rows: int, attrs: dict[str, Any]) -> SimulationResult:
+    data = log[:rows]
+    signals: dict[str, Array] = {}
+    col = 0
+    for spec in CLOSED_LOOP_SIGNALS:
+        signals[spec.name] = data[:, col : col + spec.size].copy()
+        col += spec.size
+    return SimulationResult(
+        data[:, col].copy(), signals, {s.name: s for s in CLOSED_LOOP_SIGNALS}, attrs
+    )
+
+
+def run_batch(
+    cases: Sequence[Case],
+    *,
+    log: bool = False,
+    decimation: int = 100,
+    engine: str = "auto",
+) -> BatchResult:
+    """Run independent closed-loop cases; compiled cases in parallel over the runs.
+
+    Parameters
+    ----------
+    cases : sequence of Case
+    log : bool
+        Keep decimated trajectories (memory grows with B × steps / decimation).
+    decimation : int
+        Keep every ``decimation``-th sample when logging.
+    engine : str
+        One of :data:`ENGINES`.
+
+    Returns
+    -------
+    BatchResult
+
+    Raises
+    ------
+    ParameterError
+        For a bad case (the message names the case when there are several), a bad decimation
+        or an engine that cannot run a case.
+    """
+    decimation = check_decimation(decimation)
+    if engine not in ENGINES:
+        raise ParameterError("engine", f"unknown engine {engine!r}; choose from {ENGINES}")
+    B = len(cases)
+    packed: list[_Packed] = []
+    loops: list[CompiledLoop] = []
+    for b, c in enumerate(cases):
+        try:
+            packed.append(_pack(c))
+            loops.append(_loop_of(c, engine))
+        except ParameterError as exc:
+            if B > 1:
+                raise ParameterError(f"case {b}: {exc.name}", exc.problem) from None
+            raise
+    n_max = max((p.n_steps for p in packed), default=0)
+    n_rows = n_max // decimation + 2 if log else 0
+    status = np.zeros(B, dtype=np.int64)
+    t_stop = np.zeros(B)
+    rows = np.zeros(B, dtype=np.int64)
+    acc = np.zeros((B, core_metrics.ACC.size))
+    logs: list[Array] = [np.zeros((0, 0))] * B
+    compile_s = 0.0
+    run_s = 0.0
+    hits: list[bool] = []
+
+    groups: dict[str, list[int]] = {}
+    for b, lp in enumerate(loops):
+        if lp.compiled:
+            groups.setdefault(lp.key, []).append(b)
+    for idx in groups.values():
+        mod = loops[idx[0]].module
+        sel = np.array(idx)
+        stacked = [
+            np.ascontiguousarray(np.stack([packed[b].rows[j] for b in idx])) for j in range(5)
+        ]
+        n_grid = max(packed[b].grid.shape[0] for b in idx)
+        grids = np.zeros((len(idx), n_grid, 6))
+        for j, b in enumerate(idx):
+            g = packed[b].grid
+            grids[j, : g.shape[0]] = g
+            grids[j, g.shape[0] :] = g[-1]
+        single = len(idx) == 1  # one run: the serial loop, no parallel machinery to compile
+        sec, hit = warm_up(loops[idx[0]], (*stacked, grids), batch=not single)
+        compile_s += sec
+        hits.append(hit)
+        lg = np.zeros((len(idx), n_rows, mod.N_LOG))
+        mg = np.zeros((len(idx), core_metrics.ACC.size))
+        sg = np.zeros(len(idx), dtype=np.int64)
+        tg = np.zeros(len(idx))
+        rg = np.zeros(len(idx), dtype=np.int64)
+        t0 = time.perf_counter()
+        if single:
+            sg[0], tg[0], rg[0] = mod.run_one(
+                *(a[0] for a in stacked), grids[0], decimation, lg[0], mg[0]
+            )
+        else:
+            mod.run_batch(*stacked, grids, decimation, lg, mg, sg, tg, rg)
+        run_s += time.perf_counter() - t0
+        acc[sel], status[sel], t_stop[sel], rows[sel] = mg, sg, tg, rg
+        for j, b in enumerate(idx):
+            logs[b] = lg[j]
+    for b, lp in enumerate(loops):
+        if lp.compiled:
+            continue
+        mod = lp.module
+        lg1 = np.zeros((n_rows, mod.N_LOG))
+        t0 = time.perf_counter()
+        with np.errstate(all="ignore"):
+            st, ts, nr = mod.run_one(*packed[b].rows, packed[b].grid, decimation, lg1, acc[b])
+        run_s += time.perf_counter() - t0
+        status[b], t_stop[b], rows[b] = st, ts, nr
+        logs[b] = lg1
+
+    metrics = [core_metrics.decode(acc[b], packed[b].windows) for b in range(B)]
+    names = [STATUS_NAMES[int(s)] for s in status]
+    reasons = [
+        None if s == STATUS_OK else stop_message(names[b], float(t_stop[b]))
+        for b, s in enumerate(status)
+    ]
+    engines = ["fast" if lp.compiled else "python" for lp in loops]
+    results = None
+    if log:
+        results = []
+        for b, c in enumerate(cases):
+            attrs: dict[str, Any] = {
+                "vehicle": c.vehicle.name,
+                "path": getattr(c.path, "name", type(c.path).__name__),
+                "h": c.params.h,
+                "t_final": c.t_final,
+                "engine": engines[b],
+                "integrator": "rk4",
+                "status": "completed" if status[b] == STATUS_OK else "stopped",
+                "metrics": metrics[b],
+            }
+            if status[b] != STATUS_OK:
+                attrs["stop_reason"] = names[b]
+                attrs["stop_time"] = float(t_stop[b])
+            results.append(_log_to_result(logs[b], int(rows[b]), attrs))
+    return BatchResult(metrics, names, t_stop, results, compile_s, run_s, hits, reasons, engines)
+
+
+def run_case(
+    case: Case,
+    *,
+    decimation: int = 1,
+    engine: str = "auto",
+    progress: ProgressMeter | None = None,
+) -> SimulationResult:
+    """Run one case and return its result, or raise the documented error when it stops.
+
+    Parameters
+    ----------
+    case : Case
+    decimation : int
+        Log every ``decimation``-th sample (metrics always use every sample).
+    engine : str
+        One of :data:`ENGINES`.
+    progress : ProgressMeter, optional
+        Told the number of steps at the start and at the end.
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    SingularityError, DivergenceError
+        When the run stops; ``err.result`` holds what was computed, with its metrics so far.
+    ParameterError
+        For a bad argument.
+    """
+    meter = progress or NoProgress()
+    n = round(case.t_final / case.params.h) if case.params.h > 0 else 0
+    meter.start(n, "closed loop")
+    try:
+        br = run_batch([case], log=True, decimation=decimation, engine=engine)
+        meter.update(n)
+    finally:
+        meter.close()
+    assert br.results is not None
+    res = br.results[0]
+    res.attrs["compile_seconds"] = br.compile_seconds
+    st = br.status[0]
+    if st != "completed":
+        t = float(br.stop_time[0])
+        msg = br.reasons[0] or st
+        cls = SingularityError if st == STATUS_NAMES[STATUS_SINGULAR] else DivergenceError
+        raise cls(msg, time=t, cause=st, result=res)
+    return res
