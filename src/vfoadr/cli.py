@@ -109,13 +109,13 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if which == "fast":
         from .engine import prepare
 
-        say("engine: fast (compiled numba kernel; compiling on first use, then cached) ...")
+        say("engine: fast (compiled numba loop; compiling on first use, then cached) ...")
         seconds, cached = prepare(b.path)
         say(f"  kernel {'loaded from cache' if cached else 'compiled'} in {seconds:.1f} s")
     else:
         say(
-            "engine: reference (numpy)"
-            + (f"; the fast engine does not apply: {note}" if note else "")
+            "engine: python (the loop in Python around the compiled core)"
+            + (f"; the compiled loop does not apply: {note}" if note else "")
         )
     t0 = time.perf_counter()
     run = run_scenario(
@@ -258,9 +258,10 @@ def _parser() -> argparse.ArgumentParser:
     )
     r.add_argument(
         "--engine",
-        choices=["auto", "fast", "reference"],
+        choices=["auto", "fast", "python"],
         default="auto",
-        help="auto (default): the compiled engine where it applies, else the numpy reference",
+        help="auto (default): the compiled loop where it applies, else the loop in Python "
+        "around the compiled core; fast: compiled or an error; python: always the Python loop",
     )
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vfoadr.control import (
+from oracle.vfo import (
     auxiliary_orientation,
     auxiliary_orientation_rates,
     desired_orientation,

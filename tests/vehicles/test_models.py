@@ -5,20 +5,18 @@ import pytest
 
 from vfoadr.errors import ParameterError
 from vfoadr.geometry import Hmtrx
+from oracle.plant import coriolis_force, gvect, m2c, vehicle_dynamics
+from vfoadr.simulation import plant_rhs
 from vfoadr.vehicles import (
     VehicleParams,
-    coriolis_force,
     ellipsoid_added_mass,
     ellipsoid_integrals,
     get_vehicle,
-    gvect,
     lamb_k_factors,
-    m2c,
     paper_airship,
     paper_ellipsoid,
     remus100,
     rigid_body_mass_matrix,
-    vehicle_dynamics,
 )
 
 rng = np.random.default_rng(7)
@@ -145,12 +143,17 @@ def test_dynamics_at_rest_in_equilibrium():
     for v in VEHICLES:
         nd = vehicle_dynamics(0.0, np.zeros(6), np.zeros(6), np.zeros(6), v)
         np.testing.assert_allclose(nd, 0, atol=1e-12)
+        np.testing.assert_allclose(
+            plant_rhs(0.0, np.zeros(12), np.zeros(6), v, None), 0, atol=1e-12
+        )
 
 
 def test_gamma_masks_unactuated_axes():
     v = paper_ellipsoid()
-    nd = vehicle_dynamics(0.0, np.zeros(6), np.zeros(6), np.array([0, 1.0, 1.0, 0, 0, 0]), v)
+    tau = np.array([0, 1.0, 1.0, 0, 0, 0])
+    nd = vehicle_dynamics(0.0, np.zeros(6), np.zeros(6), tau, v)
     np.testing.assert_allclose(nd, 0, atol=1e-15)
+    np.testing.assert_allclose(plant_rhs(0.0, np.zeros(12), tau, v, None), 0, atol=1e-15)
 
 
 def test_get_vehicle_unknown_lists_names():

@@ -1,12 +1,13 @@
-"""The VFO-ADR controller step (SPEC §5) and its stateful face.
+"""The VFO-ADR controller's parameters and its faces over the one compiled step.
 
-:func:`controller_step` is the one implementation: a pure function
-``(params, path, state, η_k, t_k) -> StepOutput`` (applied τ, ν_c, new state, diagnostics).
-:class:`VfoAdrController` wraps it for embedding in a vehicle loop (``update(eta, t) -> tau``).
-The controller sees only the measured configuration η (output feedback).
+The step itself (SPEC §5) is :func:`vfoadr.core.vfo_adr.step`. :func:`controller_step` is its
+pure face ``(params, path, state, η_k, t_k) -> StepOutput`` (applied τ, ν_c, new state,
+diagnostics); :class:`VfoAdrController` is the stateful face for a vehicle loop
+(``update(eta, t) -> tau``), calling the same compiled step as the simulation loop through
+preallocated arrays. The controller sees only the measured configuration η (output feedback).
 
-State layout (:class:`ControllerState`)
----------------------------------------
+State (:class:`ControllerState`, a view of the core's state array)
+------------------------------------------------------------------
 ``x_hat`` (6, 3)
     ESO state; row i is coordinate i of η, columns [x̂₁, x̂₂, x̂₃] (error, error velocity ε̂,
     total disturbance d̂).
@@ -25,26 +26,20 @@ State layout (:class:`ControllerState`)
 from __future__ import annotations
 
 import math
+import weakref
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import ParameterError
-from ..geometry import J, J_inv, unwrap_to, wrap_angle
-from .adr import adr_law
-from .eso import EULER_LIMIT, eso_derivative, eso_gains
-from .roll import roll_command
-from .scaling import CommandScaling, scale_command
+from ..core import vfo_adr as _core
+from ..core.status import STATUS_OK, stop_message
+from ..errors import DivergenceError, ParameterError
+from .eso import EULER_LIMIT, eso_gains
+from .scaling import CommandScaling
 from .schedule import DeltaSchedule
-from .vfo import (
-    auxiliary_orientation,
-    auxiliary_orientation_rates,
-    desired_orientation,
-    field_derivative,
-    path_frame,
-)
 
 __all__ = [
     "ControllerParams",
@@ -192,18 +187,75 @@ class ControllerParams:
 
 @dataclass(frozen=True)
 class ControllerState:
-    """Explicit state of the controller between steps (layout in the module docstring)."""
+    """Explicit state of the controller between steps: a read-only view of the core's array.
 
-    x_hat: Array
-    eta_c: Array
-    psi_meas: float | None = None
-    theta_a: float = 0.0
-    psi_a: float | None = None
-    theta_a_dot: float = 0.0
-    psi_a_dot: float = 0.0
-    nu_bar_prev: Array = field(default_factory=lambda: np.zeros(3))
-    nu_bar_dot_f: Array = field(default_factory=lambda: np.zeros(3))
-    started: bool = False
+    Parameters
+    ----------
+    array : ndarray, shape (vfoadr.core.vfo_adr.STATE.size,)
+        The state (layout in the module docstring); copied, never changed in place.
+    """
+
+    array: Array
+
+    def __post_init__(self) -> None:
+        a = np.array(self.array, dtype=float)
+        if a.shape != (_core.STATE.size,):
+            raise ParameterError("state", f"must have {_core.STATE.size} entries, got {a.shape}")
+        a.setflags(write=False)
+        object.__setattr__(self, "array", a)
+
+    def _get(self, name: str) -> Array:
+        return self.array[_core.STATE.slice(name)]
+
+    @property
+    def started(self) -> bool:
+        """Whether a step has run."""
+        return bool(self._get("STARTED")[0] != 0.0)
+
+    @property
+    def x_hat(self) -> Array:
+        """ESO state (6, 3): row i is coordinate i of η, columns [x̂₁, ε̂, d̂]."""
+        return self._get("X_HAT").reshape(6, 3)
+
+    @property
+    def eta_c(self) -> Array:
+        """Commanded configuration η_c (6,)."""
+        return self._get("ETA_C")
+
+    @property
+    def psi_meas(self) -> float | None:
+        """Previous unwrapped yaw measurement (None before the first step)."""
+        return float(self._get("PSI_MEAS")[0]) if self.started else None
+
+    @property
+    def theta_a(self) -> float:
+        """Auxiliary pitch θ_a of the previous step."""
+        return float(self._get("AUX")[0])
+
+    @property
+    def psi_a(self) -> float | None:
+        """Auxiliary yaw ψ_a of the previous step (None before the first step)."""
+        return float(self._get("AUX")[1]) if self.started else None
+
+    @property
+    def theta_a_dot(self) -> float:
+        """θ̇_a of the previous step."""
+        return float(self._get("AUX")[2])
+
+    @property
+    def psi_a_dot(self) -> float:
+        """ψ̇_a of the previous step."""
+        return float(self._get("AUX")[3])
+
+    @property
+    def nu_bar_prev(self) -> Array:
+        """Unscaled [u_c, q_c, r_c] of the previous step."""
+        return self._get("NU_BAR_PREV")
+
+    @property
+    def nu_bar_dot_f(self) -> Array:
+        """Filtered derivative of the unscaled command (§5.1)."""
+        return self._get("NU_BAR_DOT_F")
 
 
 def initial_state(eta0: ArrayLike) -> ControllerState:
@@ -218,10 +270,10 @@ def initial_state(eta0: ArrayLike) -> ControllerState:
     -------
     ControllerState
     """
-    eta0 = np.array(eta0, dtype=float)
-    x_hat = np.zeros((6, 3))
-    x_hat[:, 0] = -eta0
-    return ControllerState(x_hat=x_hat, eta_c=eta0.copy())
+    eta = np.array(eta0, dtype=float).reshape(6)
+    cs = np.zeros(_core.STATE.size)
+    _core.init(np.zeros(_core.ROW.size), eta, cs)
+    return ControllerState(cs)
 
 
 @dataclass(frozen=True)
@@ -267,6 +319,41 @@ class StepDiagnostics:
     scale: float
     eta: Array
 
+    @classmethod
+    def from_output(cls, out: Array) -> StepDiagnostics:
+        """Decode the core's output array (:data:`vfoadr.core.vfo_adr.OUT`).
+
+        Parameters
+        ----------
+        out : ndarray
+
+        Returns
+        -------
+        StepDiagnostics
+        """
+        O = _core.OUT
+
+        def g(name: str) -> Array:
+            return np.array(out[O.slice(name)])
+
+        aux, flags, delta = g("E_AUX"), g("FLAGS"), g("DELTA")
+        return cls(
+            tau=g("TAU"),
+            e_p=g("E_P"),
+            e_o=g("E_O"),
+            e_theta_a=float(aux[0]),
+            e_psi_a=float(aux[1]),
+            theta_a=float(out[O.at.THETA_A]),
+            psi_a=float(out[O.at.PSI_A]),
+            eps_hat=g("EPS_HAT"),
+            d_hat=g("D_HAT"),
+            delta_p=float(delta[0]),
+            delta_o=float(delta[1]),
+            frozen=bool(flags[0] != 0.0),
+            scale=float(flags[1]),
+            eta=g("ETA"),
+        )
+
 
 @dataclass(frozen=True)
 class StepOutput:
@@ -289,15 +376,46 @@ class StepOutput:
     diagnostics: StepDiagnostics
 
 
+_PATH_EVALS: dict[int, tuple[Any, Callable[..., Any]]] = {}
+
+
+def _path_eval(path: LevelSurfacePath) -> Callable[..., Any]:
+    """The ``path_eval(x, y, z, pe)`` the simulation loop of this path uses (cached per path)."""
+    hit = _PATH_EVALS.get(id(path))
+    if hit is not None and hit[0]() is path:
+        return hit[1]
+    from ..engine._codegen import compile_path, python_loop
+
+    if getattr(path, "sympy_expressions", None) is not None:
+        fn = compile_path(path).module.path_eval
+    else:
+        fn = python_loop(path).module.path_eval
+    try:
+        ref: Any = weakref.ref(path)
+    except TypeError:  # an object without weak references: keep it alive
+        ref = lambda p=path: p  # noqa: E731
+    _PATH_EVALS[id(path)] = (ref, fn)
+    return fn
+
+
+def _raise_if_stopped(out: Array, t: float) -> None:
+    from ..core.status import output_status
+
+    if output_status(out, 12) != STATUS_OK:
+        raise DivergenceError(
+            stop_message("controller-non-finite", t), time=t, cause="controller-non-finite"
+        )
+
+
 def controller_step(
     params: ControllerParams,
     path: LevelSurfacePath,
-    gamma: Array,
+    gamma: ArrayLike,
     state: ControllerState,
     eta_meas: ArrayLike,
     t: float,
 ) -> StepOutput:
-    """One VFO-ADR step at sample time t_k (SPEC §5, with the pinned details of §5.2).
+    """One VFO-ADR step at sample time t_k (SPEC §5), as a pure function.
 
     Parameters
     ----------
@@ -305,7 +423,7 @@ def controller_step(
         Gains and settings.
     path : LevelSurfacePath
         Path given by two level surfaces.
-    gamma : ndarray, shape (6,)
+    gamma : array_like, shape (6,)
         Diagonal of the vehicle's input matrix Γ (which axes are actuated).
     state : ControllerState
         Controller state from the previous step (or :func:`initial_state`).
@@ -317,104 +435,44 @@ def controller_step(
     Returns
     -------
     StepOutput
+
+    Raises
+    ------
+    DivergenceError
+        When the output is not finite (the path has no defined tangent at the measured
+        position); the same error and message as a simulation that stops there.
     """
-    eta = np.array(eta_meas, dtype=float)
-    if state.psi_meas is not None:
-        eta[5] = unwrap_to(eta[5], state.psi_meas)
-    phi, theta, psi = eta[3], eta[4], eta[5]
-    h = params.h
-    x_hat = state.x_hat
-    eps_hat = x_hat[:, 1]
-    d_hat = x_hat[:, 2]
-    Jm = J(eta)
-    Jinv = J_inv(eta)
-
-    # ADR (27)-(28); off-window zeroes only the applied input (§5.2)
-    tau = adr_law(eps_hat, d_hat, Jinv, params.K, params.B_hat)
-    tau_applied = gamma * tau if t >= params.t_off else np.zeros(6)
-
-    # ESO (32)-(33) right-hand side, with the state before this step's update
-    y = state.eta_c - eta
-    u_in = Jm @ (params.B_hat * tau_applied)
-    x_hat_dot = eso_derivative(x_hat, y, u_in, params.eso_gains)
-
-    # VFO (44)-(61)
-    delta_p, delta_o = params.schedule(t)
-    s, grad, hess = path.evaluate(eta[:3])
-    frame = path_frame(s, grad, hess, path.sigma)
-    h_p = params.u_d * frame.tangent + params.k_p * (s[0] * frame.theta[0] + s[1] * frame.theta[1])
-    eps_p = eps_hat[:3]
-    h_star = h_p + delta_p * eps_p
-    gam = Jm[:3, 0]  # x_B in {G}: [cθcψ, cθsψ, −sθ]
-    u_c = float(h_star @ gam)
-    v_hat = u_c * gam - eps_p
-    h_star_dot = field_derivative(frame, v_hat, params.u_d, params.k_p) + delta_p * x_hat_dot[:3, 1]
-
-    frozen = state.psi_a is not None and h_star[0] ** 2 + h_star[1] ** 2 < params.eps_freeze
-    if frozen:
-        theta_a, psi_a = state.theta_a, float(state.psi_a)  # type: ignore[arg-type]
-        theta_a_dot, psi_a_dot = state.theta_a_dot, state.psi_a_dot
-    else:
-        theta_a, psi_a = auxiliary_orientation(h_star, params.xi_d, state.psi_a)
-        theta_a_dot, psi_a_dot = auxiliary_orientation_rates(h_star, h_star_dot, psi_a)
-    e_theta_a = theta_a - theta
-    e_psi_a = psi_a - psi
-    q_c = theta_a_dot + params.k_theta * e_theta_a + delta_o * eps_hat[4]
-    r_c = (psi_a_dot + params.k_psi * e_psi_a + delta_o * eps_hat[5]) * math.cos(theta)
-
-    nu_bar = np.array([u_c, q_c, r_c])
-    if params.scaling is not None:
-        nu_bar_s, dot_f, scale = scale_command(
-            nu_bar, state.nu_bar_prev, state.nu_bar_dot_f, not state.started, h, params.scaling
-        )
-    else:
-        nu_bar_s, dot_f, scale = nu_bar, state.nu_bar_dot_f, 1.0
-    p_c = roll_command(phi, theta, nu_bar_s[1], nu_bar_s[2], params.k_phi)
-    nu_c = np.array([nu_bar_s[0], 0.0, 0.0, p_c, nu_bar_s[1], nu_bar_s[2]])
-
-    new_state = ControllerState(
-        x_hat=x_hat + h * x_hat_dot,
-        eta_c=state.eta_c + h * (Jm @ nu_c),
-        psi_meas=psi,
-        theta_a=theta_a,
-        psi_a=psi_a,
-        theta_a_dot=theta_a_dot,
-        psi_a_dot=psi_a_dot,
-        nu_bar_prev=nu_bar,
-        nu_bar_dot_f=dot_f,
-        started=True,
+    P = _core.pack(params, float(path.sigma), gamma)
+    cs = np.array(state.array)
+    eta = np.array(eta_meas, dtype=float).reshape(6)
+    pe = np.zeros(26)
+    out = np.zeros(_core.OUT.size)
+    _path_eval(path)(eta[0], eta[1], eta[2], pe)
+    with np.errstate(all="ignore"):
+        _core.step(P, float(t), eta, pe, cs, out)
+    _raise_if_stopped(out, float(t))
+    O = _core.OUT
+    return StepOutput(
+        np.array(out[O.slice("U")]),
+        np.array(out[O.slice("NU_C")]),
+        ControllerState(cs),
+        StepDiagnostics.from_output(out),
     )
-
-    theta_d, psi_d = desired_orientation(frame.tangent, params.xi_d)
-    e_o = np.array([-phi, theta_d - theta, wrap_angle(psi_d - psi)])
-    diag = StepDiagnostics(
-        tau=tau,
-        e_p=np.asarray(s, dtype=float),
-        e_o=e_o,
-        e_theta_a=e_theta_a,
-        e_psi_a=e_psi_a,
-        theta_a=theta_a,
-        psi_a=psi_a,
-        eps_hat=eps_hat.copy(),
-        d_hat=d_hat.copy(),
-        delta_p=delta_p,
-        delta_o=delta_o,
-        frozen=frozen,
-        scale=scale,
-        eta=eta,
-    )
-    return StepOutput(tau_applied, nu_c, new_state, diag)
 
 
 class VfoAdrController:
-    """Stateful VFO-ADR controller for a real vehicle loop.
+    """Stateful VFO-ADR controller for a real vehicle loop, on the compiled step.
+
+    ``update`` calls the same compiled ``controller_update`` (path evaluation and step) as the
+    simulation loop, through arrays allocated once: the same numbers, bit for bit, as a
+    simulated run fed the same measurements.
 
     Parameters
     ----------
     params : ControllerParams
         Gains and settings (``params.h`` must be the loop's sample time).
     path : LevelSurfacePath
-        Path to follow.
+        Path to follow (an expression path is compiled; any other runs its ``evaluate``).
     gamma : array_like, shape (6,)
         Diagonal of the vehicle's Γ.
     eta0 : array_like, shape (6,)
@@ -429,11 +487,38 @@ class VfoAdrController:
     def __init__(
         self, params: ControllerParams, path: LevelSurfacePath, gamma: ArrayLike, eta0: ArrayLike
     ) -> None:
+        from ..engine._codegen import compile_path, python_loop
+
         self.params = params
         self.path = path
         self.gamma = np.asarray(gamma, dtype=float)
-        self.state = initial_state(eta0)
-        self.last: StepOutput | None = None
+        loop = (
+            compile_path(path)
+            if getattr(path, "sympy_expressions", None) is not None
+            else python_loop(path)
+        )
+        self._update = loop.module.controller_update
+        self._P = _core.pack(params, float(path.sigma), self.gamma)
+        self._cs = np.array(initial_state(eta0).array)
+        self._eta = np.zeros(6)
+        self._pe = np.zeros(26)
+        self._out = np.zeros(_core.OUT.size)
+
+    @property
+    def state(self) -> ControllerState:
+        """A copy of the current state."""
+        return ControllerState(self._cs)
+
+    @property
+    def last(self) -> StepOutput:
+        """What the last :meth:`update` computed (decoded on demand)."""
+        O = _core.OUT
+        return StepOutput(
+            np.array(self._out[O.slice("U")]),
+            np.array(self._out[O.slice("NU_C")]),
+            self.state,
+            StepDiagnostics.from_output(self._out),
+        )
 
     def update(self, eta: ArrayLike, t: float) -> Array:
         """Advance one sample and return the input to apply until the next one.
@@ -449,8 +534,16 @@ class VfoAdrController:
         -------
         ndarray, shape (6,)
             Γτ (zero during the off-window).
+
+        Raises
+        ------
+        DivergenceError
+            When the output is not finite (see :func:`controller_step`).
         """
-        out = controller_step(self.params, self.path, self.gamma, self.state, eta, t)
-        self.state = out.state
-        self.last = out
-        return out.tau_applied
+        e = self._eta
+        e[:] = eta
+        if self._update(self._P, t, e, self._pe, self._cs, self._out) != STATUS_OK:
+            raise DivergenceError(
+                stop_message("controller-non-finite", t), time=t, cause="controller-non-finite"
+            )
+        return self._out[:6].copy()

@@ -1,4 +1,6 @@
-"""Error-domain Extended State Observer (paper eqs. 32-33, SPEC §5 step 3).
+"""Error-domain Extended State Observer gains (paper eqs. 32-33, SPEC §5 step 3).
+
+The observer itself is part of the compiled step, :func:`vfoadr.core.vfo_adr.step`.
 
 One third-order linear ESO per global coordinate i = 1…6 on the output y = η_c − η:
 
@@ -14,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["EULER_LIMIT", "eso_derivative", "eso_gains"]
+__all__ = ["EULER_LIMIT", "eso_gains"]
 
 Array = NDArray[np.float64]
 
@@ -38,29 +40,3 @@ def eso_gains(omega_o: Array) -> Array:
     """
     w = np.asarray(omega_o, dtype=float)
     return np.stack([3.0 * w, 3.0 * w * w, w**3], axis=1)
-
-
-def eso_derivative(x_hat: Array, y: Array, u_in: Array, gains: Array) -> Array:
-    """Right-hand side x̂̇ of the ESO.
-
-    Parameters
-    ----------
-    x_hat : ndarray, shape (6, 3)
-        Observer state [x̂₁, x̂₂, x̂₃] per coordinate.
-    y : ndarray, shape (6,)
-        Measured output η_c − η.
-    u_in : ndarray, shape (6,)
-        Known input J B̂ τ_applied in {G}.
-    gains : ndarray, shape (6, 3)
-        From :func:`eso_gains`.
-
-    Returns
-    -------
-    ndarray, shape (6, 3)
-    """
-    e = y - x_hat[:, 0]
-    out = np.empty((6, 3))
-    out[:, 0] = x_hat[:, 1] + gains[:, 0] * e
-    out[:, 1] = x_hat[:, 2] - u_in + gains[:, 1] * e
-    out[:, 2] = gains[:, 2] * e
-    return out

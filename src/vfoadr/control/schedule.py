@@ -1,12 +1,12 @@
 """Schedule of the drift-compensation gains δ_p, δ_o (SPEC §6).
 
 δ = 0 while t <= t_switch; afterwards δ_final times the unit-step response of 1/(9s² + 6s + 1),
-1 − (1 + τ/3) e^{−τ/3}, τ = t − t_switch (a critically damped ramp-in with time constant 3 s).
+1 − (1 + τ/3) e^{−τ/3}, τ = t − t_switch (a critically damped ramp-in with time constant 3 s),
+evaluated in the compiled step, :func:`vfoadr.core.vfo_adr.step`.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 __all__ = ["DeltaSchedule"]
@@ -30,25 +30,3 @@ class DeltaSchedule:
     delta_o: float = 1.0
     t_switch: float = 50.0
     time_constant: float = 3.0
-
-    def ramp(self, t: float) -> float:
-        """Unit ramp 1 − (1 + τ/T) e^{−τ/T} for t > t_switch, else 0.
-
-        Parameters
-        ----------
-        t : float
-            Time (s).
-
-        Returns
-        -------
-        float
-        """
-        if t <= self.t_switch:
-            return 0.0
-        x = (t - self.t_switch) / self.time_constant
-        return 1.0 - (1.0 + x) * math.exp(-x)
-
-    def __call__(self, t: float) -> tuple[float, float]:
-        """(δ_p(t), δ_o(t))."""
-        r = self.ramp(t)
-        return self.delta_p * r, self.delta_o * r

@@ -40,15 +40,3 @@ else:
 
     parallel_kernel = kernel
     prange = range
-
-
-if JIT:
-
-    def inline_kernel(fn: F) -> F:
-        """Compile ``fn`` inlined into its callers (small helpers on the hot path)."""
-        return njit(cache=True, error_model="numpy", inline="always")(fn)  # type: ignore[no-any-return]
-
-else:
-    inline_kernel = kernel
-
-__all__ += ["inline_kernel"]

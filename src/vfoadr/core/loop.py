@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from vfoadr.core._jit import inline_kernel, kernel, parallel_kernel, prange
+from vfoadr.core._jit import kernel, parallel_kernel, prange
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
 from vfoadr.core.metrics import reset as metrics_reset
@@ -106,9 +106,13 @@ def rk4_step(Pp, grid, t, h, x, u, K):  # type: ignore[no-untyped-def]
 
 @kernel
 def controller_update(Pc, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
-    """One controller sample from the measured η: the path at the measured position, the step."""
+    """One controller sample from the measured η: the path at the measured position, the step.
+
+    Returns STATUS_OK, or STATUS_CONTROLLER when the command is not finite.
+    """
     path_eval(eta[0], eta[1], eta[2], pe)
     controller_step(Pc, t, eta, pe, cs, out)
+    return output_status(out, 12)
 
 
 @kernel
@@ -142,8 +146,7 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
         sensor_measure(Ps, k, t, x, ss, eta)
         if k == 0:
             controller_init(Pc, eta, cs)
-        controller_update(Pc, t, eta, pe, cs, out)
-        status = output_status(out, 12)
+        status = controller_update(Pc, t, eta, pe, cs, out)
         if status != STATUS_OK:
             t_stop = t
             break

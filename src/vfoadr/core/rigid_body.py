@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._jit import inline_kernel, kernel
+from ._jit import kernel
 from .layout import Layout
 
 __all__ = ["NU", "NX", "N_WORK", "ROW", "pack", "rhs", "rotation"]

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._jit import inline_kernel, kernel
+from ._jit import kernel
 from .layout import Layout
 from .outputs import extend
 from .rigid_body import rotation

@@ -31,7 +31,7 @@ __all__ = ["CompiledLoop", "cache_dir", "compile_path", "path_source", "python_l
 
 _PATH_MARK = "# --- path (replaced in generated modules) ---"
 _SLOTS_MARK = "# --- slots"
-_JIT_IMPORT = "from vfoadr.core._jit import inline_kernel, kernel, parallel_kernel, prange"
+_JIT_IMPORT = "from vfoadr.core._jit import kernel, parallel_kernel, prange"
 _LOCK = threading.Lock()
 _LOADED: dict[str, ModuleType] = {}
 _SOURCES: dict[str, str] = {}
@@ -241,9 +241,7 @@ def python_loop(
     CompiledLoop
     """
     head, body = _template()
-    head = head.replace(
-        _JIT_IMPORT, "kernel = inline_kernel = parallel_kernel = (lambda f: f)\nprange = range"
-    )
+    head = head.replace(_JIT_IMPORT, "kernel = parallel_kernel = (lambda f: f)\nprange = range")
     if getattr(path, "sympy_expressions", None) is not None:
         text = head + path_source(path) + "\n\n" + body
     else:
@@ -254,7 +252,7 @@ def python_loop(
     exec(
         compile(text, f"<vfoadr python loop of {getattr(path, 'name', 'path')}>", "exec"),
         mod.__dict__,
-    )  # noqa: S102
+    )
     if getattr(path, "sympy_expressions", None) is None:
         mod.__dict__["path_eval"] = _python_path_eval(path)
     if measurement is not None:

@@ -174,6 +174,7 @@ class _Packed:
     grid: Array
     windows: Windows
     n_steps: int
+    t_off: float
 
 
 def _pack(c: Case) -> _Packed:
@@ -199,7 +200,7 @@ def _pack(c: Case) -> _Packed:
     Pr[1] = n
     Pr[2:8] = eta0
     Pr[8:14] = nu0
-    return _Packed((Pp, Pc, Ps, Pm, Pr), grid, windows, n)
+    return _Packed((Pp, Pc, Ps, Pm, Pr), grid, windows, n, t_off)
 
 
 def _loop_of(c: Case, engine: str) -> CompiledLoop:
@@ -378,6 +379,7 @@ def run_batch(
                 "integrator": "rk4",
                 "status": "completed" if status[b] == STATUS_OK else "stopped",
                 "metrics": metrics[b],
+                "t_off": packed[b].t_off,
             }
             if status[b] != STATUS_OK:
                 attrs["stop_reason"] = names[b]

@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from .._json import finite_or_none
+from ..engine import ENGINES as _ENGINES
+from ..engine import unsupported_reason
 from ..errors import ScenarioError, SimulationError
 from ..progress import ProgressMeter
 from ..simulation.closed_loop import simulate_closed_loop
@@ -66,42 +68,46 @@ class ScenarioRun:
         return self.error is None
 
 
-ENGINES = ("auto", "fast", "reference")
+ENGINES = _ENGINES
 
 
 def choose_engine(built: BuiltScenario, engine: str = "auto") -> tuple[str, str | None]:
-    """Which engine runs a scenario, and why the fast one does not when it does not.
+    """How a scenario's loop runs, and why not compiled when it is not.
 
     Parameters
     ----------
     built : BuiltScenario
     engine : str
-        ``"auto"`` (fast where it applies), ``"fast"`` or ``"reference"``.
+        ``"auto"`` (compiled where it applies), ``"fast"`` (compiled, or an error) or
+        ``"python"`` (the loop in Python around the compiled pieces).
 
     Returns
     -------
     engine : str
-        ``"fast"`` or ``"reference"``.
+        ``"fast"`` or ``"python"``.
     reason : str or None
-        Why the reference was chosen by ``"auto"``.
+        Why ``"auto"`` runs the loop in Python.
 
     Raises
     ------
     ScenarioError
-        For an unknown engine, or ``"fast"`` on a case it cannot run.
+        For an unknown engine, or ``"fast"`` on a case it cannot compile.
     """
+    if engine == "reference":
+        raise ScenarioError(
+            "engine: 'reference' is gone (the numpy reference is now the tests' oracle); "
+            f"choose from {', '.join(ENGINES)}"
+        )
     if engine not in ENGINES:
         raise ScenarioError(f"engine: unknown engine {engine!r}; choose from {', '.join(ENGINES)}")
-    if engine == "reference":
-        return "reference", None
-    from ..engine import unsupported_reason
-
+    if engine == "python":
+        return "python", None
     reason = unsupported_reason(built.path, built.env, built.measurement_model(), built.windows)
     if reason is None:
         return "fast", None
     if engine == "fast":
         raise ScenarioError(f"engine: the fast engine cannot run this scenario: {reason}")
-    return "reference", reason
+    return "python", reason
 
 
 def run_scenario(
@@ -118,17 +124,16 @@ def run_scenario(
     scenario : Scenario
         Validated scenario.
     progress : ProgressMeter, optional
-        Receives progress in steps (reference engine).
+        Told the number of steps.
     engine : str
-        ``"auto"`` (default: the compiled engine where it applies, else the reference),
-        ``"fast"`` or ``"reference"``.
+        ``"auto"`` (default: the compiled loop where it applies), ``"fast"`` or ``"python"``.
     built : BuiltScenario, optional
         The result of ``scenario.build()`` when the caller already has it.
 
     Returns
     -------
     ScenarioRun
-        ``run.engine`` says which engine ran, ``run.engine_note`` why the reference was used.
+        ``run.engine`` says how the loop ran, ``run.engine_note`` why it was not compiled.
 
     Raises
     ------
@@ -146,12 +151,7 @@ def run_scenario(
         "windows": b.windows,
     }
     try:
-        if which == "fast":
-            from ..engine import simulate_fast
-
-            result = simulate_fast(*args, **common)
-        else:
-            result = simulate_closed_loop(*args, **common, progress=progress)
+        result = simulate_closed_loop(*args, **common, progress=progress, engine=which)
         error = None
     except SimulationError as exc:
         result = exc.result  # type: ignore[assignment]

@@ -2,9 +2,9 @@
 
 from .integrators import (
     COS_THETA_MIN,
+    Plant,
     check_state,
     plant_rhs,
-    rk4_step,
     simulate,
     simulate_adaptive,
 )
@@ -15,12 +15,12 @@ __all__ = [
     "ETA",
     "NU",
     "TAU",
+    "Plant",
     "Recorder",
     "Signal",
     "SimulationResult",
     "check_state",
     "plant_rhs",
-    "rk4_step",
     "simulate",
     "simulate_adaptive",
 ]

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..control.controller import ControllerParams
+from ..engine import CLOSED_LOOP_SIGNALS, Case, run_case
 from ..environment import Environment
 from ..progress import ProgressMeter
 from ..vehicles.rigid_body import VehicleParams
@@ -24,15 +25,6 @@ __all__ = ["CLOSED_LOOP_SIGNALS", "Measurement", "simulate_closed_loop"]
 
 Array = NDArray[np.float64]
 Measurement = Callable[[float, Array], ArrayLike]
-
-
-def __getattr__(name: str) -> object:
-    # the signal table lives with the loop's log layout; re-exported lazily (no import cycle)
-    if name == "CLOSED_LOOP_SIGNALS":
-        from ..engine import CLOSED_LOOP_SIGNALS
-
-        return CLOSED_LOOP_SIGNALS
-    raise AttributeError(name)
 
 
 def simulate_closed_loop(
@@ -94,7 +86,5 @@ def simulate_closed_loop(
     ParameterError
         For a bad argument.
     """
-    from ..engine import Case, run_case
-
     case = Case(vehicle, path, params, eta0, nu0, t_final, env, windows, measurement)
     return run_case(case, decimation=decimation, engine=engine, progress=progress)

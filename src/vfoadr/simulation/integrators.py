@@ -1,8 +1,10 @@
-"""Integration of the plant, outside the model (SPEC §2).
+"""Integration of the plant alone, outside the controller (SPEC §2).
 
-The default is classic fixed-step RK4 with the input held over each step (sample-and-hold). An
-adaptive ``scipy.integrate.solve_ivp`` integration of the same sample-and-hold system serves as
-the reference in tests.
+The default is classic fixed-step RK4 with the input held over each step (sample-and-hold), the
+same compiled step the closed loop uses (:func:`vfoadr.core.loop.rk4_step` on
+:func:`vfoadr.core.rigid_body.rhs`). An adaptive ``scipy.integrate.solve_ivp`` integration of the
+same sample-and-hold system serves as the reference in tests. A wrench given as a user function
+is sampled at every t_k and held over the step, like the input.
 """
 
 from __future__ import annotations
@@ -13,19 +15,20 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..environment import Environment
+from ..core import rigid_body
+from ..core.status import COS_THETA_MIN, STATUS_NAMES, STATUS_OK, state_status, stop_message
+from ..environment import ConstantWrench, Environment
 from ..errors import DivergenceError, ParameterError, SingularityError
-from ..geometry import eta_dot
 from ..progress import NoProgress, ProgressMeter
-from ..vehicles.rigid_body import VehicleParams, vehicle_dynamics
+from ..vehicles.rigid_body import VehicleParams
 from .results import ETA, NU, TAU, Recorder, SimulationResult
 
 __all__ = [
     "COS_THETA_MIN",
+    "Plant",
     "TauLaw",
     "check_state",
     "plant_rhs",
-    "rk4_step",
     "simulate",
     "simulate_adaptive",
 ]
@@ -33,14 +36,61 @@ __all__ = [
 Array = NDArray[np.float64]
 TauLaw = Callable[[float, Array, Array], ArrayLike]
 
-#: The run stops when |cos θ| falls below this (SPEC §1, Remark 1 of the paper).
-COS_THETA_MIN = 1e-6
+
+class Plant:
+    """A vehicle and its environment packed once for the core: ẋ and RK4 steps from Python.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+    env : Environment, optional
+    h : float
+        Step, for sampling a current given as a function of time at the RK4 stage times.
+    t_final : float
+        Horizon of that sampling.
+    """
+
+    def __init__(
+        self,
+        vehicle: VehicleParams,
+        env: Environment | None = None,
+        h: float = 1e-3,
+        t_final: float = 0.0,
+    ) -> None:
+        self.row, self.grid = rigid_body.pack(vehicle, env, h, t_final)
+        wrench = None if env is None else env.wrench
+        self._wrench = None if wrench is None or isinstance(wrench, ConstantWrench) else wrench
+        self._dx = np.zeros(rigid_body.NX)
+        self._K = np.zeros(5 * rigid_body.NX)
+        self._u = np.zeros(rigid_body.NU)
+
+    def hold(self, t: float, x: Array) -> None:
+        """Sample a user wrench at (t, η, ν) and hold it until the next call."""
+        if self._wrench is not None:
+            w = np.asarray(self._wrench(t, x[:6].copy(), x[6:12].copy()), dtype=float)
+            self.row[rigid_body.ROW.slice("WRENCH")] = w.reshape(6)
+
+    def rhs(self, t: float, x: ArrayLike, tau: ArrayLike) -> Array:
+        """ẋ = [η̇, ν̇] at (t, x) with the command τ (Γ applied by the plant)."""
+        xx = np.ascontiguousarray(x, dtype=float)
+        self._u[:] = tau
+        rigid_body.rhs(self.row, self.grid, float(t), xx, 0, self._u, self._dx, 0, self._dx)
+        return self._dx.copy()
+
+    def step(self, t: float, x: Array, tau: ArrayLike, h: float) -> None:
+        """Advance x from t to t + h in place (RK4, τ held)."""
+        from ..core.loop import rk4_step
+
+        self._u[:] = tau
+        rk4_step(self.row, self.grid, float(t), float(h), x, self._u, self._K)
 
 
 def plant_rhs(
     t: float, x: Array, tau: Array, params: VehicleParams, env: Environment | None
 ) -> Array:
-    """Right-hand side of the plant state x = [η, ν] (12,).
+    """Right-hand side of the plant state x = [η, ν] (12,), from the compiled core.
+
+    Packs the vehicle on every call; for many calls build a :class:`Plant` once.
 
     Parameters
     ----------
@@ -53,43 +103,37 @@ def plant_rhs(
     params : VehicleParams
         Vehicle.
     env : Environment or None
-        Disturbances.
+        Disturbances (a current given as a function of time is evaluated at t).
 
     Returns
     -------
     ndarray, shape (12,)
     """
-    eta, nu = x[:6], x[6:]
-    out = np.empty(12)
-    out[:6] = eta_dot(eta, nu)
-    out[6:] = vehicle_dynamics(t, eta, nu, tau, params, env)
-    return out
+    plant = Plant(params, _at_time(env, t))
+    plant.hold(t, np.asarray(x, dtype=float))
+    return plant.rhs(t, x, tau)
 
 
-def rk4_step(f: Callable[[float, Array], Array], t: float, x: Array, h: float) -> Array:
-    """One classic fourth-order Runge-Kutta step of ẋ = f(t, x).
+def _at_time(env: Environment | None, t: float) -> Environment | None:
+    # a function-of-time current frozen at t, for a single evaluation of the plant
+    from ..environment import ConstantCurrent, GaussMarkovCurrent
 
-    Parameters
-    ----------
-    f : callable
-        Right-hand side ``f(t, x)``.
-    t : float
-        Current time.
-    x : ndarray
-        Current state.
-    h : float
-        Step.
+    if env is None or env.current is None:
+        return env
+    if isinstance(env.current, ConstantCurrent | GaussMarkovCurrent):
+        return env
+    v, a = env.current(t)
+    return Environment(
+        current=_Frozen(np.asarray(v, float), np.asarray(a, float)), wrench=env.wrench
+    )
 
-    Returns
-    -------
-    ndarray
-        State at ``t + h``.
-    """
-    k1 = f(t, x)
-    k2 = f(t + 0.5 * h, x + 0.5 * h * k1)
-    k3 = f(t + 0.5 * h, x + 0.5 * h * k2)
-    k4 = f(t + h, x + h * k3)
-    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+class _Frozen:
+    def __init__(self, v: Array, a: Array) -> None:
+        self.v, self.a = v, a
+
+    def __call__(self, t: float) -> tuple[Array, Array]:
+        return self.v, self.a
 
 
 def check_state(t: float, x: Array) -> str | None:
@@ -98,7 +142,7 @@ def check_state(t: float, x: Array) -> str | None:
     Parameters
     ----------
     t : float
-        Time (s), for the message.
+        Time (s).
     x : ndarray
         State whose first 12 entries are η and ν.
 
@@ -107,12 +151,8 @@ def check_state(t: float, x: Array) -> str | None:
     str or None
         ``"non-finite"`` or ``"pitch-singularity"``.
     """
-    if not np.all(np.isfinite(x)):
-        return "non-finite"
-    # θ is continuous, so leaving (−π/2, π/2) between two samples means it passed ±π/2
-    if abs(math.cos(x[4])) < COS_THETA_MIN or not abs(x[4]) < 0.5 * math.pi:
-        return "pitch-singularity"
-    return None
+    st = state_status(np.ascontiguousarray(x, dtype=float))
+    return None if st == STATUS_OK else STATUS_NAMES[int(st)]
 
 
 def raise_stop(cause: str, t: float, x: Array, result: SimulationResult) -> None:
@@ -132,20 +172,8 @@ def raise_stop(cause: str, t: float, x: Array, result: SimulationResult) -> None
     result.attrs["status"] = "stopped"
     result.attrs["stop_reason"] = cause
     result.attrs["stop_time"] = t
-    if cause == "pitch-singularity":
-        raise SingularityError(
-            f"pitch singularity at t = {t:.4f} s: |cos θ| < {COS_THETA_MIN:g} "
-            f"(θ = {x[4]:.6f} rad); Euler angles are undefined there (Remark 1)",
-            time=t,
-            cause=cause,
-            result=result,
-        )
-    raise DivergenceError(
-        f"state became non-finite at t = {t:.4f} s (the closed loop or the plant blew up)",
-        time=t,
-        cause=cause,
-        result=result,
-    )
+    cls = SingularityError if cause == "pitch-singularity" else DivergenceError
+    raise cls(stop_message(cause, t), time=t, cause=cause, result=result)
 
 
 def _check_common(
@@ -236,6 +264,7 @@ def simulate(
     rec = Recorder((ETA, NU, TAU), n + 2, decimation)
     attrs = {"vehicle": vehicle.name, "h": h, "integrator": "rk4", "status": "completed"}
     x = np.concatenate([eta0, nu0])
+    plant = Plant(vehicle, env, h, t_final)
     meter.start(n, "simulate")
     try:
         for k in range(n + 1):
@@ -246,7 +275,8 @@ def simulate(
                 rec.record(t, {"eta": x[:6], "nu": x[6:], "tau": applied})
             if k == n:
                 break
-            x = rk4_step(lambda s, y, tau_k=tau_k: plant_rhs(s, y, tau_k, vehicle, env), t, x, h)
+            plant.hold(t, x)
+            plant.step(t, x, tau_k, h)
             cause = check_state(t + h, x)
             if cause is not None:
                 raise_stop(cause, t + h, x, rec.result(attrs))
@@ -296,6 +326,16 @@ def simulate_adaptive(
     law = _tau_law(tau)
     rec = Recorder((ETA, NU, TAU), n + 1)
     x = np.concatenate([eta0, nu0])
+    cur = None if env is None else env.current
+    from ..environment import ConstantCurrent, GaussMarkovCurrent
+
+    if cur is not None and not isinstance(cur, ConstantCurrent | GaussMarkovCurrent):
+        raise ParameterError(
+            "env.current",
+            "the adaptive reference takes a constant or Gauss-Markov current (a function of time "
+            "is sampled at RK4 stage times only)",
+        )
+    plant = Plant(vehicle, env, h, t_final)
     attrs = {
         "vehicle": vehicle.name,
         "h": h,
@@ -308,8 +348,9 @@ def simulate_adaptive(
         rec.record(t, {"eta": x[:6], "nu": x[6:], "tau": vehicle.gamma * tau_k})
         if k == n:
             break
+        plant.hold(t, x)
         sol = solve_ivp(
-            lambda s, y, tau_k=tau_k: plant_rhs(s, y, tau_k, vehicle, env),
+            lambda s, y, tau_k=tau_k: plant.rhs(s, y, tau_k),
             (t, t + h),
             x,
             method=method,

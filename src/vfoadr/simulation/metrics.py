@@ -2,13 +2,13 @@
 
 Window averages are means over the controller samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖,
 |e_φ|, |e_θa|, |e_ψa|, ‖ν_c‖ and ‖Γτ‖; ultimate bounds are the sup over t ∈ [t₁, t₂] of ‖e_2π‖ =
-‖[e_p; e_o]‖ and ‖e_p‖. The closed loop accumulates them over every sample
-(:class:`MetricAccumulator`); :func:`table2_metrics` computes the same from a logged result.
+‖[e_p; e_o]‖ and ‖e_p‖. The closed loop accumulates them over every sample with
+:func:`vfoadr.core.metrics.add`; :func:`table2_metrics` feeds the same function from a logged
+result.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -16,12 +16,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..core import metrics as _core_metrics
 from .results import SimulationResult
 
 __all__ = [
     "METRIC_LABELS",
     "PAPER_TABLE2",
-    "MetricAccumulator",
     "Windows",
     "distance_to_path",
     "table2_metrics",
@@ -29,6 +29,7 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+window_label = _core_metrics.window_label
 
 #: Signal keys of the window averages and how the paper names them.
 METRIC_LABELS: dict[str, str] = {
@@ -68,11 +69,6 @@ PAPER_TABLE2: dict[str, Any] = {
 }
 
 
-def window_label(t1: float, t2: float) -> str:
-    """Label ``"(t1, t2]"`` of an averaging window."""
-    return f"({t1:g}, {t2:g}]"
-
-
 @dataclass(frozen=True)
 class Windows:
     """Metric windows.
@@ -93,81 +89,6 @@ class Windows:
     t_off: float | None = None
 
 
-class MetricAccumulator:
-    """Running sums for the Table-2 metrics, fed once per controller sample.
-
-    Parameters
-    ----------
-    windows : Windows
-        Where to average and where to take the sup.
-    """
-
-    def __init__(self, windows: Windows) -> None:
-        self.windows = windows
-        self._sums = np.zeros((len(windows.averages), len(METRIC_LABELS)))
-        self._counts = np.zeros(len(windows.averages), dtype=np.int64)
-        self._sup_e2pi = -math.inf
-        self._sup_ep = -math.inf
-        self.freeze_count = 0
-        self.freeze_after_t_off = 0
-
-    def add(
-        self,
-        t: float,
-        e_p: Array,
-        e_o: Array,
-        e_theta_a: float,
-        e_psi_a: float,
-        nu_c: Array,
-        tau_applied: Array,
-        frozen: bool,
-    ) -> None:
-        """Account for one sample (arguments as in :class:`~vfoadr.control.StepDiagnostics`)."""
-        ep2 = float(e_p @ e_p)
-        eo2 = float(e_o @ e_o)
-        for i, (t1, t2) in enumerate(self.windows.averages):
-            if t1 < t <= t2:
-                self._sums[i] += (
-                    math.sqrt(ep2),
-                    math.sqrt(eo2),
-                    abs(e_o[0]),
-                    abs(e_theta_a),
-                    abs(e_psi_a),
-                    math.sqrt(float(nu_c @ nu_c)),
-                    math.sqrt(float(tau_applied @ tau_applied)),
-                )
-                self._counts[i] += 1
-        s1, s2 = self.windows.sup
-        if s1 <= t <= s2:
-            self._sup_e2pi = max(self._sup_e2pi, math.sqrt(ep2 + eo2))
-            self._sup_ep = max(self._sup_ep, math.sqrt(ep2))
-        if frozen:
-            self.freeze_count += 1
-            if t > self.windows.t_off:
-                self.freeze_after_t_off += 1
-
-    def result(self) -> dict[str, Any]:
-        """The metrics as a JSON-serialisable dict (NaN where a window saw no sample)."""
-        means = {}
-        for i, (t1, t2) in enumerate(self.windows.averages):
-            c = self._counts[i]
-            vals = self._sums[i] / c if c else np.full(len(METRIC_LABELS), math.nan)
-            means[window_label(t1, t2)] = {
-                k: float(v) for k, v in zip(METRIC_LABELS, vals, strict=True)
-            }
-        nan_if_empty = lambda v: v if v != -math.inf else math.nan  # noqa: E731
-        return {
-            "window_means": means,
-            "sup": {
-                "e_2pi": nan_if_empty(self._sup_e2pi),
-                "e_p": nan_if_empty(self._sup_ep),
-                "window": window_label(*self.windows.sup).replace("(", "["),
-            },
-            "freeze_count": int(self.freeze_count),
-            "freeze_after_t_off": int(self.freeze_after_t_off),
-        }
-
-
 def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> dict[str, Any]:
     """Table-2 metrics computed from a logged closed-loop result.
 
@@ -185,12 +106,20 @@ def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> 
     -------
     dict
     """
-    acc = MetricAccumulator(windows or Windows())
-    e_p, e_o, aux = result["e_p"], result["e_o"], result["e_aux"]
-    nu_c, tau, flags = result["nu_c"], result["tau"], result["flags"]
+    from ..core import metrics as core
+    from ..core.outputs import COMMON
+
+    w = windows or Windows()
+    t_off = w.t_off if w.t_off is not None else float(result.attrs.get("t_off", 1.0))
+    P = core.pack(w, t_off)
+    m = np.zeros(core.ACC.size)
+    core.reset(m)
+    cols = [result[name] for name in ("tau", "nu_c", "e_p", "e_o", "e_aux", "flags")]
+    rows = np.ascontiguousarray(np.concatenate(cols, axis=1))
+    assert rows.shape[1] == COMMON.size
     for k, t in enumerate(result.t):
-        acc.add(float(t), e_p[k], e_o[k], aux[k, 0], aux[k, 1], nu_c[k], tau[k], flags[k, 0] > 0.5)
-    return acc.result()
+        core.add(P, float(t), rows[k], m)
+    return core.decode(m, w)
 
 
 def distance_to_path(result: SimulationResult, path: Any) -> Array:

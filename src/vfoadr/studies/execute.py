@@ -2,21 +2,21 @@
 
 ``run_chunk(base, tasks, series_every, trajectories)`` is a plain top-level function of plain
 data, so it can be shipped to a process pool or a Dask worker unchanged. Inside, the runs of a
-chunk that the compiled engine covers go through one batched kernel call; the others run on the
-numpy reference. Each run comes back as a row (inputs, metrics, status) plus its e_p(t) series.
+chunk go through one :func:`vfoadr.engine.run_batch` call (compiled loops in parallel; a case
+the loop cannot compile runs it in Python around the compiled core). Each run comes back as a
+row (inputs, metrics, status) plus its e_p(t) series.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
-import math
 import multiprocessing
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
-from ..errors import ScenarioError, SimulationError, VfoadrError
+from ..errors import ScenarioError, VfoadrError
 
 __all__ = [
     "DaskExecutor",
@@ -121,37 +121,18 @@ def run_chunk(
     """
     from ..engine import Case, run_batch
     from ..scenarios.loader import scenario_from_dict
-    from ..scenarios.runner import choose_engine, run_scenario
 
     rows: list[dict[str, Any] | None] = [None] * len(tasks)
-    fast: list[tuple[int, Any]] = []
+    built: list[tuple[int, Any]] = []
     for j, task in enumerate(tasks):
         try:
             sc = scenario_from_dict(base, task[3], source=f"run {task[0]}")
-            b = sc.build()
-            which, _ = choose_engine(b, "auto")
+            built.append((j, sc.build()))
         except VfoadrError as exc:
             rows[j] = _row(task, "invalid", str(exc), None, "-", None)
             rows[j]["_series"] = None  # type: ignore[index]
-            continue
-        if which == "fast":
-            fast.append((j, b))
-            continue
-        run = run_scenario(sc, engine="reference", built=b)
-        err: SimulationError | None = run.error
-        rows[j] = _row(
-            task,
-            "completed" if err is None else err.cause,
-            None if err is None else str(err),
-            None if err is None else err.time,
-            "reference",
-            run.metrics,
-        )
-        rows[j]["_series"] = _series(run.result, series_every)  # type: ignore[index]
-        if trajectories:
-            rows[j]["_result"] = run.result  # type: ignore[index]
-    if fast:
-        dec = max(1, min(round(series_every / b.params.h) for _, b in fast))
+    if built:
+        dec = max(1, min(round(series_every / b.params.h) for _, b in built))
         cases = [
             Case(
                 b.vehicle,
@@ -164,19 +145,19 @@ def run_chunk(
                 b.windows,
                 b.measurement_model(),
             )
-            for _, b in fast
+            for _, b in built
         ]
         br = run_batch(cases, log=True, decimation=dec)
-        for (j, _b), st, t_stop, m, res in zip(
-            fast, br.status, br.stop_time, br.metrics, br.results or [], strict=True
-        ):
-            reason = (
-                None
-                if st == "completed"
-                else (f"{st} at t = {t_stop:.4f} s" if math.isfinite(t_stop) else st)
-            )
+        for k, (j, _b) in enumerate(built):
+            st = br.status[k]
+            res = (br.results or [])[k]
             rows[j] = _row(
-                tasks[j], st, reason, None if st == "completed" else float(t_stop), "fast", m
+                tasks[j],
+                st,
+                br.reasons[k],
+                None if st == "completed" else float(br.stop_time[k]),
+                br.engines[k],
+                br.metrics[k],
             )
             rows[j]["_series"] = _series(res, series_every)  # type: ignore[index]
             if trajectories:

@@ -1,9 +1,10 @@
-"""Generic 6-DoF rigid-body vehicle model (SPEC §2; Fossen 2021, ch. 3, 6 and 10).
+"""Parameters of the generic 6-DoF rigid-body vehicle (SPEC §2; Fossen 2021, ch. 3, 6 and 10).
 
     M ν̇ + C(ν) ν + D(ν) ν + g(η) = Γ τ + τ_ext,
 
-with M = M_RB + M_A. The parameters are a frozen :class:`VehicleParams`; the dynamics are the pure
-function :func:`vehicle_dynamics`. With an ocean current the model is Fossen's (2021, eq. 10.1)
+with M = M_RB + M_A. The parameters are a frozen :class:`VehicleParams`; the equations are the
+plant of the compiled core, :func:`vfoadr.core.rigid_body.rhs`. With an ocean current the model
+is Fossen's (2021, eq. 10.1)
 
     M_RB ν̇ + C_RB(ν) ν + M_A ν̇_r + C_A(ν_r) ν_r + D(ν_r) ν_r + g(η) = Γ τ + τ_ext,
 
@@ -21,21 +22,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..geometry import Hmtrx, cross3, skew
+from ..geometry import Hmtrx
 
 if TYPE_CHECKING:
-    from ..environment import Environment
+    pass
 
 __all__ = [
     "CrossFlowDrag",
     "VehicleParams",
-    "coriolis_force",
-    "damping_force",
-    "gvect",
     "kinetic_energy",
-    "m2c",
     "rigid_body_mass_matrix",
-    "vehicle_dynamics",
 ]
 
 Array = NDArray[np.float64]
@@ -150,31 +146,6 @@ class CrossFlowDrag:
         x.setflags(write=False)
         object.__setattr__(self, "_x", x)
         object.__setattr__(self, "_k", 0.5 * self.rho * self.diameter * self.cd * dx)
-
-    def force(self, nu_r: Array) -> Array:
-        """Cross-flow drag wrench (6,) for the relative velocity ``nu_r``.
-
-        Parameters
-        ----------
-        nu_r : ndarray, shape (6,)
-            Relative body velocity.
-
-        Returns
-        -------
-        ndarray, shape (6,)
-        """
-        x = self._x
-        v = nu_r[1] + x * nu_r[5]
-        w = nu_r[2] - x * nu_r[4]
-        speed = np.sqrt(v * v + w * w)
-        fy = -self._k * speed * v
-        fz = -self._k * speed * w
-        out = np.zeros(6)
-        out[1] = fy.sum()
-        out[2] = fz.sum()
-        out[4] = -(x * fz).sum()
-        out[5] = (x * fy).sum()
-        return out
 
 
 @dataclass(frozen=True)
@@ -313,112 +284,6 @@ class VehicleParams:
         return VehicleParams(**fields)
 
 
-def m2c(M: ArrayLike, nu: ArrayLike) -> Array:
-    """Coriolis-centripetal matrix C(ν) from a 6×6 mass matrix (Fossen 2021, eq. 3.46; ``m2c``).
-
-    C(ν) = [[0, −S(M11 ν1 + M12 ν2)], [−S(M11 ν1 + M12 ν2), −S(M21 ν1 + M22 ν2)]], built from the
-    symmetric part of M. νᵀ C(ν) ν = 0 for every ν.
-
-    Parameters
-    ----------
-    M : array_like, shape (6, 6)
-        Mass matrix (rigid-body, added or total).
-    nu : array_like, shape (6,)
-        Body velocity.
-
-    Returns
-    -------
-    ndarray, shape (6, 6)
-    """
-    M_arr = np.asarray(M, dtype=float)
-    M_sym = 0.5 * (M_arr + M_arr.T)
-    v = np.asarray(nu, dtype=float)
-    a1 = M_sym[:3, :3] @ v[:3] + M_sym[:3, 3:] @ v[3:]
-    a2 = M_sym[3:, :3] @ v[:3] + M_sym[3:, 3:] @ v[3:]
-    C = np.zeros((6, 6))
-    C[:3, 3:] = -skew(a1)
-    C[3:, :3] = -skew(a1)
-    C[3:, 3:] = -skew(a2)
-    return C
-
-
-def coriolis_force(M: Array, nu: Array) -> Array:
-    """C(ν) ν for the ``m2c`` form of :func:`m2c`, without building the matrix.
-
-    C(ν) ν = [ω × a₁; v × a₁ + ω × a₂], a₁ = M11 v + M12 ω, a₂ = M21 v + M22 ω.
-
-    Parameters
-    ----------
-    M : ndarray, shape (6, 6)
-        Symmetric mass matrix.
-    nu : ndarray, shape (6,)
-        Body velocity.
-
-    Returns
-    -------
-    ndarray, shape (6,)
-    """
-    a = M @ nu
-    v, w = nu[:3], nu[3:]
-    out = np.empty(6)
-    out[:3] = cross3(w, a[:3])
-    out[3:] = cross3(v, a[:3]) + cross3(w, a[3:])
-    return out
-
-
-def damping_force(params: VehicleParams, nu_r: Array) -> Array:
-    """D(ν_r) ν_r = D_l ν_r + D_q |ν_r| ν_r (+ cross-flow drag).
-
-    Parameters
-    ----------
-    params : VehicleParams
-        Vehicle parameters.
-    nu_r : ndarray, shape (6,)
-        Relative body velocity.
-
-    Returns
-    -------
-    ndarray, shape (6,)
-    """
-    out = params.D_l @ nu_r + params.D_q * np.abs(nu_r) * nu_r
-    if params.crossflow is not None:
-        # force() is the drag acting on the body; D(ν_r)ν_r is its negative
-        out = out - params.crossflow.force(nu_r)
-    return out
-
-
-def gvect(W: float, B: float, theta: float, phi: float, r_g: Array, r_b: Array) -> Array:
-    """Restoring forces and moments g(η) (Fossen 2021, eq. 4.6; ``gvect``), NED (z down).
-
-    Parameters
-    ----------
-    W, B : float
-        Weight and buoyancy (N).
-    theta, phi : float
-        Pitch and roll (rad).
-    r_g, r_b : ndarray, shape (3,)
-        CG and CB in {B} (m).
-
-    Returns
-    -------
-    ndarray, shape (6,)
-    """
-    sth, cth = math.sin(theta), math.cos(theta)
-    sphi, cphi = math.sin(phi), math.cos(phi)
-    xg, yg, zg = r_g
-    xb, yb, zb = r_b
-    return np.array(
-        [
-            (W - B) * sth,
-            -(W - B) * cth * sphi,
-            -(W - B) * cth * cphi,
-            -(yg * W - yb * B) * cth * cphi + (zg * W - zb * B) * cth * sphi,
-            (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cphi,
-            -(xg * W - xb * B) * cth * sphi - (yg * W - yb * B) * sth,
-        ]
-    )
-
-
 def kinetic_energy(params: VehicleParams, nu: ArrayLike) -> Array | float:
     """Kinetic energy ½ νᵀ M ν (J) of the body and its added fluid.
 
@@ -436,61 +301,3 @@ def kinetic_energy(params: VehicleParams, nu: ArrayLike) -> Array | float:
     nu = np.asarray(nu, dtype=float)
     e = 0.5 * np.einsum("...i,ij,...j->...", nu, params.M, nu)
     return float(e) if np.ndim(e) == 0 else e
-
-
-def vehicle_dynamics(
-    t: float,
-    eta: Array,
-    nu: Array,
-    tau: Array,
-    params: VehicleParams,
-    env: Environment | None = None,
-) -> Array:
-    """Body acceleration ν̇ = f(t, η, ν, τ) of the 6-DoF model (module docstring).
-
-    Parameters
-    ----------
-    t : float
-        Time (s).
-    eta : ndarray, shape (6,)
-        Configuration [x, y, z, φ, θ, ψ].
-    nu : ndarray, shape (6,)
-        Body velocity [u, v, w, p, q, r].
-    tau : ndarray, shape (6,)
-        Generalised control force before Γ (Γ τ is applied).
-    params : VehicleParams
-        Vehicle parameters.
-    env : Environment, optional
-        Ocean current and external wrench; ``None`` for calm conditions.
-
-    Returns
-    -------
-    ndarray, shape (6,)
-        ν̇.
-    """
-    phi, theta, psi = eta[3], eta[4], eta[5]
-    rhs = params.gamma * tau - gvect(params.W, params.B, theta, phi, params.r_g, params.r_b)
-    if env is not None and env.current is not None:
-        from ..geometry import R as _R  # local: keeps the no-current path short
-
-        Vc, Vc_dot = env.current(t)
-        Rm = _R(phi, theta, psi)
-        vc_b = Rm.T @ Vc
-        nu_c = np.zeros(6)
-        nu_c[:3] = vc_b
-        nu_r = nu - nu_c
-        # d/dt (Rᵀ V_c) = −ω × (Rᵀ V_c) + Rᵀ V̇_c (the current is irrotational: no angular part)
-        nu_c_dot = np.zeros(6)
-        nu_c_dot[:3] = -cross3(nu[3:], vc_b) + Rm.T @ Vc_dot
-        rhs = (
-            rhs
-            - coriolis_force(params.M_RB, nu)
-            - coriolis_force(params.M_A, nu_r)
-            - damping_force(params, nu_r)
-            + params.M_A @ nu_c_dot
-        )
-    else:
-        rhs = rhs - coriolis_force(params.M, nu) - damping_force(params, nu)
-    if env is not None and env.wrench is not None:
-        rhs = rhs + np.asarray(env.wrench(t, eta, nu), dtype=float)
-    return params.M_inv @ rhs
