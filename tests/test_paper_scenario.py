@@ -33,12 +33,8 @@ def cli_paper_helix(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def synthetic_runs():
-    # the 1 ms run on the numpy reference (the oracle), the others on the default engine
     return {
-        h: run_scenario(
-            load_scenario("paper-helix-synthetic", {"simulation.h": h}),
-            engine="reference" if h == 0.001 else "auto",
-        )
+        h: run_scenario(load_scenario("paper-helix-synthetic", {"simulation.h": h}))
         for h in (0.0005, 0.001, 0.002)
     }
 
@@ -86,8 +82,39 @@ def test_paper_helix_on_airship_reproduces_the_claims(cli_paper_helix):
 
 def test_paper_helix_synthetic_reproduces_the_claims(synthetic_runs):
     run = synthetic_runs[0.001]
-    assert run.completed and run.engine == "reference"
+    assert run.completed and run.engine == "fast"
     check_paper_claims(run.metrics)
+
+
+@pytest.mark.slow
+def test_core_matches_the_numpy_oracle_over_the_whole_paper_scenario(synthetic_runs):
+    # 100 s at 1 ms through the independent numpy implementation (tests/oracle): every Table-2
+    # metric, the freeze counts included, through the drift compensation's switch-on at 50 s
+    from oracle.closed_loop import run as oracle_run
+
+    b = synthetic_runs[0.001].built
+    w = b.windows
+    orc = oracle_run(
+        b.vehicle,
+        b.path,
+        b.params,
+        b.eta0,
+        b.nu0,
+        t_final=b.t_final,
+        env=b.env,
+        windows=w.averages,
+        sup=w.sup,
+        t_off=w.t_off,
+    )
+    m, mo = synthetic_runs[0.001].metrics, orc.metrics
+    for win in (EARLY, LATE):
+        assert m["window_means"][win] == pytest.approx(mo["window_means"][win], rel=1e-7)
+    assert m["sup"]["e_2pi"] == pytest.approx(mo["sup"]["e_2pi"], rel=1e-7)
+    assert m["sup"]["e_p"] == pytest.approx(mo["sup"]["e_p"], rel=1e-7)
+    assert (m["freeze_count"], m["freeze_after_t_off"]) == (
+        mo["freeze_count"],
+        mo["freeze_after_t_off"],
+    )
 
 
 def test_synthetic_metrics_converge_in_h(synthetic_runs):

@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from vfoadr.geometry import J, J_inv, unwrap_to, wrap_angle
+
 from .adr import adr_law
 from .eso import eso_derivative
 from .roll import roll_command
@@ -44,7 +45,6 @@ from .vfo import (
     field_derivative,
     path_frame,
 )
-
 
 Array = NDArray[np.float64]
 

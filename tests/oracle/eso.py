@@ -18,6 +18,7 @@ __all__ = ["eso_derivative", "eso_gains"]
 
 Array = NDArray[np.float64]
 
+
 def eso_gains(omega_o: Array) -> Array:
     """Observer gains placing all three poles of each channel at −ω_o.
 

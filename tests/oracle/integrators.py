@@ -16,9 +16,7 @@ Array = NDArray[np.float64]
 COS_THETA_MIN = 1e-6
 
 
-def plant_rhs(
-    t: float, x: Array, tau: Array, params, env
-) -> Array:
+def plant_rhs(t: float, x: Array, tau: Array, params, env) -> Array:
     """Right-hand side of the plant state x = [η, ν] (12,).
 
     Parameters

@@ -78,9 +78,7 @@ class MetricAccumulator:
         for i, (t1, t2) in enumerate(self.averages):
             c = self._counts[i]
             vals = self._sums[i] / c if c else np.full(len(LABELS), math.nan)
-            means[window_label(t1, t2)] = {
-                k: float(v) for k, v in zip(LABELS, vals, strict=True)
-            }
+            means[window_label(t1, t2)] = {k: float(v) for k, v in zip(LABELS, vals, strict=True)}
         nan_if_empty = lambda v: v if v != -math.inf else math.nan  # noqa: E731
         return {
             "window_means": means,

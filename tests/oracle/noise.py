@@ -11,8 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
-
+from numpy.typing import NDArray
 
 __all__ = ["measure", "normal_at", "splitmix64"]
 

@@ -3,9 +3,9 @@ import math
 import numpy as np
 import pytest
 
+from oracle.plant import coriolis_force, gvect, m2c, vehicle_dynamics
 from vfoadr.errors import ParameterError
 from vfoadr.geometry import Hmtrx
-from oracle.plant import coriolis_force, gvect, m2c, vehicle_dynamics
 from vfoadr.simulation import plant_rhs
 from vfoadr.vehicles import (
     VehicleParams,

@@ -58,7 +58,7 @@ class ScenarioRun:
     result: SimulationResult
     metrics: dict[str, Any]
     error: SimulationError | None = None
-    engine: str = "reference"
+    engine: str = "fast"
     files: list[Path] = field(default_factory=list)
     engine_note: str | None = None
 
