@@ -11,9 +11,7 @@ import numpy as np
 import pytest
 
 from vfoadr import plots
-from vfoadr.control import ControllerParams
-from vfoadr.control.scaling import CommandScaling
-from vfoadr.control.schedule import DeltaSchedule
+from vfoadr.control import CommandScaling, ControllerParams, DeltaSchedule
 from vfoadr.geometry import R
 from vfoadr.simulation.closed_loop import simulate_closed_loop
 from vfoadr.simulation.results import SimulationResult

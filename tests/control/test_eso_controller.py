@@ -184,6 +184,9 @@ def test_remark8_freeze_holds_previous_auxiliary_orientation():
         ({"B_hat": [1, 2]}, "B_hat"),
         ({"xi_d": 0.5}, "xi_d"),
         ({"h": 0.0}, "h"),
+        ({"eps_freeze": -1.0}, "eps_freeze"),
+        ({"t_off": float("nan")}, "t_off"),
+        ({"u_d": float("inf")}, "u_d"),
     ],
 )
 def test_bad_controller_parameters(kw, field):
@@ -192,3 +195,49 @@ def test_bad_controller_parameters(kw, field):
     assert info.value.name == field
     if field.startswith("omega_o"):
         assert "ω_o·h" in str(info.value) and "< 1" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [("k_p", -1.0), ("eps_freeze", -1.0), ("K", [6, 6, 6, 15, 0, 15]), ("xi_d", 0.5)],
+)
+def test_python_and_scenario_files_give_the_same_message(key, value):
+    # one declaration, one check: the constructor and the TOML schema say the same thing
+    from vfoadr.errors import ScenarioError
+    from vfoadr.scenarios import load_scenario
+
+    with pytest.raises(ParameterError) as py_err:
+        ControllerParams(**{key: value})
+    with pytest.raises(ScenarioError) as file_err:
+        load_scenario("paper-helix", {f"controller.{key}": value})
+    problem = py_err.value.problem
+    assert problem in str(file_err.value), (problem, str(file_err.value))
+
+
+def test_row_sections_hold_the_declared_values():
+    from vfoadr.core.vfo_adr_params import ROW, pack_params
+
+    p = ControllerParams(
+        K=(1, 2, 3, 4, 5, 6),
+        k_theta=3.5,
+        schedule=DeltaSchedule(0.5, 0.25, float("inf"), 2.0),
+        scaling=CommandScaling((0.1, 0.2, 0.3), None, 0.07),
+    )
+    row = pack_params(p, -1.0, np.ones(6))
+    np.testing.assert_array_equal(row[ROW.slice("K")], [1, 2, 3, 4, 5, 6])
+    assert row[ROW.at.K_THETA] == 3.5 and row[ROW.at.DELTA_O] == 0.25
+    assert row[ROW.at.T_SWITCH] == 1e300  # inf kept finite, compares the same
+    assert row[ROW.at.SCALING_ON] == 1.0 and row[ROW.at.A_MAX_ON] == 0.0
+    assert row[ROW.at.T_F] == 0.07 and row[ROW.at.SIGMA] == -1.0
+    np.testing.assert_allclose(row[ROW.slice("L3")], 80.0**3)
+    off = pack_params(ControllerParams(), 1.0, np.ones(6))
+    assert off[ROW.at.SCALING_ON] == 0.0
+
+
+def test_schema_keys_are_the_declared_fields():
+    import dataclasses
+
+    from vfoadr.scenarios.schema import ControllerSpec
+
+    declared = {f.name for f in dataclasses.fields(ControllerParams) if f.init} - {"h"}
+    assert set(ControllerSpec.model_fields) == declared

@@ -42,7 +42,10 @@ BAD = {
     "misspelled table": (BASE + "[controler]\nk_p = 2.0\n", "controler: unknown key"),
     "wrong type": (BASE + "[controller]\nk_p = 'fast'\n", "controller.k_p"),
     "negative gain": (BASE + "[controller]\nk_theta = -4.0\n", "controller.k_theta"),
-    "negative vector gain": (BASE + "[controller]\nK = [6, 6, 6, 15, -15, 15]\n", "K values"),
+    "negative vector gain": (
+        BASE + "[controller]\nK = [6, 6, 6, 15, -15, 15]\n",
+        "controller.K: entry 4 must be > 0",
+    ),
     "omega_o h too large": (
         BASE + "[controller]\nomega_o = 2000.0\n",
         "controller.omega_o[0]: ω_o·h = 2",

@@ -1,5 +1,6 @@
 """The VFO-ADR controller: parameters, the pure and stateful faces of the compiled step."""
 
+from ..core.vfo_adr_params import EULER_LIMIT, CommandScaling, DeltaSchedule, eso_gains
 from .controller import (
     ControllerParams,
     ControllerState,
@@ -10,9 +11,6 @@ from .controller import (
     controller_step,
     initial_state,
 )
-from .eso import EULER_LIMIT, eso_gains
-from .scaling import CommandScaling
-from .schedule import DeltaSchedule
 
 __all__ = [
     "EULER_LIMIT",

@@ -25,10 +25,9 @@ State (:class:`ControllerState`, a view of the core's state array)
 
 from __future__ import annotations
 
-import math
 import weakref
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 from typing import Any, Protocol
 
 import numpy as np
@@ -36,10 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core import vfo_adr as _core
 from ..core.status import STATUS_OK, stop_message
+from ..core.vfo_adr_params import ControllerParams
 from ..errors import DivergenceError, ParameterError
-from .eso import EULER_LIMIT, eso_gains
-from .scaling import CommandScaling
-from .schedule import DeltaSchedule
 
 __all__ = [
     "ControllerParams",
@@ -63,126 +60,6 @@ class LevelSurfacePath(Protocol):
     def evaluate(self, p: Array) -> tuple[Array, Array, Array]:
         """(s (2,), grad (2, 3), hess (2, 3, 3)) at the point p (3,)."""
         ...
-
-
-def _vec(name: str, value: ArrayLike, n: int, *, positive: bool) -> Array:
-    arr = np.array(value, dtype=float).reshape(-1)
-    if arr.size == 1:
-        arr = np.full(n, float(arr[0]))
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise ParameterError(name, f"must be {n} finite numbers (or one), got {value!r}")
-    if positive and np.any(arr <= 0):
-        i = int(np.argmin(arr))
-        raise ParameterError(f"{name}[{i}]", f"must be > 0, got {arr[i]!r}")
-    arr.setflags(write=False)
-    return arr
-
-
-@dataclass(frozen=True)
-class ControllerParams:
-    """Frozen parameters of the VFO-ADR controller (Table 1 of the paper by default).
-
-    Parameters
-    ----------
-    h : float
-        Sample time (s); the ESO and η_c are integrated with it (explicit Euler).
-    K : array_like, shape (6,)
-        ADR feedback gains (diagonal of K, in {B}).
-    B_hat : array_like, shape (6,)
-        Diagonal of B̂, the rough estimate of M⁻¹.
-    omega_o : array_like, shape (6,) or float
-        ESO bandwidths (rad/s); ω_o h must stay below :data:`~vfoadr.control.eso.EULER_LIMIT`.
-    k_phi, k_p, k_theta, k_psi : float
-        Roll, convergence, pitch and yaw gains (> 0).
-    xi_d : float
-        Motion strategy, +1 forward, −1 backward.
-    u_d : float
-        Desired speed along the path (m/s, > 0).
-    schedule : DeltaSchedule
-        Ramp-in of the drift compensation δ_p, δ_o.
-    t_off : float
-        The applied input is zero while t < t_off (s).
-    scaling : CommandScaling or None
-        Command scaling of §5.1, or ``None`` (off).
-    eps_freeze : float
-        Remark-8 threshold on ĥ*_x² + ĥ*_y².
-    """
-
-    h: float = 1e-3
-    K: Array = (6.0, 6.0, 6.0, 15.0, 15.0, 15.0)  # type: ignore[assignment]
-    B_hat: Array = (2.5, 0.75, 0.75, 0.3, 0.3, 0.3)  # type: ignore[assignment]
-    omega_o: Array = 80.0  # type: ignore[assignment]
-    k_phi: float = 5.0
-    k_p: float = 2.0
-    k_theta: float = 4.0
-    k_psi: float = 4.0
-    xi_d: float = 1.0
-    u_d: float = 0.1
-    schedule: DeltaSchedule = field(default_factory=DeltaSchedule)
-    t_off: float = 1.0
-    scaling: CommandScaling | None = None
-    eps_freeze: float = 1e-6
-    eso_gains: Array = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        set_ = object.__setattr__
-        if not (math.isfinite(self.h) and self.h > 0):
-            raise ParameterError("h", f"sample time must be > 0 s, got {self.h!r}")
-        set_(self, "K", _vec("K", self.K, 6, positive=True))
-        set_(self, "B_hat", _vec("B_hat", self.B_hat, 6, positive=True))
-        w = _vec("omega_o", self.omega_o, 6, positive=True)
-        if np.any(w * self.h >= EULER_LIMIT):
-            i = int(np.argmax(w))
-            raise ParameterError(
-                f"omega_o[{i}]",
-                f"ω_o·h = {w[i] * self.h:.3g} is too large for the explicit (Euler) ESO: need "
-                f"ω_o·h < {EULER_LIMIT:g} (poles 1 − ω_o h; unstable beyond 2), i.e. "
-                f"ω_o < {EULER_LIMIT / self.h:.4g} rad/s at h = {self.h:g} s",
-            )
-        set_(self, "omega_o", w)
-        for name in ("k_phi", "k_p", "k_theta", "k_psi", "u_d"):
-            v = float(getattr(self, name))
-            if not (math.isfinite(v) and v > 0):
-                raise ParameterError(name, f"must be a finite number > 0, got {v!r}")
-            set_(self, name, v)
-        if self.xi_d not in (1.0, -1.0):
-            raise ParameterError(
-                "xi_d", f"must be +1 (forward) or -1 (backward), got {self.xi_d!r}"
-            )
-        sch = self.schedule
-        for name in ("delta_p", "delta_o"):
-            v = getattr(sch, name)
-            if not (math.isfinite(v) and v >= 0):
-                raise ParameterError(f"schedule.{name}", f"must be finite and >= 0, got {v!r}")
-        if not (sch.time_constant > 0 and sch.t_switch >= 0):
-            raise ParameterError("schedule", "need time_constant > 0 and t_switch >= 0")
-        if not (math.isfinite(self.t_off) and self.t_off >= 0):
-            raise ParameterError("t_off", f"must be >= 0 s, got {self.t_off!r}")
-        if self.scaling is not None:
-            sc = self.scaling
-            if len(sc.nu_max) != 3 or any(not (v > 0 and math.isfinite(v)) for v in sc.nu_max):
-                raise ParameterError("scaling.nu_max", f"need 3 finite limits > 0, got {sc.nu_max}")
-            if sc.a_max is not None and (
-                len(sc.a_max) != 3 or any(not (v > 0 and math.isfinite(v)) for v in sc.a_max)
-            ):
-                raise ParameterError("scaling.a_max", f"need 3 finite limits > 0, got {sc.a_max}")
-            if not sc.T_f > 0:
-                raise ParameterError("scaling.T_f", f"must be > 0 s, got {sc.T_f!r}")
-        set_(self, "eso_gains", eso_gains(w))
-
-    def with_(self, **changes: object) -> ControllerParams:
-        """A validated copy with some fields replaced.
-
-        Parameters
-        ----------
-        **changes
-            Field names and values.
-
-        Returns
-        -------
-        ControllerParams
-        """
-        return replace(self, **changes)  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)

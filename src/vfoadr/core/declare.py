@@ -52,7 +52,7 @@ class Param:
     nested : type or None
         For a group: the parameter class it holds.
     optional : bool
-        For a group: whether it may be None (off).
+        Whether the value may be None (off); the row then has a presence flag ``<NAME>_ON``.
     """
 
     size: int = 1
@@ -75,6 +75,7 @@ def param(
     ge: float | None = None,
     choices: Sequence[float] | None = None,
     allow_inf: bool = False,
+    optional: bool = False,
     unit: str = "",
     doc: str = "",
     row: bool = True,
@@ -85,7 +86,7 @@ def param(
     ----------
     default : float or tuple
         Default value (a vector default is a tuple).
-    size, gt, ge, choices, allow_inf, unit, doc, row
+    size, gt, ge, choices, allow_inf, optional, unit, doc, row
         See :class:`Param`.
 
     Returns
@@ -94,7 +95,15 @@ def param(
     """
     meta = {
         _KEY: Param(
-            size, gt, ge, None if choices is None else tuple(choices), allow_inf, unit, doc, row
+            size,
+            gt,
+            ge,
+            None if choices is None else tuple(choices),
+            allow_inf,
+            unit,
+            doc,
+            row,
+            optional=optional,
         )
     }
     return dataclasses.field(default=default, metadata=meta)
@@ -138,7 +147,7 @@ def _bounds_text(p: Param) -> str:
     return " and ".join(parts)
 
 
-def check_value(name: str, value: Any, p: Param) -> float | tuple[float, ...]:
+def check_value(name: str, value: Any, p: Param) -> float | tuple[float, ...] | None:
     """The validated value of one parameter: a float, or a tuple of ``p.size`` floats.
 
     Parameters
@@ -157,6 +166,8 @@ def check_value(name: str, value: Any, p: Param) -> float | tuple[float, ...]:
     ParameterError
         Naming the field (and the index of a vector entry), what was wrong and what is allowed.
     """
+    if value is None and p.optional:
+        return None
     what = "a finite number" if not p.allow_inf else "a number (inf allowed)"
     if p.size > 1:
         try:
@@ -213,7 +224,9 @@ def check_fields(obj: Any) -> None:
                 raise ParameterError(f.name, f"must be a {p.nested.__name__} or None, got {v!r}")
             continue
         checked = check_value(f.name, v, p)
-        if p.size > 1:
+        if checked is None:
+            object.__setattr__(obj, f.name, None)
+        elif p.size > 1:
             arr = np.array(checked, dtype=float)
             arr.setflags(write=False)
             object.__setattr__(obj, f.name, arr)
@@ -244,6 +257,8 @@ def row_fields(cls: type) -> list[tuple[str, int]]:
                 out.append((f"{f.name.upper()}_ON", 1))
             out.extend(row_fields(p.nested))
         else:
+            if p.optional:
+                out.append((f"{f.name.upper()}_ON", 1))
             out.append((f.name.upper(), p.size))
     return out
 
@@ -272,5 +287,9 @@ def pack_fields(obj: Any, layout: Any, row: NDArray[np.float64]) -> None:
             if v is not None:
                 pack_fields(v, layout, row)
             continue
+        if p.optional:
+            row[layout.slice(f"{f.name.upper()}_ON")] = 0.0 if v is None else 1.0
+            if v is None:
+                continue
         arr = np.asarray(v, dtype=float).reshape(-1)
         row[layout.slice(f.name.upper())] = np.where(arr == math.inf, 1e300, arr)

@@ -16,7 +16,7 @@ module):
     at the measured position (s (2), ∇s (6), Hessians (18), from the generated ``path_eval``),
     the state ``cs`` updated in place, the outputs written to ``out``.
 ``pack(params, sigma, gamma)``
-    The parameter row (Python).
+    The parameter row (Python), from the declarations in :mod:`vfoadr.core.vfo_adr_params`.
 
 The step order inside :func:`step` is SPEC §5.2's: ADR law on the previous estimates, the ESO
 right-hand side before its update, the VFO field and its derivative (Appendix A), the auxiliary
@@ -27,50 +27,20 @@ updates of η_c and x̂.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from ._jit import kernel
 from .layout import Layout
 from .outputs import extend
 from .rigid_body import rotation
+from .vfo_adr_params import ROW, pack_params
 
 __all__ = ["LOGGED", "OUT", "ROW", "STATE", "init", "pack", "step"]
 
 Array = NDArray[np.float64]
 
-ROW = Layout(
-    "VfoAdr",
-    [
-        ("H", 1),
-        ("K", 6),
-        ("B_HAT", 6),
-        ("GAMMA", 6),
-        ("L1", 6),
-        ("L2", 6),
-        ("L3", 6),
-        ("K_PHI", 1),
-        ("K_P", 1),
-        ("K_THETA", 1),
-        ("K_PSI", 1),
-        ("XI_D", 1),
-        ("U_D", 1),
-        ("SIGMA", 1),
-        ("DELTA_P", 1),
-        ("DELTA_O", 1),
-        ("T_SWITCH", 1),
-        ("T_DELTA", 1),
-        ("T_OFF", 1),
-        ("EPS_FREEZE", 1),
-        ("SC_ON", 1),
-        ("NU_MAX", 3),
-        ("SC_ACC", 1),
-        ("A_MAX", 3),
-        ("T_F", 1),
-    ],
-)
 STATE = Layout(
     "VfoAdrState",
     [
@@ -209,7 +179,7 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     if t <= P[R.T_SWITCH]:
         ramp = 0.0
     else:
-        xr = (t - P[R.T_SWITCH]) / P[R.T_DELTA]
+        xr = (t - P[R.T_SWITCH]) / P[R.TIME_CONSTANT]
         ramp = 1.0 - (1.0 + xr) * math.exp(-xr)
     dp = P[R.DELTA_P] * ramp
     do = P[R.DELTA_O] * ramp
@@ -301,7 +271,7 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
 
     # command scaling (§5.1): s = max(1, |ν̄ᵢ|/ν̄ᵢmax, √(|ν̄̇ᵢ,f|/aᵢmax))
     scale = 1.0
-    if P[R.SC_ON] != 0.0:
+    if P[R.SCALING_ON] != 0.0:
         if started:
             c = h / P[R.T_F]
             f0 = cs[S.NU_BAR_DOT_F] + c * ((u_c - cs[S.NU_BAR_PREV]) / h - cs[S.NU_BAR_DOT_F])
@@ -316,13 +286,13 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
             f1 = 0.0
             f2 = 0.0
         scale = max(scale, abs(u_c) / P[R.NU_MAX])
-        if P[R.SC_ACC] != 0.0:
+        if P[R.A_MAX_ON] != 0.0:
             scale = max(scale, math.sqrt(abs(f0) / P[R.A_MAX]))
         scale = max(scale, abs(q_c) / P[R.NU_MAX + 1])
-        if P[R.SC_ACC] != 0.0:
+        if P[R.A_MAX_ON] != 0.0:
             scale = max(scale, math.sqrt(abs(f1) / P[R.A_MAX + 1]))
         scale = max(scale, abs(r_c) / P[R.NU_MAX + 2])
-        if P[R.SC_ACC] != 0.0:
+        if P[R.A_MAX_ON] != 0.0:
             scale = max(scale, math.sqrt(abs(f2) / P[R.A_MAX + 2]))
         cs[S.NU_BAR_DOT_F] = f0
         cs[S.NU_BAR_DOT_F + 1] = f1
@@ -375,49 +345,5 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     out[O.PSI_A] = psi_a
 
 
-def pack(params: Any, sigma: float, gamma: ArrayLike) -> Array:
-    """The parameter row of a :class:`~vfoadr.control.ControllerParams`.
-
-    Parameters
-    ----------
-    params : ControllerParams
-    sigma : float
-        The path's direction σ (±1).
-    gamma : array_like, shape (6,)
-        The actuated axes Γ the controller assumes (the vehicle's).
-
-    Returns
-    -------
-    ndarray, shape (ROW.size,)
-    """
-    P = ROW.zeros()
-    P[R.H] = params.h
-    ROW.put(P, "K", params.K)
-    ROW.put(P, "B_HAT", params.B_hat)
-    ROW.put(P, "GAMMA", gamma)
-    g = params.eso_gains
-    ROW.put(P, "L1", g[:, 0])
-    ROW.put(P, "L2", g[:, 1])
-    ROW.put(P, "L3", g[:, 2])
-    P[R.K_PHI], P[R.K_P], P[R.K_THETA], P[R.K_PSI] = (
-        params.k_phi,
-        params.k_p,
-        params.k_theta,
-        params.k_psi,
-    )
-    P[R.XI_D], P[R.U_D], P[R.SIGMA] = params.xi_d, params.u_d, float(sigma)
-    sch = params.schedule
-    P[R.DELTA_P], P[R.DELTA_O] = sch.delta_p, sch.delta_o
-    # numba compares fine with inf, but keep the row finite
-    P[R.T_SWITCH] = sch.t_switch if math.isfinite(sch.t_switch) else 1e300
-    P[R.T_DELTA] = sch.time_constant
-    P[R.T_OFF], P[R.EPS_FREEZE] = params.t_off, params.eps_freeze
-    if params.scaling is not None:
-        sc = params.scaling
-        P[R.SC_ON] = 1.0
-        ROW.put(P, "NU_MAX", sc.nu_max)
-        if sc.a_max is not None:
-            P[R.SC_ACC] = 1.0
-            ROW.put(P, "A_MAX", sc.a_max)
-        P[R.T_F] = sc.T_f
-    return P
+#: The parameter row of a :class:`~vfoadr.core.vfo_adr_params.ControllerParams`.
+pack = pack_params

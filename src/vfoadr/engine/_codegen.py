@@ -102,10 +102,22 @@ def _template() -> tuple[str, str]:
 
 
 def _core_digest() -> str:
-    from ..core import _jit, layout, metrics, outputs, rigid_body, sensor, status, vfo_adr
+    from ..core import (
+        _jit,
+        declare,
+        layout,
+        metrics,
+        outputs,
+        rigid_body,
+        sensor,
+        status,
+        vfo_adr,
+        vfo_adr_params,
+    )
 
     digest = hashlib.sha256()
-    for mod in (_jit, layout, metrics, outputs, rigid_body, sensor, status, vfo_adr):
+    mods = (_jit, declare, layout, metrics, outputs, rigid_body, sensor, status, vfo_adr)
+    for mod in (*mods, vfo_adr_params):
         digest.update(inspect.getsource(mod).encode())
     return digest.hexdigest()
 

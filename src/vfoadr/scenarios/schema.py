@@ -9,14 +9,25 @@ may be written as short arithmetic strings such as ``"pi/6"``.
 from __future__ import annotations
 
 import ast
+import dataclasses
 import math
 import operator
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    create_model,
+    model_validator,
+)
 
+from ..core.declare import Param, check_value, spec_of
+from ..core.vfo_adr_params import ControllerParams
 from ..errors import ParameterError, PathError, ScenarioError
 
 __all__ = [
@@ -147,47 +158,115 @@ class InitialSpec(_Model):
         return self
 
 
-class ScheduleSpec(_Model):
-    """``[controller.schedule]``: ramp-in of δ_p, δ_o."""
+def _param_type(name: str, p: Param) -> Any:
+    # the type of one declared parameter in a scenario file, checked by the declaration itself
+    base: Any = (list[Num] | Num) if p.size > 1 else Num
+    if p.optional:
+        base = base | None
 
-    delta_p: NonNegNum = 0.8
-    delta_o: NonNegNum = 1.0
-    t_switch: NonNegNum = Field(50.0, description="δ = 0 for t <= t_switch (s); 'inf' never")
-    time_constant: PosNum = 3.0
+    def check(v: Any) -> Any:
+        try:
+            check_value(name, v, p)
+        except ParameterError as exc:
+            where = exc.name[len(name) :]  # "[4]" for a vector entry
+            msg = f"entry {where[1:-1]} {exc.problem}" if where else exc.problem
+            raise ValueError(msg) from None
+        return v
+
+    extra: dict[str, Any] = {}
+    if p.gt is not None:
+        extra["exclusiveMinimum"] = p.gt
+    if p.ge is not None:
+        extra["minimum"] = p.ge
+    if p.choices is not None:
+        extra["enum"] = list(p.choices)
+    return Annotated[base, AfterValidator(check), Field(json_schema_extra=extra or None)]
 
 
-class ScalingSpec(_Model):
-    """``[controller.scaling]``: command scaling of SPEC §5.1."""
+def params_model(cls: type, name: str, *, exclude: tuple[str, ...] = ()) -> type[BaseModel]:
+    """The scenario-file table of a declared parameter class (:mod:`vfoadr.core.declare`).
 
-    enabled: bool = False
-    nu_max: list[PosNum] = Field([0.3, 1.0, 1.0], min_length=3, max_length=3)
-    a_max: list[PosNum] | None = Field([0.2, 0.5, 0.5], min_length=3, max_length=3)
-    T_f: PosNum = 0.05
+    Each declared field becomes a key with its default, description and unit; its value is
+    checked by the declaration's own :func:`~vfoadr.core.declare.check_value`. A group becomes a
+    sub-table; an optional group gets an ``enabled`` key.
+
+    Parameters
+    ----------
+    cls : dataclass type
+    name : str
+        Model name.
+    exclude : tuple of str
+        Fields given elsewhere in the file (the controller's step is ``simulation.h``).
+
+    Returns
+    -------
+    type of BaseModel
+    """
+    fields: dict[str, Any] = {}
+    defaults = cls()
+    for f in dataclasses.fields(cls):
+        p = spec_of(f)
+        if p is None or f.name in exclude:
+            continue
+        desc = p.doc + (f" ({p.unit})" if p.unit else "")
+        default = getattr(defaults, f.name)
+        if p.nested is not None:
+            sub = params_model(p.nested, f"{p.nested.__name__}Spec", exclude=())
+            if p.optional:
+                sub = create_model(
+                    f"{p.nested.__name__}Spec",
+                    __base__=sub,
+                    enabled=(bool, Field(default is not None, description="switch it on")),
+                )
+            fields[f.name] = (sub, Field(default_factory=sub, description=desc or None))
+            continue
+        if isinstance(default, np.ndarray | tuple):
+            default = [float(x) for x in default]
+        fields[f.name] = (_param_type(f.name, p), Field(default, description=desc or None))
+    doc = (cls.__doc__ or "").strip().split("\n\n")[0]
+    return create_model(name, __base__=_Model, __doc__=doc, **fields)
 
 
-class ControllerSpec(_Model):
-    """``[controller]``: VFO-ADR gains (defaults: the paper's Table 1)."""
+def params_from_model(cls: type, model: BaseModel, **given: Any) -> Any:
+    """The parameter object a :func:`params_model` table describes.
 
-    K: list[Num] | Num = Field([6.0, 6.0, 6.0, 15.0, 15.0, 15.0], description="ADR gains")
-    B_hat: list[Num] | Num = Field([2.5, 0.75, 0.75, 0.3, 0.3, 0.3], description="diag of B̂")
-    omega_o: list[Num] | Num = Field(80.0, description="ESO bandwidths (rad/s)")
-    k_phi: PosNum = 5.0
-    k_p: PosNum = 2.0
-    k_theta: PosNum = 4.0
-    k_psi: PosNum = 4.0
-    xi_d: Literal[1, -1] = 1
-    u_d: PosNum = Field(0.1, description="desired speed along the path (m/s)")
-    t_off: NonNegNum = Field(1.0, description="controller output is zero before t_off (s)")
-    eps_freeze: PosNum = 1e-6
-    schedule: ScheduleSpec = Field(default_factory=ScheduleSpec)
-    scaling: ScalingSpec = Field(default_factory=ScalingSpec)
+    Parameters
+    ----------
+    cls : dataclass type
+    model : BaseModel
+        A validated table.
+    **given
+        Fields given elsewhere (``h``).
 
-    @model_validator(mode="after")
-    def _vectors(self) -> ControllerSpec:
-        _six("K", self.K, positive=True)
-        _six("B_hat", self.B_hat, positive=True)
-        _six("omega_o", self.omega_o, positive=True)
-        return self
+    Returns
+    -------
+    cls instance
+
+    Raises
+    ------
+    ParameterError
+        For what only the whole object can check (ω_o h).
+    """
+    kwargs: dict[str, Any] = dict(given)
+    for f in dataclasses.fields(cls):
+        p = spec_of(f)
+        if p is None or f.name in given:
+            continue
+        v = getattr(model, f.name)
+        if p.nested is not None:
+            if p.optional and not v.enabled:
+                kwargs[f.name] = None
+            else:
+                kwargs[f.name] = params_from_model(p.nested, v)
+        else:
+            kwargs[f.name] = v
+    return cls(**kwargs)
+
+
+ControllerSpec = params_model(ControllerParams, "ControllerSpec", exclude=("h",))
+ControllerSpec.__doc__ = "``[controller]``: VFO-ADR gains (defaults: the paper's Table 1)."
+ScheduleSpec = ControllerSpec.model_fields["schedule"].annotation
+ScalingSpec = ControllerSpec.model_fields["scaling"].annotation
 
 
 class CurrentSpec(_Model):
@@ -294,7 +373,6 @@ class Scenario(_Model):
             Naming the field or the cause (ω_o h too large, a path whose gradients vanish or
             are collinear at the start, an unknown vehicle or path, ...).
         """
-        from ..control import CommandScaling, ControllerParams, DeltaSchedule
         from ..paths import ExpressionPath, check_point, get_path
         from ..simulation.metrics import Windows
         from ..vehicles import get_vehicle
@@ -341,35 +419,8 @@ class Scenario(_Model):
         except TypeError as exc:
             raise ScenarioError(f"path.params: {exc}") from None
         c = self.controller
-        sc = c.scaling
         try:
-            params = ControllerParams(
-                h=self.simulation.h,
-                K=np.array(_six("K", c.K)),
-                B_hat=np.array(_six("B_hat", c.B_hat)),
-                omega_o=np.array(_six("omega_o", c.omega_o)),
-                k_phi=c.k_phi,
-                k_p=c.k_p,
-                k_theta=c.k_theta,
-                k_psi=c.k_psi,
-                xi_d=float(c.xi_d),
-                u_d=c.u_d,
-                t_off=c.t_off,
-                eps_freeze=c.eps_freeze,
-                schedule=DeltaSchedule(
-                    c.schedule.delta_p,
-                    c.schedule.delta_o,
-                    c.schedule.t_switch,
-                    c.schedule.time_constant,
-                ),
-                scaling=(
-                    CommandScaling(
-                        tuple(sc.nu_max), None if sc.a_max is None else tuple(sc.a_max), sc.T_f
-                    )  # type: ignore[arg-type]
-                    if sc.enabled
-                    else None
-                ),
-            )
+            params = params_from_model(ControllerParams, c, h=self.simulation.h)
         except ParameterError as exc:
             raise ScenarioError(f"controller.{exc.name}: {exc.problem}") from None
         windows = Windows(

@@ -1,0 +1,244 @@
+"""Parameters of the VFO-ADR controller, each declared once (defaults: the paper's Table 1).
+
+Every field is declared with :func:`~vfoadr.core.declare.param` or
+:func:`~vfoadr.core.declare.group`; the checks, the compiled row :data:`ROW`, the packing and the
+scenario schema's ``[controller]`` table all come from these declarations. Adding a parameter
+is: its declaration here, its use in :func:`vfoadr.core.vfo_adr.step` (``P[R.NAME]``), its line in
+``docs/SPEC.md`` and a test.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import ParameterError
+from .declare import check_fields, group, pack_fields, param, row_fields
+from .layout import Layout
+
+__all__ = [
+    "EULER_LIMIT",
+    "ROW",
+    "CommandScaling",
+    "ControllerParams",
+    "DeltaSchedule",
+    "eso_gains",
+    "pack_params",
+]
+
+Array = NDArray[np.float64]
+
+#: Explicit Euler of the ESO has its discrete poles at 1 − ω_o h: they are stable for ω_o h < 2
+#: and non-oscillatory for ω_o h < 1; vfoadr rejects ω_o h >= EULER_LIMIT.
+EULER_LIMIT = 1.0
+
+
+def eso_gains(omega_o: ArrayLike) -> Array:
+    """Observer gains placing all three poles of each channel at −ω_o (paper eqs. 32-33).
+
+    Parameters
+    ----------
+    omega_o : array_like, shape (6,)
+        Observer bandwidths (rad/s).
+
+    Returns
+    -------
+    ndarray, shape (6, 3)
+        Columns l₁ = 3ω_o, l₂ = 3ω_o², l₃ = ω_o³.
+    """
+    w = np.asarray(omega_o, dtype=float)
+    return np.stack([3.0 * w, 3.0 * w * w, w**3], axis=1)
+
+
+@dataclass(frozen=True)
+class DeltaSchedule:
+    """Ramp-in of the drift-compensation gains δ_p, δ_o (SPEC §6).
+
+    δ = 0 while t <= t_switch; afterwards δ_final (1 − (1 + τ/T) e^{−τ/T}), τ = t − t_switch: the
+    unit-step response of 1/(T s + 1)², critically damped (T = 3 s in the paper).
+
+    Parameters
+    ----------
+    delta_p, delta_o : float
+        Final values.
+    t_switch : float
+        Switch-on time (s); ``math.inf`` keeps δ = 0 for the whole run.
+    time_constant : float
+        T of the ramp (s).
+    """
+
+    delta_p: float = param(0.8, ge=0, doc="final position drift-compensation gain δ_p")
+    delta_o: float = param(1.0, ge=0, doc="final orientation drift-compensation gain δ_o")
+    t_switch: float = param(
+        50.0, ge=0, allow_inf=True, unit="s", doc="δ = 0 for t <= t_switch; inf: never"
+    )
+    time_constant: float = param(3.0, gt=0, unit="s", doc="T of the ramp 1/(T s + 1)²")
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclass(frozen=True)
+class CommandScaling:
+    """Limits of the command scaling of ν̄_c = [u_c, q_c, r_c] (SPEC §5.1).
+
+    Parameters
+    ----------
+    nu_max : tuple of 3 floats
+        Velocity limits of [u_c, q_c, r_c] (m/s, rad/s, rad/s).
+    a_max : tuple of 3 floats or None
+        Acceleration limits (m/s², rad/s², rad/s²); ``None`` for velocity-only scaling.
+    T_f : float
+        Time constant of the derivative filter (s).
+    """
+
+    nu_max: tuple[float, float, float] = param(
+        (0.3, 1.0, 1.0), size=3, gt=0, unit="m/s, rad/s, rad/s", doc="limits of u_c, q_c, r_c"
+    )
+    a_max: tuple[float, float, float] | None = param(
+        (0.2, 0.5, 0.5),
+        size=3,
+        gt=0,
+        optional=True,
+        unit="m/s², rad/s², rad/s²",
+        doc="acceleration limits (none: velocity-only scaling)",
+    )
+    T_f: float = param(0.05, gt=0, unit="s", doc="time constant of the derivative filter")
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Frozen parameters of the VFO-ADR controller (Table 1 of the paper by default).
+
+    Parameters
+    ----------
+    h : float
+        Sample time (s); the ESO and η_c are integrated with it (explicit Euler).
+    K : array_like, shape (6,)
+        ADR feedback gains (diagonal of K, in {B}).
+    B_hat : array_like, shape (6,)
+        Diagonal of B̂, the rough estimate of M⁻¹.
+    omega_o : array_like, shape (6,) or float
+        ESO bandwidths (rad/s); ω_o h must stay below :data:`EULER_LIMIT`.
+    k_phi, k_p, k_theta, k_psi : float
+        Roll, convergence, pitch and yaw gains (> 0).
+    xi_d : float
+        Motion strategy, +1 forward, −1 backward.
+    u_d : float
+        Desired speed along the path (m/s, > 0).
+    schedule : DeltaSchedule
+        Ramp-in of the drift compensation δ_p, δ_o.
+    t_off : float
+        The applied input is zero while t < t_off (s).
+    scaling : CommandScaling or None
+        Command scaling of §5.1, or ``None`` (off).
+    eps_freeze : float
+        Remark-8 threshold on ĥ*_x² + ĥ*_y².
+    """
+
+    h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
+    K: Array = param(
+        (6.0, 6.0, 6.0, 15.0, 15.0, 15.0), size=6, gt=0, doc="ADR gains, the diagonal of K in {B}"
+    )
+    B_hat: Array = param(
+        (2.5, 0.75, 0.75, 0.3, 0.3, 0.3), size=6, gt=0, doc="diagonal of B̂, a rough M⁻¹"
+    )
+    omega_o: Array = param(
+        (80.0,) * 6, size=6, gt=0, unit="rad/s", row=False, doc="ESO bandwidths (poles at −ω_o)"
+    )
+    k_phi: float = param(5.0, gt=0, unit="1/s", doc="roll gain k_φ")
+    k_p: float = param(2.0, gt=0, unit="1/s", doc="convergence gain k_p of the VFO field")
+    k_theta: float = param(4.0, gt=0, unit="1/s", doc="pitch gain k_θ")
+    k_psi: float = param(4.0, gt=0, unit="1/s", doc="yaw gain k_ψ")
+    xi_d: float = param(1.0, choices=(1.0, -1.0), doc="motion strategy: +1 forward, -1 backward")
+    u_d: float = param(0.1, gt=0, unit="m/s", doc="desired speed along the path")
+    schedule: DeltaSchedule = group(DeltaSchedule, doc="ramp-in of δ_p, δ_o")
+    t_off: float = param(1.0, ge=0, unit="s", doc="controller output is zero before t_off")
+    scaling: CommandScaling | None = group(
+        CommandScaling, optional=True, default_none=True, doc="command scaling of SPEC §5.1"
+    )
+    eps_freeze: float = param(1e-6, gt=0, doc="Remark-8 threshold on ĥ*_x² + ĥ*_y²")
+    eso_gains: Array = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        w = self.omega_o
+        if np.any(w * self.h >= EULER_LIMIT):
+            i = int(np.argmax(w))
+            raise ParameterError(
+                f"omega_o[{i}]",
+                f"ω_o·h = {w[i] * self.h:.3g} is too large for the explicit (Euler) ESO: need "
+                f"ω_o·h < {EULER_LIMIT:g} (poles 1 − ω_o h; unstable beyond 2), i.e. "
+                f"ω_o < {EULER_LIMIT / self.h:.4g} rad/s at h = {self.h:g} s",
+            )
+        object.__setattr__(self, "eso_gains", eso_gains(w))
+
+    def with_(self, **changes: object) -> ControllerParams:
+        """A validated copy with some fields replaced.
+
+        Parameters
+        ----------
+        **changes
+            Field names and values.
+
+        Returns
+        -------
+        ControllerParams
+        """
+        names = {f.name for f in dataclasses.fields(self) if f.init}
+        unknown = set(changes) - names
+        if unknown:
+            raise ParameterError(
+                ", ".join(sorted(unknown)), f"unknown field; allowed: {sorted(names)}"
+            )
+        return replace(self, **changes)  # type: ignore[arg-type]
+
+
+#: The compiled row of the controller: every declared field, then what the core derives.
+ROW = Layout(
+    "VfoAdr",
+    [
+        *row_fields(ControllerParams),
+        # the actuated axes Γ the controller assumes, the path's direction σ, the ESO gains
+        ("GAMMA", 6),
+        ("SIGMA", 1),
+        ("L1", 6),
+        ("L2", 6),
+        ("L3", 6),
+    ],
+)
+
+
+def pack_params(params: ControllerParams, sigma: float, gamma: ArrayLike) -> Array:
+    """The parameter row of a controller.
+
+    Parameters
+    ----------
+    params : ControllerParams
+    sigma : float
+        The path's direction σ (±1).
+    gamma : array_like, shape (6,)
+        The actuated axes Γ the controller assumes (the vehicle's).
+
+    Returns
+    -------
+    ndarray, shape (ROW.size,)
+    """
+    P = ROW.zeros()
+    pack_fields(params, ROW, P)
+    ROW.put(P, "GAMMA", gamma)
+    P[ROW.at.SIGMA] = float(sigma)
+    g = params.eso_gains
+    ROW.put(P, "L1", g[:, 0])
+    ROW.put(P, "L2", g[:, 1])
+    ROW.put(P, "L3", g[:, 2])
+    if not math.isfinite(float(np.max(np.abs(P)))):
+        raise ParameterError("controller", "the packed row is not finite")
+    return P
