@@ -1,19 +1,22 @@
-"""Reference vs compiled engine on the paper scenario, compile and cache-load times, batches.
+"""The core loop on the paper scenario: compiled, Python loop, numpy oracle; compile; batches.
 
-Usage::
+Usage (from the repository root, with the test extras installed)::
 
     python benchmarks/bench_engine.py            # everything (about 4 minutes on 2 cores)
-    python benchmarks/bench_engine.py --quick    # B up to 256, reference on 10 s only
+    python benchmarks/bench_engine.py --quick    # B up to 256, slow loops on 2 s only
 
-Prints: reference and fast wall time and µs per step on the 100 s paper scenario and their
-ratio; cold compile and warm cache-load time of the kernel (fresh processes, fresh caches);
-``vfoadr run paper-helix`` as a whole process (figures included) warm and cold; batch
-throughput in µs per vehicle-step for B = 1, 16, 256, 1000; peak memory of the B = 1000 batch.
+Prints: wall time and µs per step on the 100 s paper scenario of the compiled loop (best of 3),
+of the same loop run as Python around the compiled pieces (``engine="python"``) and of the
+independent numpy oracle of the tests (the project's former reference), with their ratios;
+``VfoAdrController.update`` per call; cold compile and warm cache-load time of the loop (fresh
+processes, fresh caches); ``vfoadr run paper-helix`` as a whole process (figures included) warm
+and cold; batch throughput in µs per vehicle-step for B = 1, 16, 256, 1000 and the peak memory.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import subprocess
 import sys
@@ -81,40 +84,61 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
 
-    from vfoadr.engine import prepare, simulate_fast
+    import numpy as np
+
+    from vfoadr.control import VfoAdrController
+    from vfoadr.engine import Case, prepare, run_batch
     from vfoadr.scenarios import load_scenario
     from vfoadr.simulation.closed_loop import simulate_closed_loop
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+    from oracle.closed_loop import run as oracle_run
 
     print(f"machine: {os.cpu_count()} cores, python {sys.version.split()[0]}")
     b = load_scenario("paper-helix").build()
     n = round(b.t_final / b.params.h)
     a = (b.vehicle, b.path, b.params, b.eta0, b.nu0)
     prepare(b.path)
-    fast = []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        simulate_fast(*a, t_final=b.t_final, decimation=10)
-        fast.append(time.perf_counter() - t0)
-    t_fast = min(fast)
-    t_ref_sim = 10.0 if args.quick else b.t_final
+    case = Case(*a, b.t_final, b.env, b.windows)
+    t_fast = min(run_batch([case]).run_seconds for _ in range(3))
+    t_slow_sim = 2.0 if args.quick else 10.0
+    n_slow = round(t_slow_sim / b.params.h)
     t0 = time.perf_counter()
-    simulate_closed_loop(*a, t_final=t_ref_sim, decimation=10)
-    t_ref = (time.perf_counter() - t0) * b.t_final / t_ref_sim
+    simulate_closed_loop(*a, t_final=t_slow_sim, decimation=10, engine="python")
+    t_py = (time.perf_counter() - t0) / n_slow * n
+    t0 = time.perf_counter()
+    oracle_run(*a, t_final=t_slow_sim, windows=((0.0, 1.0),), sup=(0.0, 1.0))
+    t_orc = (time.perf_counter() - t0) / n_slow * n
     print("\npaper scenario (100 s, h = 1 ms, 100000 steps), one run:")
+    print(f"  compiled loop:         {t_fast:8.3f} s  {t_fast / n * 1e6:8.2f} µs/step (best of 3)")
     print(
-        f"  reference (numpy): {t_ref:8.2f} s  {t_ref / n * 1e6:8.1f} µs/step"
-        + ("  (extrapolated from 10 s)" if args.quick else "")
+        f"  Python loop (engine=python): {t_py:8.2f} s  {t_py / n * 1e6:8.1f} µs/step"
+        f"  (from {t_slow_sim:g} s)"
     )
     print(
-        f"  fast (numba):      {t_fast:8.3f} s  {t_fast / n * 1e6:8.2f} µs/step"
-        f"  (best of 3, logging every 10th sample)"
+        f"  numpy oracle (tests): {t_orc:8.2f} s  {t_orc / n * 1e6:8.1f} µs/step"
+        f"  (from {t_slow_sim:g} s)"
     )
-    print(f"  ratio reference / fast: {t_ref / t_fast:.0f}x")
+    print(
+        f"  ratios: oracle / compiled {t_orc / t_fast:.0f}x, python / compiled {t_py / t_fast:.0f}x"
+    )
+
+    ctrl = VfoAdrController(b.params, b.path, b.vehicle.gamma, b.eta0)
+    eta = np.array(b.eta0)
+    ctrl.update(eta, 0.0)
+    best = math.inf
+    calls = 20000
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for k in range(calls):
+            ctrl.update(eta, k * 1e-3)
+        best = min(best, time.perf_counter() - t0)
+    print(f"\nVfoAdrController.update: {best / calls * 1e6:.2f} µs per call (best of 5 x {calls})")
 
     with tempfile.TemporaryDirectory() as cache:
         imp, cold, hit = _child(CHILD_COMPILE, cache=cache)
         _, warm, hit2 = _child(CHILD_COMPILE, cache=cache)
-        print("\nkernel compile / cache load (fresh processes, empty caches first):")
+        print("\nloop compile / cache load (fresh processes, empty caches first):")
         print(f"  import of vfoadr.engine: {float(imp):.2f} s")
         print(f"  cold compile: {float(cold):.2f} s (from cache: {hit == '1'})")
         print(f"  warm load:    {float(warm):.2f} s (from cache: {hit2 == '1'})")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 __all__ = ["JIT", "kernel", "parallel_kernel", "prange"]
 
@@ -25,13 +25,13 @@ if JIT:
 
     def kernel(fn: F) -> F:
         """Compile ``fn`` with numba (cached on disk, numpy error model)."""
-        return njit(cache=True, error_model="numpy")(fn)  # type: ignore[no-any-return]
+        return cast(F, njit(cache=True, error_model="numpy")(fn))
 
     def parallel_kernel(fn: F) -> F:
         """Compile ``fn`` with numba, with ``prange`` loops run on all cores."""
-        return njit(cache=True, parallel=True, error_model="numpy")(fn)  # type: ignore[no-any-return]
+        return cast(F, njit(cache=True, parallel=True, error_model="numpy")(fn))
 
-    prange = _prange
+    prange: Any = _prange
 else:
 
     def kernel(fn: F) -> F:

@@ -13,7 +13,7 @@ import dataclasses
 import math
 import operator
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
@@ -263,10 +263,15 @@ def params_from_model(cls: type, model: BaseModel, **given: Any) -> Any:
     return cls(**kwargs)
 
 
-ControllerSpec = params_model(ControllerParams, "ControllerSpec", exclude=("h",))
-ControllerSpec.__doc__ = "``[controller]``: VFO-ADR gains (defaults: the paper's Table 1)."
-ScheduleSpec = ControllerSpec.model_fields["schedule"].annotation
-ScalingSpec = ControllerSpec.model_fields["scaling"].annotation
+if TYPE_CHECKING:  # generated below; a type checker sees a plain table
+    ControllerSpec = _Model
+    ScheduleSpec = _Model
+    ScalingSpec = _Model
+else:
+    ControllerSpec = params_model(ControllerParams, "ControllerSpec", exclude=("h",))
+    ControllerSpec.__doc__ = "``[controller]``: VFO-ADR gains (defaults: the paper's Table 1)."
+    ScheduleSpec = ControllerSpec.model_fields["schedule"].annotation
+    ScalingSpec = ControllerSpec.model_fields["scaling"].annotation
 
 
 class CurrentSpec(_Model):
@@ -426,7 +431,7 @@ class Scenario(_Model):
         windows = Windows(
             averages=tuple((float(a), float(b)) for a, b in self.metrics.windows),
             sup=(float(self.metrics.sup[0]), float(self.metrics.sup[1])),
-            t_off=c.t_off,
+            t_off=params.t_off,
         )
         return BuiltScenario(
             scenario=self,
@@ -452,7 +457,7 @@ def _environment(d: DisturbanceSpec, duration: float) -> Any:
         current_from_speed_direction,
     )
 
-    current = None
+    current: ConstantCurrent | GaussMarkovCurrent | None = None
     if d.current is not None:
         cs = d.current
         if cs.type == "constant":
