@@ -112,7 +112,9 @@ def test_drift_compensation_ramping_and_on_with_per_axis_gains():
 
 def test_paper_vehicle_with_scaling_and_acceleration_limit():
     vehicle, path, params, eta0 = paper(
-        schedule=EARLY_DELTA, scaling=CommandScaling((0.2, 1.0, 1.0), (0.2, 0.5, 0.5), 0.05)
+        # distinct limits per channel: a slip between the u, q and r limits changes the run
+        schedule=EARLY_DELTA,
+        scaling=CommandScaling((0.2, 0.4, 1.0), (0.2, 0.3, 0.6), 0.05),
     )
     w = Windows(averages=((0.5, 1.0), (2.0, 3.0)), sup=(2.0, 3.0))
     core, orc = both(vehicle, path, params, eta0, t_final=3.0, windows=w)

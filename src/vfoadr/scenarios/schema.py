@@ -325,11 +325,12 @@ class SimulationSpec(_Model):
 
     @model_validator(mode="after")
     def _whole(self) -> SimulationSpec:
-        n = round(self.t_final / self.h)
-        if abs(n * self.h - self.t_final) > 1e-9 * self.t_final:
-            raise ValueError(
-                f"t_final = {self.t_final} must be a whole number of steps h = {self.h}"
-            )
+        from ..simulation.integrators import step_count
+
+        try:
+            step_count(self.t_final, self.h)
+        except ParameterError as exc:
+            raise ValueError(exc.problem) from None
         return self
 
 

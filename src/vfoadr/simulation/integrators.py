@@ -31,6 +31,7 @@ __all__ = [
     "plant_rhs",
     "simulate",
     "simulate_adaptive",
+    "step_count",
 ]
 
 Array = NDArray[np.float64]
@@ -187,6 +188,27 @@ def _check_common(
         raise ParameterError("nu0", f"must be 6 finite numbers, got {nu0!r}")
     if not abs(eta0[4]) < math.pi / 2:
         raise ParameterError("eta0[4]", f"initial pitch must lie in (-π/2, π/2), got {eta0[4]!r}")
+    return eta0, nu0, step_count(t_final, h)
+
+
+def step_count(t_final: float, h: float) -> int:
+    """The number of steps h in the horizon t_final, which must be a whole number of them.
+
+    Parameters
+    ----------
+    t_final : float
+        Horizon (s), >= 0.
+    h : float
+        Step (s), > 0.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ParameterError
+    """
     if not (math.isfinite(h) and h > 0):
         raise ParameterError("h", f"step must be > 0 s, got {h!r}")
     if not (math.isfinite(t_final) and t_final >= 0):
@@ -194,7 +216,7 @@ def _check_common(
     n = round(t_final / h)
     if abs(n * h - t_final) > 1e-9 * max(1.0, t_final):
         raise ParameterError("t_final", f"must be a whole number of steps h = {h} (got {t_final})")
-    return eta0, nu0, n
+    return n
 
 
 def _tau_law(tau: TauLaw | ArrayLike | None) -> TauLaw:
