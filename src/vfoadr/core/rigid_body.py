@@ -25,6 +25,10 @@ Plant contract (what :mod:`vfoadr.core.loop` needs of a plant module):
     environment data (current samples), ``w`` is work space.
 ``pack(vehicle, env, h, t_final)``
     The parameter row and the environment grid of one run (Python).
+
+A new plant is a new module with these names, chosen with :class:`vfoadr.engine.Components`;
+``tests/contracts/lagged_plant.py`` (this body behind first-order actuators, 18 states) is a
+second one.
 """
 
 from __future__ import annotations

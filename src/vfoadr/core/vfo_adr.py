@@ -6,9 +6,9 @@ module):
 ``ROW``, ``STATE``, ``OUT``
     :class:`~vfoadr.core.layout.Layout` of the parameter row, of the state array (state and work
     space) and of the output array (:data:`vfoadr.core.outputs.COMMON` first).
-``LOGGED``
-    Number of leading ``OUT`` entries that are logged every sample, described by
-    ``SIGNALS`` (names, components, units) after the plant's η and ν.
+``LOGGED``, ``SIGNALS``
+    Number of leading ``OUT`` entries that are logged every sample, and their description as
+    signals (name, components, units, description), logged after the plant's η and ν.
 ``init(P, eta, cs)``
     Initial state from the first measured configuration.
 ``step(P, t, eta, pe, cs, out)``
@@ -17,6 +17,11 @@ module):
     the state ``cs`` updated in place, the outputs written to ``out``.
 ``pack(params, sigma, gamma)``
     The parameter row (Python), from the declarations in :mod:`vfoadr.core.vfo_adr_params`.
+    The parameter object has ``h`` (the loop's step) and may have ``t_off`` (freezes are
+    counted after it).
+
+A new controller is a new module with these names, chosen with
+:class:`vfoadr.engine.Components`; ``tests/contracts/pd_controller.py`` is a second one.
 
 The step order inside :func:`step` is SPEC §5.2's: ADR law on the previous estimates, the ESO
 right-hand side before its update, the VFO field and its derivative (Appendix A), the auxiliary
@@ -37,7 +42,7 @@ from .outputs import extend
 from .rigid_body import rotation
 from .vfo_adr_params import ROW, pack_params
 
-__all__ = ["LOGGED", "OUT", "ROW", "STATE", "init", "pack", "step"]
+__all__ = ["LOGGED", "OUT", "ROW", "SIGNALS", "STATE", "init", "pack", "step"]
 
 Array = NDArray[np.float64]
 
@@ -72,6 +77,44 @@ OUT = extend(
 )
 #: Leading entries of ``OUT`` logged every sample (through ``DELTA``).
 LOGGED = OUT.describe()["DELTA"][0] + 2
+_XYZ = ("x", "y", "z", "phi", "theta", "psi")
+#: The logged head of ``OUT`` as signals: (name, components, units, description), in order.
+SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...] = (
+    (
+        "tau",
+        ("X", "Y", "Z", "K", "M", "N"),
+        ("N",) * 3 + ("N m",) * 3,
+        "applied generalised force Γτ in {B}",
+    ),
+    (
+        "nu_c",
+        ("u_c", "v_c", "w_c", "p_c", "q_c", "r_c"),
+        ("m/s",) * 3 + ("rad/s",) * 3,
+        "commanded body velocity ν_c (after command scaling)",
+    ),
+    ("e_p", ("s1", "s2"), ("-", "-"), "position error e_p = [s₁(p), s₂(p)] (19)"),
+    (
+        "e_o",
+        ("e_phi", "e_theta", "e_psi"),
+        ("rad",) * 3,
+        "orientation error [φ_d − φ, θ_d − θ, wrap(ψ_d − ψ)] (20)",
+    ),
+    ("e_aux", ("e_theta_a", "e_psi_a"), ("rad", "rad"), "auxiliary errors θ_a − θ, ψ_a − ψ (48)"),
+    (
+        "flags",
+        ("frozen", "scale"),
+        ("-", "-"),
+        "Remark-8 freeze (1 = held) and the command scaling factor s",
+    ),
+    (
+        "eps_hat",
+        _XYZ,
+        ("m/s",) * 3 + ("rad/s",) * 3,
+        "ESO estimate ε̂ of the error velocity d(η_c − η)/dt",
+    ),
+    ("d_hat", _XYZ, ("m/s²",) * 3 + ("rad/s²",) * 3, "ESO estimate d̂ of the total disturbance"),
+    ("delta", ("delta_p", "delta_o"), ("-", "-"), "drift-compensation gains δ_p, δ_o"),
+)
 R = ROW.at
 S = STATE.at
 O = OUT.at

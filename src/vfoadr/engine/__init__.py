@@ -9,6 +9,7 @@ Python around the compiled pieces (:func:`unsupported_reason` says why).
 """
 
 from ._codegen import cache_dir
+from ._components import Components
 from ._run import (
     ENGINES,
     BatchResult,
@@ -26,6 +27,7 @@ __all__ = [
     "ENGINES",
     "BatchResult",
     "Case",
+    "Components",
     "cache_dir",
     "check_decimation",
     "prepare",

@@ -32,7 +32,8 @@ from ..simulation.integrators import _check_common
 from ..simulation.metrics import Windows
 from ..simulation.results import SimulationResult
 from ._codegen import CompiledLoop, compile_path, python_loop, warm_up
-from ._signals import CLOSED_LOOP_SIGNALS
+from ._components import DEFAULT, Components
+from ._signals import signals_of
 
 __all__ = [
     "ENGINES",
@@ -71,6 +72,10 @@ class Case:
         Averaging windows (1 to 4) and a sup window (default the paper's).
     measurement : MeasurementNoise or callable, optional
         Noise, bias and wrapped yaw on the measured η, or ``measurement(t, eta) -> eta_m``.
+    components : Components
+        Plant, controller and sensor modules of the core (default: the Fossen rigid body,
+        VFO-ADR, white noise and bias); ``vehicle``, ``params`` and ``measurement`` are what
+        their ``pack`` functions take.
     """
 
     vehicle: Any
@@ -82,6 +87,7 @@ class Case:
     env: Environment | None = None
     windows: Windows | None = None
     measurement: Any = None
+    components: Components = DEFAULT
 
 
 @dataclass
@@ -181,7 +187,8 @@ def _pack(c: Case) -> _Packed:
     eta0, nu0, n = _check_common(c.eta0, c.nu0, c.t_final, c.params.h)
     h = c.params.h
     windows = c.windows or Windows()
-    t_off = windows.t_off if windows.t_off is not None else c.params.t_off
+    # a controller's parameters carry h; t_off (when it has one) starts the freeze count
+    t_off = windows.t_off if windows.t_off is not None else getattr(c.params, "t_off", 0.0)
     meas = c.measurement
     if isinstance(meas, MeasurementNoise) and not math.isclose(meas.h, h, rel_tol=1e-12):
         raise ParameterError(
@@ -191,9 +198,11 @@ def _pack(c: Case) -> _Packed:
     if cur is not None and not isinstance(cur, ConstantCurrent | GaussMarkovCurrent):
         if not callable(cur):
             raise ParameterError("env.current", f"must be a current object, got {cur!r}")
-    Pp, grid = rigid_body.pack(c.vehicle, c.env, h, float(c.t_final))
-    Pc = vfo_adr.pack(c.params, float(getattr(c.path, "sigma", 1)), c.vehicle.gamma)
-    Ps = sensor.pack(meas if isinstance(meas, MeasurementNoise) else None)
+    comp = c.components
+    plant, ctrl, sens = comp.module("plant"), comp.module("controller"), comp.module("sensor")
+    Pp, grid = plant.pack(c.vehicle, c.env, h, float(c.t_final))
+    Pc = ctrl.pack(c.params, float(getattr(c.path, "sigma", 1)), c.vehicle.gamma)
+    Ps = sens.pack(meas if isinstance(meas, MeasurementNoise) else None)
     Pm = core_metrics.pack(windows, t_off)
     Pr = np.zeros(14)
     Pr[0] = h
@@ -214,8 +223,9 @@ def _loop_of(c: Case, engine: str) -> CompiledLoop:
             c.path,
             None if meas is None or isinstance(meas, MeasurementNoise) else meas,
             None if wrench is None or isinstance(wrench, ConstantWrench) else wrench,
+            c.components,
         )
-    return compile_path(c.path)
+    return compile_path(c.path, c.components)
 
 
 def prepare(path: Any) -> tuple[float, bool]:
@@ -245,16 +255,17 @@ def prepare(path: Any) -> tuple[float, bool]:
     return warm_up(loop, rows, batch=False)
 
 
-def _log_to_result(log: Array, rows: int, attrs: dict[str, Any]) -> SimulationResult:
+def _log_to_result(
+    log: Array, rows: int, attrs: dict[str, Any], components: Components = DEFAULT
+) -> SimulationResult:
+    specs = signals_of(components.module("controller"))
     data = log[:rows]
     signals: dict[str, Array] = {}
     col = 0
-    for spec in CLOSED_LOOP_SIGNALS:
+    for spec in specs:
         signals[spec.name] = data[:, col : col + spec.size].copy()
         col += spec.size
-    return SimulationResult(
-        data[:, col].copy(), signals, {s.name: s for s in CLOSED_LOOP_SIGNALS}, attrs
-    )
+    return SimulationResult(data[:, col].copy(), signals, {s.name: s for s in specs}, attrs)
 
 
 def run_batch(
@@ -384,7 +395,7 @@ def run_batch(
             if status[b] != STATUS_OK:
                 attrs["stop_reason"] = names[b]
                 attrs["stop_time"] = float(t_stop[b])
-            results.append(_log_to_result(logs[b], int(rows[b]), attrs))
+            results.append(_log_to_result(logs[b], int(rows[b]), attrs, c.components))
     return BatchResult(metrics, names, t_stop, results, compile_s, run_s, hits, reasons, engines)
 
 

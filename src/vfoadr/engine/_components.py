@@ -1,0 +1,84 @@
+"""Which plant, controller and sensor modules a loop is built from.
+
+A component is a module of the core that meets its contract (see :mod:`vfoadr.core.rigid_body`,
+:mod:`vfoadr.core.vfo_adr`, :mod:`vfoadr.core.sensor`). The loop template imports the three by
+name; a new vehicle, controller or sensor is one new module named here, with no edit of the loop.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import re
+from dataclasses import dataclass
+from types import ModuleType
+
+from ..errors import ParameterError
+
+__all__ = ["DEFAULT", "Components"]
+
+_NAME = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
+
+#: What each contract needs of a module (names only; the loop's compile checks the rest).
+_CONTRACTS = {
+    "plant": ("NX", "NU", "ROW", "rhs", "pack"),
+    "controller": ("ROW", "STATE", "OUT", "LOGGED", "SIGNALS", "init", "step", "pack"),
+    "sensor": ("ROW", "STATE", "init", "measure", "pack"),
+}
+
+
+@dataclass(frozen=True)
+class Components:
+    """Module names of the plant, the controller and the sensor of a loop.
+
+    Parameters
+    ----------
+    plant, controller, sensor : str
+        Importable module names (dotted identifiers only).
+    """
+
+    plant: str = "vfoadr.core.rigid_body"
+    controller: str = "vfoadr.core.vfo_adr"
+    sensor: str = "vfoadr.core.sensor"
+
+    def __post_init__(self) -> None:
+        for role in ("plant", "controller", "sensor"):
+            name = getattr(self, role)
+            if not isinstance(name, str) or not _NAME.match(name):
+                raise ParameterError(role, f"must be a dotted module name, got {name!r}")
+
+    def module(self, role: str) -> ModuleType:
+        """The imported module of a role, checked against its contract.
+
+        Parameters
+        ----------
+        role : str
+            ``"plant"``, ``"controller"`` or ``"sensor"``.
+
+        Returns
+        -------
+        module
+
+        Raises
+        ------
+        ParameterError
+            When it cannot be imported or lacks a name its contract needs.
+        """
+        name = getattr(self, role)
+        try:
+            mod = importlib.import_module(name)
+        except ImportError as exc:
+            raise ParameterError(role, f"cannot import module {name!r}: {exc}") from None
+        missing = [a for a in _CONTRACTS[role] if not hasattr(mod, a)]
+        if missing:
+            raise ParameterError(
+                role, f"module {name!r} does not meet the {role} contract: no {', '.join(missing)}"
+            )
+        return mod
+
+    def sources(self) -> str:
+        """The source text of the three modules (part of the compiled loop's cache key)."""
+        return "".join(inspect.getsource(self.module(r)) for r in ("plant", "controller", "sensor"))
+
+
+DEFAULT = Components()
