@@ -60,6 +60,8 @@ STATE = Layout(
         ("STARTED", 1),
         # work space: x̂̇
         ("XD", 18),
+        # ε̂ low-passed with T_eps for the drift compensation
+        ("EPS_F", 6),
     ],
 )
 OUT = extend(
@@ -248,9 +250,22 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     hp0 = u_d * tg0 + k_p * (s1 * t10 + s2 * t20)
     hp1 = u_d * tg1 + k_p * (s1 * t11 + s2 * t21)
     hp2 = u_d * tg2 + k_p * (s1 * t12 + s2 * t22)
-    hs0 = hp0 + dp * e0
-    hs1 = hp1 + dp * e1
-    hs2 = hp2 + dp * e2
+    # the ε̂ that feeds δ_p, δ_o: as estimated, or low-passed with T_eps (then its derivative is
+    # the filter's, (ε̂ − ε̂_f)/T_eps, instead of the ESO's x̂̇₂)
+    f0, f1, f2, f4, f5 = e0, e1, e2, e4, e5
+    fd0, fd1, fd2 = cs[S.XD + 1], cs[S.XD + 4], cs[S.XD + 7]
+    if P[R.T_EPS] > 0.0:
+        f0, f1, f2 = cs[S.EPS_F], cs[S.EPS_F + 1], cs[S.EPS_F + 2]
+        f4, f5 = cs[S.EPS_F + 4], cs[S.EPS_F + 5]
+        fd0 = (e0 - f0) / P[R.T_EPS]
+        fd1 = (e1 - f1) / P[R.T_EPS]
+        fd2 = (e2 - f2) / P[R.T_EPS]
+        for i in range(6):
+            ef = cs[S.EPS_F + i]
+            cs[S.EPS_F + i] = ef + h * (out[O.EPS_HAT + i] - ef) / P[R.T_EPS]
+    hs0 = hp0 + dp * f0
+    hs1 = hp1 + dp * f1
+    hs2 = hp2 + dp * f2
     u_c = hs0 * r00 + hs1 * r10 + hs2 * r20
     v0 = u_c * r00 - e0
     v1 = u_c * r10 - e1
@@ -286,9 +301,9 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     hd0 = u_d * tgd0 + k_p * (sd1 * t10 + s1 * td10 + sd2 * t20 + s2 * td20)
     hd1 = u_d * tgd1 + k_p * (sd1 * t11 + s1 * td11 + sd2 * t21 + s2 * td21)
     hd2 = u_d * tgd2 + k_p * (sd1 * t12 + s1 * td12 + sd2 * t22 + s2 * td22)
-    hd0 += dp * cs[S.XD + 1]
-    hd1 += dp * cs[S.XD + 4]
-    hd2 += dp * cs[S.XD + 7]
+    hd0 += dp * fd0
+    hd1 += dp * fd1
+    hd2 += dp * fd2
 
     # auxiliary orientation (49)-(54) with Remark 8
     xi = P[R.XI_D]
@@ -309,8 +324,8 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         theta_a_dot = -beta2 / beta3
     e_theta_a = theta_a - th
     e_psi_a = psi_a - psi
-    q_c = theta_a_dot + P[R.K_THETA] * e_theta_a + do * e4
-    r_c = (psi_a_dot + P[R.K_PSI] * e_psi_a + do * e5) * cth
+    q_c = theta_a_dot + P[R.K_THETA] * e_theta_a + do * f4
+    r_c = (psi_a_dot + P[R.K_PSI] * e_psi_a + do * f5) * cth
 
     # command scaling (§5.1): s = max(1, |ν̄ᵢ|/ν̄ᵢmax, √(|ν̄̇ᵢ,f|/aᵢmax))
     scale = 1.0

@@ -141,6 +141,9 @@ class ControllerParams:
         Command scaling of §5.1, or ``None`` (off).
     eps_freeze : float
         Remark-8 threshold on ĥ*_x² + ĥ*_y².
+    T_eps : float
+        Time constant (s) of a first-order low-pass on the ε̂ that the drift compensation feeds
+        into the VFO (δ_p ε̂_p, δ_o ε̂_θ, δ_o ε̂_ψ); 0 (default, the paper) feeds ε̂ as estimated.
     """
 
     h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
@@ -165,6 +168,9 @@ class ControllerParams:
         CommandScaling, optional=True, default_none=True, doc="command scaling of SPEC §5.1"
     )
     eps_freeze: float = param(1e-6, gt=0, doc="Remark-8 threshold on ĥ*_x² + ĥ*_y²")
+    T_eps: float = param(
+        0.0, ge=0, unit="s", doc="low-pass time constant of the ε̂ fed to δ_p, δ_o (0: none)"
+    )
     eso_gains: Array = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -177,6 +183,11 @@ class ControllerParams:
                 f"ω_o·h = {w[i] * self.h:.3g} is too large for the explicit (Euler) ESO: need "
                 f"ω_o·h < {EULER_LIMIT:g} (poles 1 − ω_o h; unstable beyond 2), i.e. "
                 f"ω_o < {EULER_LIMIT / self.h:.4g} rad/s at h = {self.h:g} s",
+            )
+        if 0.0 < self.T_eps < self.h:
+            raise ParameterError(
+                "T_eps",
+                f"must be 0 (off) or >= h = {self.h:g} s (explicit Euler), got {self.T_eps!r}",
             )
         object.__setattr__(self, "eso_gains", eso_gains(w))
 
