@@ -16,3 +16,14 @@ def test_example_runs(script):
     )
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip()
+
+
+def test_readme_python_snippet_runs():
+    # the README's Python block, as printed (shortened horizon)
+    text = (Path(__file__).parent.parent / "README.md").read_text("utf-8")
+    block = text.split("### Python\n\n```python\n", 1)[1].split("```", 1)[0]
+    block = block.replace("t_final=60.0", "t_final=2.0")
+    ns: dict = {}
+    exec(compile(block, "README.md", "exec"), ns)
+    assert ns["result"].status == "completed"
+    assert ns["tau"].shape == (6,)
