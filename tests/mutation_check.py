@@ -21,7 +21,8 @@ from pathlib import Path
 MUTATIONS = [
     ("vfo_adr.py", "P[R.L1 + i] * e", "P[R.L1] * e", "ESO gain index: one ω_o for all axes"),
     ("metrics.py", "if t > P[R.T_OFF]:", "if t > 0.0:", "freeze metric counts from t = 0"),
-    ("vfo_adr.py", "dp * cs[S.XD + 4]", "dp * cs[S.XD + 3]", "drift compensation: wrong ε̂̇ row"),
+    ("vfo_adr.py", "cs[S.XD + 4], cs[S.XD + 7]", "cs[S.XD + 3], cs[S.XD + 7]", "drift: ε̂̇ row"),
+    ("vfo_adr.py", "f4, f5 = e0, e1, e2, e4, e5", "f4, f5 = e0, e1, e2, e3, e5", "δ_o ε̂ channel"),
     ("vfo_adr.py", "P[R.K + 4] * (", "P[R.K + 3] * (", "ADR: roll gain on the pitch axis"),
     ("vfo_adr.py", "b4 = P[R.B_HAT + 4]", "b4 = P[R.B_HAT + 3]", "ESO input: wrong B̂ entry"),
     ("vfo_adr.py", "frozen = started and", "frozen = started or", "Remark 8 on the first step"),
