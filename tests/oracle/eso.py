@@ -14,26 +14,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["eso_derivative", "eso_gains"]
+__all__ = ["eso_derivative"]
 
 Array = NDArray[np.float64]
-
-
-def eso_gains(omega_o: Array) -> Array:
-    """Observer gains placing all three poles of each channel at −ω_o.
-
-    Parameters
-    ----------
-    omega_o : ndarray, shape (6,)
-        Observer bandwidths (rad/s).
-
-    Returns
-    -------
-    ndarray, shape (6, 3)
-        Columns l₁ = 3ω_o, l₂ = 3ω_o², l₃ = ω_o³.
-    """
-    w = np.asarray(omega_o, dtype=float)
-    return np.stack([3.0 * w, 3.0 * w * w, w**3], axis=1)
 
 
 def eso_derivative(x_hat: Array, y: Array, u_in: Array, gains: Array) -> Array:

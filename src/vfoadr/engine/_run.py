@@ -28,7 +28,7 @@ from ..environment import (
 from ..errors import DivergenceError, ParameterError, SingularityError
 from ..measurement import MeasurementNoise
 from ..progress import NoProgress, ProgressMeter
-from ..simulation.integrators import _check_common
+from ..simulation.integrators import _check_common, check_decimation
 from ..simulation.metrics import Windows
 from ..simulation.results import SimulationResult
 from ._codegen import CompiledLoop, compile_path, python_loop, warm_up
@@ -39,7 +39,6 @@ __all__ = [
     "ENGINES",
     "BatchResult",
     "Case",
-    "check_decimation",
     "prepare",
     "run_batch",
     "run_case",
@@ -150,28 +149,6 @@ def unsupported_reason(
     if env is not None and env.wrench is not None and not isinstance(env.wrench, ConstantWrench):
         return "the external wrench is a user function"
     return None
-
-
-def check_decimation(decimation: Any) -> int:
-    """A validated log decimation (an integer >= 1).
-
-    Parameters
-    ----------
-    decimation : int
-
-    Returns
-    -------
-    int
-
-    Raises
-    ------
-    ParameterError
-    """
-    if isinstance(decimation, bool) or not isinstance(decimation, int | np.integer):
-        raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
-    if decimation < 1:
-        raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
-    return int(decimation)
 
 
 @dataclass

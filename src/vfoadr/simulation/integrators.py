@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -27,6 +28,7 @@ __all__ = [
     "COS_THETA_MIN",
     "Plant",
     "TauLaw",
+    "check_decimation",
     "check_state",
     "plant_rhs",
     "simulate",
@@ -191,6 +193,28 @@ def _check_common(
     return eta0, nu0, step_count(t_final, h)
 
 
+def check_decimation(decimation: Any) -> int:
+    """A validated log decimation (an integer >= 1).
+
+    Parameters
+    ----------
+    decimation : int
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ParameterError
+    """
+    if isinstance(decimation, bool) or not isinstance(decimation, int | np.integer):
+        raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
+    if decimation < 1:
+        raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
+    return int(decimation)
+
+
 def step_count(t_final: float, h: float) -> int:
     """The number of steps h in the horizon t_final, which must be a whole number of them.
 
@@ -281,6 +305,7 @@ def simulate(
         When the state becomes non-finite; ``err.result`` holds what was computed.
     """
     eta0, nu0, n = _check_common(eta0, nu0, t_final, h)
+    decimation = check_decimation(decimation)
     law = _tau_law(tau)
     meter = progress or NoProgress()
     rec = Recorder((ETA, NU, TAU), n + 2, decimation)
