@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import vfo_adr as _core
-from ..core.status import STATUS_OK, stop_message
+from ..core.status import STATUS_CONTROLLER, STATUS_NAMES, STATUS_OK, stop_message
 from ..core.vfo_adr_params import ControllerParams
 from ..errors import DivergenceError, ParameterError
 
@@ -275,13 +275,17 @@ def _path_eval(path: LevelSurfacePath) -> Callable[..., Any]:
     return fn
 
 
+def _stop(t: float) -> DivergenceError:
+    # the error of a non-finite command, worded as a simulation that stops there
+    cause = STATUS_NAMES[STATUS_CONTROLLER]
+    return DivergenceError(stop_message(cause, t), time=t, cause=cause)
+
+
 def _raise_if_stopped(out: Array, t: float) -> None:
     from ..core.status import output_status
 
     if output_status(out, 12) != STATUS_OK:
-        raise DivergenceError(
-            stop_message("controller-non-finite", t), time=t, cause="controller-non-finite"
-        )
+        raise _stop(t)
 
 
 def controller_step(
@@ -420,7 +424,5 @@ class VfoAdrController:
         e = self._eta
         e[:] = eta
         if self._update(self._P, t, e, self._pe, self._cs, self._out) != STATUS_OK:
-            raise DivergenceError(
-                stop_message("controller-non-finite", t), time=t, cause="controller-non-finite"
-            )
+            raise _stop(t)
         return self._out[:6].copy()
