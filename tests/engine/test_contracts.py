@@ -78,3 +78,23 @@ def test_components_are_checked_before_anything_runs():
     )
     with pytest.raises(ParameterError, match="cannot import"):
         run_batch([case])
+
+
+def test_a_sensor_with_its_own_rate_and_delay_runs_in_the_unchanged_loop():
+    from contracts.held_sensor import HeldParams
+
+    v = paper_ellipsoid()
+    p = PdParams(h=1e-3, k_p=2.0, k_d=0.01)
+    eta0 = np.array([0.3, -0.2, 0.1, 0.05, 0.02, 0.1])
+    comp = Components(controller="contracts.pd_controller", sensor="contracts.held_sensor")
+    case = Case(
+        v, line(), p, eta0, t_final=0.2, windows=W, measurement=HeldParams(5, 2), components=comp
+    )
+    r = run_batch([case], log=True, decimation=1).results[0]
+    eta, tau, rate = r["eta"], r["tau"], r["rate"]
+    moving = np.abs(rate).max(axis=1) > 0
+    assert set(np.flatnonzero(moving)) <= set(range(0, len(r.t), 5))  # new samples every 5th
+    for k in range(10, len(r.t), 5):
+        held, prev = eta[k - 2], eta[k - 7]  # two steps late
+        u = v.gamma * (-p.k_p * held - p.k_d * (held - prev) / p.h)
+        np.testing.assert_allclose(tau[k], u, rtol=1e-12, atol=1e-15)

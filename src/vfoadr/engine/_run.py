@@ -126,8 +126,20 @@ class BatchResult:
     engines: list[str] = field(default_factory=list)
 
 
+def _user_measurement(measurement: Any, components: Components) -> Any:
+    # a Python function standing in for the default sensor (another sensor module takes its
+    # parameter object through its own pack)
+    if components.sensor != DEFAULT.sensor or measurement is None:
+        return None
+    return None if isinstance(measurement, MeasurementNoise) else measurement
+
+
 def unsupported_reason(
-    path: Any, env: Environment | None, measurement: Any, windows: Windows | None = None
+    path: Any,
+    env: Environment | None,
+    measurement: Any,
+    windows: Windows | None = None,
+    components: Components = DEFAULT,
 ) -> str | None:
     """Why the loop of a case cannot be compiled whole, or ``None`` when it can.
 
@@ -135,7 +147,7 @@ def unsupported_reason(
 
     Parameters
     ----------
-    path, env, measurement, windows
+    path, env, measurement, windows, components
         As in :class:`Case` (``windows`` is accepted for symmetry; every window set compiles).
 
     Returns
@@ -144,7 +156,7 @@ def unsupported_reason(
     """
     if getattr(path, "sympy_expressions", None) is None:
         return "the path is a Python callable (only expression paths are compiled)"
-    if measurement is not None and not isinstance(measurement, MeasurementNoise):
+    if _user_measurement(measurement, components) is not None:
         return "the measurement model is a user function"
     if env is not None and env.wrench is not None and not isinstance(env.wrench, ConstantWrench):
         return "the external wrench is a user function"
@@ -179,7 +191,7 @@ def _pack(c: Case) -> _Packed:
     plant, ctrl, sens = comp.module("plant"), comp.module("controller"), comp.module("sensor")
     Pp, grid = plant.pack(c.vehicle, c.env, h, float(c.t_final))
     Pc = ctrl.pack(c.params, float(getattr(c.path, "sigma", 1)), c.vehicle.gamma)
-    Ps = sens.pack(meas if isinstance(meas, MeasurementNoise) else None)
+    Ps = sens.pack(None if _user_measurement(meas, comp) is not None else meas)
     Pm = core_metrics.pack(windows, t_off)
     Pr = np.zeros(14)
     Pr[0] = h
@@ -190,15 +202,14 @@ def _pack(c: Case) -> _Packed:
 
 
 def _loop_of(c: Case, engine: str) -> CompiledLoop:
-    reason = unsupported_reason(c.path, c.env, c.measurement)
+    reason = unsupported_reason(c.path, c.env, c.measurement, components=c.components)
     if engine == "fast" and reason is not None:
         raise ParameterError("engine", f"the fast engine cannot run this case: {reason}")
     if engine == "python" or reason is not None:
-        meas = c.measurement
         wrench = None if c.env is None else c.env.wrench
         return python_loop(
             c.path,
-            None if meas is None or isinstance(meas, MeasurementNoise) else meas,
+            _user_measurement(c.measurement, c.components),
             None if wrench is None or isinstance(wrench, ConstantWrench) else wrench,
             c.components,
         )
