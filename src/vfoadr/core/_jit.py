@@ -12,7 +12,7 @@ import os
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
 
-__all__ = ["JIT", "kernel", "parallel_kernel", "prange"]
+__all__ = ["JIT", "inline_kernel", "kernel", "parallel_kernel", "prange"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -27,6 +27,10 @@ if JIT:
         """Compile ``fn`` with numba (cached on disk, numpy error model)."""
         return cast(F, njit(cache=True, error_model="numpy")(fn))
 
+    def inline_kernel(fn: F) -> F:
+        """Compile ``fn`` into its callers (numba IR inlining): no call, no reference counts."""
+        return cast(F, njit(cache=True, error_model="numpy", inline="always")(fn))
+
     def parallel_kernel(fn: F) -> F:
         """Compile ``fn`` with numba, with ``prange`` loops run on all cores."""
         return cast(F, njit(cache=True, parallel=True, error_model="numpy")(fn))
@@ -38,5 +42,5 @@ else:
         """Identity: ``VFOADR_JIT=0`` runs the core as plain Python."""
         return fn
 
-    parallel_kernel = kernel
+    parallel_kernel = inline_kernel = kernel
     prange = range

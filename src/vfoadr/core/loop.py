@@ -92,14 +92,15 @@ def rk4_step(Pp, grid, t, h, x, u, K):  # type: ignore[no-untyped-def]
     n = PLANT_NX
     xs = 4 * n
     for s in range(4):
-        # offsets are run-time integers, so the right-hand side is compiled once
-        if s == 0:
-            plant_rhs(Pp, grid, t, x, 0 * s, u, K, n * s, K)
-        else:
+        # one call site with run-time offsets: the right-hand side is compiled (and inlined) once
+        src = x
+        c = 0.0
+        if s > 0:
             c = 1.0 if s == 3 else 0.5
             for i in range(n):
                 K[xs + i] = x[i] + c * h * K[(s - 1) * n + i]
-            plant_rhs(Pp, grid, t + c * h, K, xs + 0 * s, u, K, n * s, K)
+            src = K
+        plant_rhs(Pp, grid, t + c * h, src, xs * min(s, 1), u, K, n * s, K)
     for i in range(n):
         x[i] = x[i] + (h / 6.0) * (K[i] + 2.0 * K[n + i] + 2.0 * K[2 * n + i] + K[3 * n + i])
 

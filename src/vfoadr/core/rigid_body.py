@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._jit import kernel
+from ._jit import inline_kernel, kernel
 from .layout import Layout
 
 __all__ = ["NU", "NX", "N_WORK", "ROW", "pack", "rhs", "rotation"]
@@ -100,7 +100,7 @@ def rotation(cphi, sphi, cth, sth, cpsi, spsi):  # type: ignore[no-untyped-def]
     )
 
 
-@kernel
+@inline_kernel
 def _matvec(P, o, a0, a1, a2, a3, a4, a5):  # type: ignore[no-untyped-def]
     # the row-major 6x6 matrix at P[o] times a
     return (
@@ -138,7 +138,7 @@ def _matvec(P, o, a0, a1, a2, a3, a4, a5):  # type: ignore[no-untyped-def]
     )
 
 
-@kernel
+@inline_kernel
 def _coriolis(P, o, u, v, w, p, q, r):  # type: ignore[no-untyped-def]
     # C(ν)ν of the mass matrix at P[o]: [ω × a₁; v × a₁ + ω × a₂], a = M ν (Fossen eq. 3.46)
     a0, a1, a2, a3, a4, a5 = _matvec(P, o, u, v, w, p, q, r)
