@@ -76,7 +76,7 @@ BAD = {
     ),
     "initial pitch": (BASE.replace('"-pi/3"', "2.0"), "initial pitch"),
     "unknown vehicle": (BASE.replace("paper-ellipsoid", "paper-submarine"), "vehicle.name"),
-    "bad number expression": (BASE.replace('"pi/6"', '"pi/six"'), "initial.eta.3"),
+    "bad number expression": (BASE.replace('"pi/6"', '"pi/six"'), "initial.eta[3]"),
     "not TOML": ("name = \n", "not valid TOML"),
     "steps": (BASE.replace("t_final = 0.01", "t_final = 0.0105"), "whole number of steps"),
 }

@@ -245,7 +245,7 @@ BAD = {
     "unknown table": ('param = "vehicle.mass_scale"', 'param = "vehcle.mass"', "vehcle"),
     "inverted bounds": ("low = 0.8\nhigh = 1.2", "low = 1.2\nhigh = 0.8", "low < high"),
     "negative std": ("std = 0.1", "std = -0.1", "std >= 0"),
-    "bad distribution": ('dist = "uniform"', 'dist = "gaussian"', "vary.0.dist"),
+    "bad distribution": ('dist = "uniform"', 'dist = "gaussian"', "vary[0].dist"),
     "log-uniform at 0": (
         'dist = "uniform"\nlow = 0.8',
         'dist = "log-uniform"\nlow = 0.0',

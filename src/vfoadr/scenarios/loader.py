@@ -35,28 +35,99 @@ def builtin_scenarios() -> tuple[str, ...]:
     return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml")))
 
 
-def format_validation_error(exc: ValidationError) -> str:
-    """One line per problem: ``field.path: message``.
+#: pydantic error types that only say a union branch did not match the value's type
+_TYPE_ERRORS = {
+    "list_type",
+    "tuple_type",
+    "float_type",
+    "float_parsing",
+    "int_type",
+    "int_parsing",
+    "int_from_float",
+    "bool_type",
+    "bool_parsing",
+    "string_type",
+    "dict_type",
+    "model_type",
+    "model_attributes_type",
+    "none_required",
+}
+
+
+def _loc(parts: Sequence[Any]) -> str:
+    # the dotted key of an error: identifiers and list indices, no union-branch tags
+    out = ""
+    for p in parts:
+        if isinstance(p, int):
+            out += f"[{p}]"
+        elif str(p).isidentifier():
+            out += ("." if out else "") + str(p)
+    return out
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _message(err: Any) -> str:
+    kind, ctx = err["type"], err.get("ctx") or {}
+    if kind == "extra_forbidden":
+        return "unknown key (check the spelling; `vfoadr schema` lists the allowed keys)"
+    if kind == "missing":
+        return "required key is missing"
+    bounds = {
+        "greater_than": ("gt", ">"),
+        "greater_than_equal": ("ge", ">="),
+        "less_than": ("lt", "<"),
+        "less_than_equal": ("le", "<="),
+    }
+    if kind in bounds:
+        key, op = bounds[kind]
+        return f"must be {op} {ctx.get(key)}, got {_short(err.get('input'))}"
+    if kind in ("too_short", "too_long"):
+        n = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
+        return f"needs {'at least' if kind == 'too_short' else 'at most'} {n} entries"
+    msg = str(err["msg"]).removeprefix("Value error, ")
+    if kind in _TYPE_ERRORS:
+        msg = f"{msg[0].lower()}{msg[1:]}, got {_short(err.get('input'))}"
+    return msg
+
+
+def format_validation_error(
+    exc: ValidationError, overrides: Mapping[str, Any] | None = None
+) -> str:
+    """One line per problem: ``field.path: what is wrong (and what is allowed)``.
+
+    Union branches that only failed on the value's type are left out when another branch says
+    what is wrong with the value; a problem that comes from a command-line override says so.
 
     Parameters
     ----------
     exc : pydantic.ValidationError
+    overrides : mapping, optional
+        The ``--set`` keys given, to name them in their lines.
 
     Returns
     -------
     str
     """
-    lines = []
+    found: dict[str, list[tuple[bool, str]]] = {}
     for err in exc.errors():
-        loc = ".".join(str(p) for p in err["loc"] if not str(p).startswith("function-"))
-        msg = err["msg"]
-        if err["type"] == "extra_forbidden":
-            msg = "unknown key (check the spelling; `vfoadr schema` lists the allowed keys)"
-        elif err["type"] == "missing":
-            msg = "required key is missing"
-        msg = msg.removeprefix("Value error, ")
-        lines.append(f"{loc or 'scenario'}: {msg}")
-    return "\n".join(dict.fromkeys(lines))
+        loc = _loc(err["loc"])
+        msg = _message(err)
+        head, sep, rest = msg.partition(": ")
+        if sep and head.isidentifier() and err["type"] == "value_error":
+            # a table-level check naming its field: "t_final: must be ..."
+            loc, msg = (f"{loc}.{head}" if loc else head), rest
+        found.setdefault(loc or "scenario", []).append((err["type"] in _TYPE_ERRORS, msg))
+    lines: list[str] = []
+    for loc, items in found.items():
+        specific = [m for is_type, m in items if not is_type] or [items[0][1]]
+        keys = [k for k in overrides or {} if loc == k or loc.startswith((k + ".", k + "["))]
+        where = f" (from --set {keys[0]})" if keys else ""
+        lines.extend(f"{loc}: {m}{where}" for m in dict.fromkeys(specific))
+    return "\n".join(lines)
 
 
 def _set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
@@ -100,7 +171,9 @@ def scenario_from_dict(
     try:
         return Scenario.model_validate(d)
     except ValidationError as exc:
-        raise ScenarioError(f"{source}:\n{format_validation_error(exc)}") from None
+        text = format_validation_error(exc, overrides)
+        sep = "\n" if "\n" in text else " "  # one problem: one line
+        raise ScenarioError(f"{source}:{sep}{text}") from None
 
 
 def load_scenario(spec: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
@@ -167,9 +240,12 @@ def parse_override(text: str) -> tuple[str, Any]:
     (str, value)
     """
     if "=" not in text:
-        raise ScenarioError(f"--set {text!r}: expected key=value, e.g. simulation.h=0.002")
+        raise ScenarioError(f"--set {text!r}: expected KEY=VALUE, e.g. simulation.h=0.002")
     key, raw = text.split("=", 1)
     key = key.strip()
+    if not key or not all(part.isidentifier() or part.isdigit() for part in key.split(".")):
+        what = "the key before '=' is empty" if not key else f"{key!r} is not a dotted key"
+        raise ScenarioError(f"--set {text!r}: {what}; expected KEY=VALUE, e.g. simulation.h=0.002")
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:

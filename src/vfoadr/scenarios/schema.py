@@ -22,6 +22,7 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    WithJsonSchema,
     create_model,
     model_validator,
 )
@@ -74,7 +75,8 @@ def _const_eval(node: ast.AST) -> float:
         if isinstance(node.op, ast.Pow) and abs(right) > 64:
             raise ValueError("exponent too large")
         return _BINOPS[type(node.op)](left, right)
-    raise ValueError(f"only numbers, pi, e and + - * / ** are allowed, got {ast.dump(node)[:40]}")
+    got = ast.unparse(node)[:40]
+    raise ValueError(f"only numbers, pi, e and + - * / ** are allowed, got {got!r}")
 
 
 def _number(value: Any) -> Any:
@@ -90,9 +92,40 @@ def _number(value: Any) -> Any:
     return value
 
 
-Num = Annotated[float, BeforeValidator(_number)]
-PosNum = Annotated[float, BeforeValidator(_number), Field(gt=0)]
-NonNegNum = Annotated[float, BeforeValidator(_number), Field(ge=0)]
+def _checker(
+    gt: float | None = None, ge: float | None = None, allow_inf: bool = False
+) -> AfterValidator:
+    # the check of a number in a scenario file: finite (or +inf where allowed), then its bound
+    def check(v: float) -> float:
+        if not (math.isfinite(v) or (allow_inf and v == math.inf)):
+            raise ValueError(f"must be a finite number, got {v!r}")
+        if gt is not None and not v > gt:
+            raise ValueError(f"must be > {gt:g}, got {v!r}")
+        if ge is not None and not v >= ge:
+            raise ValueError(f"must be >= {ge:g}, got {v!r}")
+        return v
+
+    return AfterValidator(check)
+
+
+_TEXT = {"type": "string", "description": "a constant expression: numbers, pi, e, + - * / **"}
+
+
+def _json(gt: float | None = None, ge: float | None = None, **extra: Any) -> dict[str, Any]:
+    # JSON schema of a number that may also be written as an expression string ("-pi/4")
+    number: dict[str, Any] = {"type": "number", **extra}
+    if gt is not None:
+        number["exclusiveMinimum"] = gt
+    if ge is not None:
+        number["minimum"] = ge
+    return {"anyOf": [number, _TEXT]}
+
+
+Num = Annotated[float, BeforeValidator(_number), _checker(), WithJsonSchema(_json())]
+PosNum = Annotated[float, BeforeValidator(_number), _checker(gt=0), WithJsonSchema(_json(gt=0))]
+NonNegNum = Annotated[float, BeforeValidator(_number), _checker(ge=0), WithJsonSchema(_json(ge=0))]
+#: A number whose range a parameter declaration checks (+inf passes here).
+AnyNum = Annotated[float, BeforeValidator(_number), _checker(allow_inf=True)]
 
 
 def _six(name: str, v: list[float] | float, *, positive: bool = False) -> list[float]:
@@ -160,7 +193,7 @@ class InitialSpec(_Model):
 
 def _param_type(name: str, p: Param) -> Any:
     # the type of one declared parameter in a scenario file, checked by the declaration itself
-    base: Any = (list[Num] | Num) if p.size > 1 else Num
+    base: Any = (list[AnyNum] | AnyNum) if p.size > 1 else AnyNum
     if p.optional:
         base = base | None
 
@@ -173,14 +206,16 @@ def _param_type(name: str, p: Param) -> Any:
             raise ValueError(msg) from None
         return v
 
-    extra: dict[str, Any] = {}
-    if p.gt is not None:
-        extra["exclusiveMinimum"] = p.gt
-    if p.ge is not None:
-        extra["minimum"] = p.ge
-    if p.choices is not None:
-        extra["enum"] = list(p.choices)
-    return Annotated[base, AfterValidator(check), Field(json_schema_extra=extra or None)]
+    choices = {} if p.choices is None else {"enum": list(p.choices)}
+    one = _json(p.gt, p.ge, **choices)
+    schema: dict[str, Any] = (
+        {"anyOf": [{"type": "array", "items": one, "minItems": p.size, "maxItems": p.size}, one]}
+        if p.size > 1
+        else one
+    )
+    if p.optional:
+        schema = {"anyOf": [schema, {"type": "null"}]}
+    return Annotated[base, AfterValidator(check), WithJsonSchema(schema)]
 
 
 def params_model(cls: type, name: str, *, exclude: tuple[str, ...] = ()) -> type[BaseModel]:
