@@ -1,7 +1,7 @@
 """The ``vfoadr`` command line: a thin layer over :mod:`vfoadr.scenarios` and :mod:`vfoadr.paths`.
 
-Exit codes: 0 success; 1 a run stopped early (singularity, divergence) or a path check failed;
-2 bad input (a clear one-line message, no traceback, nothing half-written); 130 interrupted.
+Results (the metrics table, the path-check summary, the schema) go to stdout; status lines,
+notes and errors go to stderr. Exit codes are :data:`EXIT_CODES`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,18 @@ from typing import TextIO
 from . import __version__
 from .errors import VfoadrError
 
-__all__ = ["format_metrics_table", "main"]
+__all__ = ["EXIT_CODES", "format_metrics_table", "main"]
+
+#: What the exit status of ``vfoadr`` means.
+EXIT_CODES = {
+    0: "success",
+    1: "the work ran but did not succeed: a run stopped early (pitch singularity, divergence), "
+    "a path failed its check, or no run of a study completed",
+    2: "bad input: one line on stderr names the field or argument, what was wrong and what is "
+    "allowed; nothing is written",
+    130: "interrupted (Ctrl-C); a study keeps its finished runs",
+    141: "the reader of stdout went away (broken pipe)",
+}
 
 
 def _fmt(v: float | None) -> str:
@@ -94,18 +105,26 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
 def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .progress import TqdmProgress
     from .scenarios import load_scenario, parse_overrides, run_scenario, write_outputs
+    from .scenarios.preflight import check_output_dir, check_size, run_estimate
     from .scenarios.runner import choose_engine
 
     scenario = load_scenario(args.scenario, parse_overrides(args.set or []))
     outdir = Path(args.out) if args.out else Path("vfoadr-out") / scenario.name
-    b = scenario.build()  # validate everything before the long run
+    # everything that can be checked is checked before the run
+    b = scenario.build()
     which, note = choose_engine(b, args.engine)
-    n = round(b.t_final / b.params.h)
-    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=out, flush=True))
+    est = run_estimate(b)
+    check_size(est, allow_large=args.allow_large)
+    replacing = check_output_dir(outdir)
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
     say(
         f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
-        f"{b.t_final:g} s at h = {b.params.h:g} s ({n} steps)"
+        f"{b.t_final:g} s at h = {b.params.h:g} s ({est.steps} steps)"
     )
+    for line in b.notes:
+        say(f"note: {line}")
+    if replacing:
+        say(f"note: replacing the earlier vfoadr output in {outdir}/")
     if which == "fast":
         from .engine import prepare
 
@@ -119,13 +138,19 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         )
     t0 = time.perf_counter()
     run = run_scenario(
-        scenario, engine=which, built=b, progress=None if args.quiet else TqdmProgress(disable=None)
+        scenario,
+        engine=which,
+        built=b,
+        progress=None if args.quiet else TqdmProgress(disable=None),
+        allow_large=args.allow_large,
     )
     say(f"  simulated in {time.perf_counter() - t0:.2f} s")
     files = write_outputs(run, outdir, figures=False if args.no_figures else None)
-    say("")
-    say(format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")))
-    say("")
+    if not args.quiet:
+        print(
+            format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")),
+            file=out,
+        )
     say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
     if run.error is not None:
         print(f"vfoadr: run stopped: {run.error}", file=err)
@@ -150,12 +175,17 @@ def _cmd_check_path(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             path = get_path(args.name or "helix", **params, sigma=args.sigma)
         except TypeError as exc:
             raise PathError(f"--param: {exc}") from None
-    if args.region:
-        r = args.region
-        check = check_path(path, region=((r[0], r[1]), (r[2], r[3]), (r[4], r[5])), n=args.n)
-    else:
-        a = args.along or [1.0, 2.0, 0.5, 20.0]
-        check = check_path(path, along=(np.array(a[:3]), a[3]), n=args.n)
+    try:
+        if args.region:
+            r = args.region
+            check = check_path(path, region=((r[0], r[1]), (r[2], r[3]), (r[4], r[5])), n=args.n)
+        else:
+            a = args.along or [1.0, 2.0, 0.5, 20.0]
+            check = check_path(path, along=(np.array(a[:3]), a[3]), n=args.n)
+    except PathError as exc:
+        # a valid path that cannot be followed there: the check failed (1), not bad input (2)
+        print(f"path check failed: {exc}", file=out)
+        return 1
     print(check.summary(), file=out)
     return 0 if check.ok else 1
 
@@ -219,6 +249,9 @@ def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
     text = scenario_json_schema()
     if args.out:
+        from .scenarios.preflight import check_output_file
+
+        check_output_file(args.out)
         with atomic_write(args.out) as tmp:
             Path(tmp).write_text(text + "\n", "utf-8")
     else:
@@ -243,6 +276,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="vfoadr",
         description="VFO-ADR path following of underactuated 3D vehicles (Łakomy & Michałek).",
+        epilog="exit codes: " + "; ".join(f"{k} {v}" for k, v in EXIT_CODES.items()),
     )
     p.add_argument("--version", action="version", version=f"vfoadr {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
@@ -264,6 +298,11 @@ def _parser() -> argparse.ArgumentParser:
         "around the compiled core; fast: compiled or an error; python: always the Python loop",
     )
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    r.add_argument(
+        "--allow-large",
+        action="store_true",
+        help="run even when the size estimate (memory, steps) is above this machine's limits",
+    )
     r.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     r.set_defaults(func=_cmd_run)
 
@@ -349,10 +388,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         Exit code.
     """
+    import warnings
+
     parser = _parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args, sys.stdout, sys.stderr))
+        with warnings.catch_warnings():
+            # numeric warnings of intermediate steps are not messages for a command-line user
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.func(args, sys.stdout, sys.stderr))
     except VfoadrError as exc:
         print(f"vfoadr: error: {exc}", file=sys.stderr)
         return 2

@@ -228,10 +228,10 @@ def test_cli_engine_choice(tmp_path, capsys):
     f = tmp_path / "noisy.toml"
     f.write_text(text)
     assert main(["run", str(f), "--out", str(tmp_path / "o1"), "--no-figures"]) == 0
-    assert "engine: fast" in capsys.readouterr().out
+    assert "engine: fast" in capsys.readouterr().err
     cmd = ["run", str(f), "--out", str(tmp_path / "o2"), "--engine", "python", "--no-figures"]
     assert main(cmd) == 0
-    assert "engine: python" in capsys.readouterr().out
+    assert "engine: python" in capsys.readouterr().err
     a = json.loads((tmp_path / "o1" / "metrics.json").read_text())
     b = json.loads((tmp_path / "o2" / "metrics.json").read_text())
     assert a["engine"] == "fast" and b["engine"] == "python"

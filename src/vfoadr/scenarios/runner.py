@@ -19,6 +19,7 @@ from ..progress import ProgressMeter
 from ..simulation.closed_loop import simulate_closed_loop
 from ..simulation.metrics import METRIC_LABELS, PAPER_TABLE2
 from ..simulation.results import SimulationResult
+from .preflight import MARKER, check_output_dir, check_size, run_estimate
 from .schema import BuiltScenario, Scenario
 
 __all__ = [
@@ -31,8 +32,6 @@ __all__ = [
     "write_outputs",
 ]
 
-#: File that marks a folder as written by vfoadr (so a re-run may replace it).
-MARKER = "vfoadr-run.json"
 
 
 @dataclass
@@ -61,6 +60,7 @@ class ScenarioRun:
     engine: str = "fast"
     files: list[Path] = field(default_factory=list)
     engine_note: str | None = None
+    notes: tuple[str, ...] = ()
 
     @property
     def completed(self) -> bool:
@@ -116,6 +116,7 @@ def run_scenario(
     progress: ProgressMeter | None = None,
     engine: str = "auto",
     built: BuiltScenario | None = None,
+    allow_large: bool = False,
 ) -> ScenarioRun:
     """Build and simulate a scenario; a stopped run is returned with its error, not raised.
 
@@ -129,19 +130,25 @@ def run_scenario(
         ``"auto"`` (default: the compiled loop where it applies), ``"fast"`` or ``"python"``.
     built : BuiltScenario, optional
         The result of ``scenario.build()`` when the caller already has it.
+    allow_large : bool
+        Run even when the size estimate is above this machine's limits (see
+        :func:`vfoadr.scenarios.preflight.check_size`).
 
     Returns
     -------
     ScenarioRun
-        ``run.engine`` says how the loop ran, ``run.engine_note`` why it was not compiled.
+        ``run.engine`` says how the loop ran, ``run.engine_note`` why it was not compiled,
+        ``run.notes`` what was adapted (metric windows scaled to the horizon).
 
     Raises
     ------
     ScenarioError
-        When the scenario is inconsistent (see :meth:`Scenario.build`) or the engine unknown.
+        When the scenario is inconsistent (see :meth:`Scenario.build`), the engine unknown, or
+        the run too big for this machine.
     """
     b = built if built is not None else scenario.build()
     which, note = choose_engine(b, engine)
+    check_size(run_estimate(b), allow_large=allow_large)
     args = (b.vehicle, b.path, b.params, b.eta0, b.nu0)
     common = {
         "t_final": b.t_final,
@@ -157,8 +164,11 @@ def run_scenario(
         result = exc.result  # type: ignore[assignment]
         error = exc
     result.attrs["scenario"] = scenario.name
+    if b.notes:
+        result.attrs["notes"] = list(b.notes)
     run = ScenarioRun(scenario, b, result, dict(result.attrs["metrics"]), error, which)
     run.engine_note = note
+    run.notes = b.notes
     return run
 
 
@@ -239,12 +249,7 @@ def write_outputs(
     import pandas as pd
 
     out = Path(outdir)
-    if out.exists() and not (out / MARKER).is_file():
-        if not out.is_dir() or any(out.iterdir()):
-            raise ScenarioError(
-                f"{out}: exists and was not written by vfoadr; refusing to overwrite it "
-                "(choose another --out)"
-            )
+    check_output_dir(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:

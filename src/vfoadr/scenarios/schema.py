@@ -370,10 +370,76 @@ class SimulationSpec(_Model):
 
 
 class MetricsSpec(_Model):
-    """``[metrics]``: Table-2 windows."""
+    """``[metrics]``: Table-2 windows (default: the paper's, scaled to the horizon)."""
 
-    windows: list[tuple[Num, Num]] = [(40.0, 50.0), (90.0, 100.0)]
-    sup: tuple[Num, Num] = (90.0, 100.0)
+    windows: list[tuple[Num, Num]] | None = Field(
+        None,
+        description="averaging windows (t1, t2] in s, 1 to 4, inside the horizon; default the "
+        "paper's (40, 50] and (90, 100] scaled to t_final",
+    )
+    sup: tuple[Num, Num] | None = Field(
+        None,
+        description="window [t1, t2] of the ultimate bounds, inside the horizon; default the last "
+        "tenth of it",
+    )
+
+    @model_validator(mode="after")
+    def _ordered(self) -> MetricsSpec:
+        from ..core.metrics import MAX_WINDOWS
+
+        if self.windows is not None and not 0 < len(self.windows) <= MAX_WINDOWS:
+            raise ValueError(f"windows: give 1 to {MAX_WINDOWS} windows, got {len(self.windows)}")
+        named = [(f"windows[{i}]", w) for i, w in enumerate(self.windows or [])]
+        if self.sup is not None:
+            named.append(("sup", self.sup))
+        for name, (t1, t2) in named:
+            if not 0 <= t1 < t2:
+                raise ValueError(f"{name}: need 0 <= t1 < t2 (s), got ({t1:g}, {t2:g})")
+        return self
+
+    def resolve(self, t_final: float) -> tuple[Any, tuple[str, ...]]:
+        """The metric windows of a run of horizon ``t_final``, and notes on what was adapted.
+
+        Parameters
+        ----------
+        t_final : float
+            Horizon (s).
+
+        Returns
+        -------
+        averages : tuple of (t1, t2)
+        sup : (t1, t2)
+        notes : tuple of str
+
+        Raises
+        ------
+        ScenarioError
+            For a window given in the file that reaches past the horizon.
+        """
+        T = float(t_final)
+        notes: list[str] = []
+        avg: tuple[tuple[float, float], ...]
+        if self.windows is None:
+            avg = ((0.4 * T, 0.5 * T), (0.9 * T, T))
+        else:
+            avg = tuple((float(a), float(b)) for a, b in self.windows)
+        sup = (0.9 * T, T) if self.sup is None else (float(self.sup[0]), float(self.sup[1]))
+        given = [(f"windows[{i}]", w) for i, w in enumerate(avg)] if self.windows else []
+        if self.sup is not None:
+            given.append(("sup", sup))
+        for name, (t1, t2) in given:
+            if t2 > T * (1 + 1e-12):
+                raise ScenarioError(
+                    f"metrics.{name}: ({t1:g}, {t2:g}] ends after t_final = {T:g} s; give windows "
+                    "inside the horizon, or leave them out for the paper's, scaled to it"
+                )
+        if (self.windows is None or self.sup is None) and T != 100.0:
+            shown = ", ".join(f"({a:g}, {b:g}]" for a, b in avg)
+            notes.append(
+                f"metrics: the paper's windows scaled to the {T:g}-s horizon: {shown}, "
+                f"sup [{sup[0]:g}, {sup[1]:g}]"
+            )
+        return (avg, sup), tuple(notes)
 
 
 class OutputSpec(_Model):
@@ -464,11 +530,8 @@ class Scenario(_Model):
             params = params_from_model(ControllerParams, c, h=self.simulation.h)
         except ParameterError as exc:
             raise ScenarioError(f"controller.{exc.name}: {exc.problem}") from None
-        windows = Windows(
-            averages=tuple((float(a), float(b)) for a, b in self.metrics.windows),
-            sup=(float(self.metrics.sup[0]), float(self.metrics.sup[1])),
-            t_off=params.t_off,
-        )
+        (averages, sup), notes = self.metrics.resolve(self.simulation.t_final)
+        windows = Windows(averages=averages, sup=sup, t_off=params.t_off)
         return BuiltScenario(
             scenario=self,
             vehicle=v,
@@ -481,6 +544,7 @@ class Scenario(_Model):
             measurement=_measurement(self.disturbances.noise),
             windows=windows,
             decimation=self.simulation.decimation,
+            notes=notes,
         )
 
 
@@ -547,6 +611,7 @@ class BuiltScenario:
     measurement: Any
     windows: Any
     decimation: int
+    notes: tuple[str, ...] = ()
 
     def measurement_model(self) -> Any:
         """The measurement model bound to the step, or ``None`` for exact measurements."""

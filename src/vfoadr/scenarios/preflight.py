@@ -1,0 +1,225 @@
+"""Checks that run before any simulation: where the outputs go, and how big the run is.
+
+Every entry point (``vfoadr run``, ``vfoadr study run``, :func:`vfoadr.scenarios.run_scenario`)
+passes these before it starts, so that a bad output location or a run that cannot fit in memory
+is reported in one line at once, not after minutes of simulation with the results lost.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import ScenarioError
+
+__all__ = [
+    "MARKER",
+    "RunEstimate",
+    "available_memory",
+    "check_output_dir",
+    "check_output_file",
+    "check_size",
+    "estimate_run",
+]
+
+#: The file that marks a folder as written by vfoadr (so a re-run may replace it).
+MARKER = "vfoadr-run.json"
+#: Steps above which a run is refused without ``--allow-large`` (hours of compute).
+MAX_STEPS = 5_000_000_000
+#: Measured cost of one compiled step (µs), for the time estimate.
+STEP_SECONDS = 1.5e-6
+
+
+@dataclass(frozen=True)
+class RunEstimate:
+    """How big a run is, estimated before it starts.
+
+    Attributes
+    ----------
+    steps : int
+        Controller (and plant) steps.
+    log_rows : int
+        Logged samples.
+    memory_bytes : int
+        Peak memory of the log and of the result built from it.
+    seconds : float
+        Rough compute time on the compiled loop.
+    """
+
+    steps: int
+    log_rows: int
+    memory_bytes: int
+    seconds: float
+
+
+def _gib(n: float) -> str:
+    return f"{n / 2**30:.3g} GiB" if n >= 2**30 else f"{n / 2**20:.3g} MiB"
+
+
+def available_memory() -> int:
+    """Memory available to a new allocation (bytes): MemAvailable, else physical memory."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 8 * 2**30
+
+
+def estimate_run(t_final: float, h: float, decimation: int, columns: int = 48) -> RunEstimate:
+    """Steps, logged rows, peak memory and time of one run.
+
+    Parameters
+    ----------
+    t_final, h : float
+        Horizon and step (s).
+    decimation : int
+        Log every ``decimation``-th sample.
+    columns : int
+        Logged floats per sample (48 for VFO-ADR on the rigid body, t included).
+
+    Returns
+    -------
+    RunEstimate
+    """
+    steps = round(t_final / h) if h > 0 and math.isfinite(t_final / h) else 2**62
+    rows = steps // max(1, decimation) + 2
+    # the loop's log, then the result's copy of each signal
+    memory = 2 * rows * columns * 8
+    return RunEstimate(steps, rows, memory, steps * STEP_SECONDS)
+
+
+def check_size(est: RunEstimate, *, allow_large: bool = False, what: str = "simulation") -> None:
+    """Refuse a run too big for this machine, unless told to go on.
+
+    Parameters
+    ----------
+    est : RunEstimate
+    allow_large : bool
+        Go on whatever the estimate (``--allow-large``).
+    what : str
+        Name for the message.
+
+    Raises
+    ------
+    ScenarioError
+        With the estimate, the limit and the override.
+    """
+    if allow_large:
+        return
+    avail = available_memory()
+    if est.memory_bytes > 0.5 * avail:
+        raise ScenarioError(
+            f"{what}: {est.steps} steps logged into {est.log_rows} samples need about "
+            f"{_gib(est.memory_bytes)} of memory, more than half of the {_gib(avail)} available; "
+            "raise simulation.decimation or shorten simulation.t_final (or pass --allow-large)"
+        )
+    if est.steps > MAX_STEPS:
+        raise ScenarioError(
+            f"{what}: {est.steps} steps would take about {est.seconds / 3600:.3g} hours; "
+            f"at most {MAX_STEPS} without --allow-large (raise simulation.h or shorten t_final)"
+        )
+
+
+def _nearest_existing(p: Path) -> Path:
+    for q in (p, *p.parents):
+        if q.exists():
+            return q
+    return Path.cwd()
+
+
+def _probe_writable(folder: Path, what: str) -> None:
+    try:
+        fd, name = tempfile.mkstemp(prefix=".vfoadr-probe.", dir=folder)
+        os.close(fd)
+        os.unlink(name)
+    except OSError as exc:
+        raise ScenarioError(
+            f"{what}: cannot write in {folder} ({exc.strerror or exc}); choose another location"
+        ) from None
+
+
+def check_output_dir(outdir: str | os.PathLike[str], *, what: str = "--out") -> bool:
+    """Check that a run's output folder can be created (or replaced) and written.
+
+    Parameters
+    ----------
+    outdir : path-like
+    what : str
+        Name of the option, for messages.
+
+    Returns
+    -------
+    bool
+        Whether an earlier vfoadr output is there and will be replaced.
+
+    Raises
+    ------
+    ScenarioError
+        When a part of the path is a file, the folder holds something vfoadr did not write,
+        or nothing can be written there.
+    """
+    out = Path(outdir)
+    anc = _nearest_existing(out)
+    if not anc.is_dir():
+        raise ScenarioError(f"{what} {out}: {anc} is a file, not a folder; choose another {what}")
+    replacing = False
+    if out.exists():
+        if (out / MARKER).is_file():
+            replacing = True
+        elif any(out.iterdir()):
+            raise ScenarioError(
+                f"{what} {out}: exists and was not written by vfoadr; refusing to overwrite it "
+                f"(choose another {what})"
+            )
+    # outputs are written into a sibling temporary folder, then renamed: the parent must take it
+    _probe_writable(out.parent if out.exists() else anc, f"{what} {out}")
+    return replacing
+
+
+def check_output_file(path: str | os.PathLike[str], *, what: str = "-o") -> None:
+    """Check that a single output file can be written (its folder exists and takes files).
+
+    Parameters
+    ----------
+    path : path-like
+    what : str
+        Name of the option, for messages.
+
+    Raises
+    ------
+    ScenarioError
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise ScenarioError(f"{what} {p}: is a folder; give a file name")
+    if not p.parent.is_dir():
+        anc = _nearest_existing(p.parent)
+        why = "is a file" if not anc.is_dir() else "does not exist"
+        raise ScenarioError(f"{what} {p}: the folder {p.parent} {why}; create it first")
+    _probe_writable(p.parent, f"{what} {p}")
+
+
+def run_estimate(built: Any) -> RunEstimate:
+    """The estimate of a built scenario (see :func:`estimate_run`).
+
+    Parameters
+    ----------
+    built : BuiltScenario
+
+    Returns
+    -------
+    RunEstimate
+    """
+    from ..core.loop import N_LOG
+
+    return estimate_run(built.t_final, built.params.h, built.decimation, N_LOG)
