@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 import tomllib
 from collections.abc import Mapping, Sequence
 from importlib import resources
@@ -117,7 +118,7 @@ def format_validation_error(
         loc = _loc(err["loc"])
         msg = _message(err)
         head, sep, rest = msg.partition(": ")
-        if sep and head.isidentifier() and err["type"] == "value_error":
+        if sep and re.fullmatch(r"[A-Za-z_]\w*(\[\d+\])?", head) and err["type"] == "value_error":
             # a table-level check naming its field: "t_final: must be ..."
             loc, msg = (f"{loc}.{head}" if loc else head), rest
         found.setdefault(loc or "scenario", []).append((err["type"] in _TYPE_ERRORS, msg))
