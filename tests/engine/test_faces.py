@@ -287,3 +287,14 @@ def test_bad_decimation_is_the_same_error_everywhere(bad):
             call()
         errs.append((err.value.name, str(err.value)))
     assert len(set(errs)) == 1 and errs[0][0] == "decimation"
+
+
+def test_numba_cache_falls_back_when_install_and_home_are_read_only(monkeypatch, tmp_path):
+    from vfoadr.core import _jit
+
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(os, "access", lambda *a, **k: False)
+    folder = _jit._numba_cache_fallback()
+    assert folder is not None and folder.startswith(__import__("tempfile").gettempdir())
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    assert _jit._numba_cache_fallback() is None  # the user's choice wins

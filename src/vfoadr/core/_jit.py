@@ -19,7 +19,32 @@ F = TypeVar("F", bound=Callable[..., Any])
 #: Whether the core is compiled (``VFOADR_JIT`` unset, or anything but 0/false/no/off).
 JIT: bool = os.environ.get("VFOADR_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
 
+
+
+def _numba_cache_fallback() -> str | None:
+    """A writable numba cache folder when neither the install folder nor the home one is.
+
+    numba caches machine code next to the sources (``__pycache__``) or, failing that, in the
+    user's cache folder; with both read-only it cannot compile a cached function at all.
+    """
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return None
+    here = os.path.dirname(os.path.abspath(__file__))
+    pycache = os.path.join(here, "__pycache__")
+    if os.access(pycache if os.path.isdir(pycache) else here, os.W_OK):
+        return None
+    home = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    if os.access(home if os.path.isdir(home) else os.path.dirname(home), os.W_OK):
+        return None
+    import tempfile
+
+    return os.path.join(tempfile.gettempdir(), f"vfoadr-numba-{os.getuid()}")
+
+
 if JIT:
+    _fallback = _numba_cache_fallback()
+    if _fallback is not None:
+        os.environ["NUMBA_CACHE_DIR"] = _fallback  # read by numba at its import, just below
     from numba import njit
     from numba import prange as _prange
 
