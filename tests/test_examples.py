@@ -18,7 +18,7 @@ def test_example_runs(script):
     assert out.stdout.strip()
 
 
-def test_readme_python_snippet_runs():
+def test_readme_python_snippet_runs(capsys):
     # the README's Python block, as printed (shortened horizon)
     text = (Path(__file__).parent.parent / "README.md").read_text("utf-8")
     block = text.split("### Python\n\n```python\n", 1)[1].split("```", 1)[0]
@@ -27,3 +27,5 @@ def test_readme_python_snippet_runs():
     exec(compile(block, "README.md", "exec"), ns)
     assert ns["result"].status == "completed"
     assert ns["tau"].shape == (6,)
+    printed = capsys.readouterr().out
+    assert "‖e_p‖" in printed and "nan" not in printed  # its metrics, over windows in the run
