@@ -87,9 +87,7 @@ def test_a_sensor_with_its_own_rate_and_delay_runs_in_the_unchanged_loop():
     p = PdParams(h=1e-3, k_p=2.0, k_d=0.01)
     eta0 = np.array([0.3, -0.2, 0.1, 0.05, 0.02, 0.1])
     comp = Components(controller="contracts.pd_controller", sensor="contracts.held_sensor")
-    case = Case(
-        v, line(), p, eta0, t_final=0.2, windows=W, measurement=HeldParams(5, 2), components=comp
-    )
+    case = Case(v, line(), p, eta0, t_final=0.2, measurement=HeldParams(5, 2), components=comp)
     r = run_batch([case], log=True, decimation=1).results[0]
     eta, tau, rate = r["eta"], r["tau"], r["rate"]
     moving = np.abs(rate).max(axis=1) > 0

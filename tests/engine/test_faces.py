@@ -128,7 +128,7 @@ def test_update_step_by_step_reproduces_a_run_bit_for_bit(paper, noisy):
         if noisy
         else None
     )
-    run = simulate_closed_loop(*args_of(b), t_final=1.5, windows=SHORT, measurement=meas)
+    run = simulate_closed_loop(*args_of(b), t_final=1.5, measurement=meas)
     measured = [
         run["eta"][k] if meas is None else meas(t, run["eta"][k]) for k, t in enumerate(run.t)
     ]
@@ -173,7 +173,6 @@ def test_python_slots_run_and_agree_with_their_compiled_twins():
         params,
         eta0,
         t_final=1.0,
-        windows=SHORT,
         env=Environment(wrench=w),
         measurement=meas,
     )
@@ -183,7 +182,6 @@ def test_python_slots_run_and_agree_with_their_compiled_twins():
         params,
         eta0,
         t_final=1.0,
-        windows=SHORT,
         env=Environment(wrench=lambda t, eta, nu: w.wrench),
         measurement=lambda t, eta: meas(t, eta),
     )
@@ -298,3 +296,14 @@ def test_numba_cache_falls_back_when_install_and_home_are_read_only(monkeypatch,
     assert folder is not None and folder.startswith(__import__("tempfile").gettempdir())
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     assert _jit._numba_cache_fallback() is None  # the user's choice wins
+
+
+def test_windows_default_to_the_papers_scaled_and_are_checked(paper):
+    run = simulate_closed_loop(*args_of(paper), t_final=2.0)
+    assert list(run.attrs["metrics"]["window_means"]) == ["(0.8, 1]", "(1.8, 2]"]
+    assert run.attrs["metrics"]["sup"]["window"] == "[1.8, 2]"
+    assert not any(
+        v != v for w in run.attrs["metrics"]["window_means"].values() for v in w.values()
+    )  # no NaN
+    with pytest.raises(ParameterError, match="ends after t_final"):
+        simulate_closed_loop(*args_of(paper), t_final=1.2, windows=SHORT)

@@ -175,7 +175,9 @@ class _Packed:
 def _pack(c: Case) -> _Packed:
     eta0, nu0, n = _check_common(c.eta0, c.nu0, c.t_final, c.params.h)
     h = c.params.h
-    windows = c.windows or Windows()
+    # no windows: the paper's, scaled to the horizon (never empty, never silently NaN)
+    windows = c.windows or Windows.paper(float(c.t_final))
+    windows.check_within(float(c.t_final))
     # a controller's parameters carry h; t_off (when it has one) starts the freeze count
     t_off = windows.t_off if windows.t_off is not None else getattr(c.params, "t_off", 0.0)
     meas = c.measurement

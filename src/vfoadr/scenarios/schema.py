@@ -418,12 +418,13 @@ class MetricsSpec(_Model):
         """
         T = float(t_final)
         notes: list[str] = []
-        avg: tuple[tuple[float, float], ...]
-        if self.windows is None:
-            avg = ((0.4 * T, 0.5 * T), (0.9 * T, T))
-        else:
+        from ..simulation.metrics import Windows
+
+        paper = Windows.paper(T)
+        avg: tuple[tuple[float, float], ...] = tuple(paper.averages)
+        if self.windows is not None:
             avg = tuple((float(a), float(b)) for a, b in self.windows)
-        sup = (0.9 * T, T) if self.sup is None else (float(self.sup[0]), float(self.sup[1]))
+        sup = paper.sup if self.sup is None else (float(self.sup[0]), float(self.sup[1]))
         given = [(f"windows[{i}]", w) for i, w in enumerate(avg)] if self.windows else []
         if self.sup is not None:
             given.append(("sup", sup))

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core import metrics as _core_metrics
+from ..errors import ParameterError
 from .results import SimulationResult
 
 __all__ = [
@@ -87,6 +88,45 @@ class Windows:
     averages: Sequence[tuple[float, float]] = ((40.0, 50.0), (90.0, 100.0))
     sup: tuple[float, float] = (90.0, 100.0)
     t_off: float | None = None
+
+    @classmethod
+    def paper(cls, t_final: float, t_off: float | None = None) -> Windows:
+        """The paper's windows scaled to a horizon: (0.4 T, 0.5 T], (0.9 T, T], sup [0.9 T, T].
+
+        Parameters
+        ----------
+        t_final : float
+            Horizon T (s); 100 s gives the paper's (40, 50], (90, 100], [90, 100].
+        t_off : float, optional
+
+        Returns
+        -------
+        Windows
+        """
+        T = float(t_final)
+        return cls(((0.4 * T, 0.5 * T), (0.9 * T, T)), (0.9 * T, T), t_off)
+
+    def check_within(self, t_final: float) -> None:
+        """Raise unless every window lies inside the horizon (0, t_final].
+
+        Parameters
+        ----------
+        t_final : float
+
+        Raises
+        ------
+        ParameterError
+        """
+        named = [(f"windows.averages[{i}]", w) for i, w in enumerate(self.averages)]
+        for name, (t1, t2) in [*named, ("windows.sup", self.sup)]:
+            if not 0 <= t1 < t2:
+                raise ParameterError(name, f"need 0 <= t1 < t2 (s), got ({t1:g}, {t2:g})")
+            if t2 > t_final * (1 + 1e-12):
+                raise ParameterError(
+                    name,
+                    f"({t1:g}, {t2:g}] ends after t_final = {t_final:g} s: its metrics would "
+                    "be empty; give windows inside the horizon (or none: the paper's, scaled)",
+                )
 
 
 def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> dict[str, Any]:
