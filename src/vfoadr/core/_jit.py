@@ -20,7 +20,6 @@ F = TypeVar("F", bound=Callable[..., Any])
 JIT: bool = os.environ.get("VFOADR_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
 
 
-
 def _numba_cache_fallback() -> str | None:
     """A writable numba cache folder when neither the install folder nor the home one is.
 

@@ -33,7 +33,6 @@ __all__ = [
 ]
 
 
-
 @dataclass
 class ScenarioRun:
     """A finished (or stopped) scenario run.
