@@ -175,3 +175,20 @@ def test_cli_list(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
     assert "paper-helix" in out and "remus100" in out and "helix" in out
+
+
+def test_output_folder_is_readable_by_others(tmp_path, capsys):
+    import os
+    import stat
+
+    from vfoadr.cli import main
+
+    f = tmp_path / "s.toml"
+    f.write_text(BASE)
+    old = os.umask(0o022)
+    try:
+        assert main(["run", str(f), "--out", str(tmp_path / "o"), "--no-figures", "-q"]) == 0
+    finally:
+        os.umask(old)
+    mode = stat.S_IMODE((tmp_path / "o").stat().st_mode)
+    assert mode == 0o755, oct(mode)

@@ -251,6 +251,10 @@ def write_outputs(
     check_output_dir(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    # mkdtemp makes a private (0700) folder; the run's folder is for collaborators too
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(tmp, 0o777 & ~mask)
     try:
         spec = run.scenario.output
         if spec.netcdf:
