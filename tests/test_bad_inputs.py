@@ -344,6 +344,24 @@ CASES: dict[str, tuple[list[str], dict[str, str], int, str]] = {
         2,
         "nope",
     ),
+    "study too large": (
+        ["study", "run", "study.toml"],
+        study_with("runs = 2", "runs = 1000000"),
+        2,
+        "--allow-large",
+    ),
+    "study workers negative": (
+        ["study", "run", "study.toml", "--workers", "-1"],
+        {"study.toml": STUDY},
+        2,
+        "workers",
+    ),
+    "study out under a file": (
+        ["study", "run", "study.toml", "--out", "f.txt/s"],
+        {"study.toml": STUDY, "f.txt": "x"},
+        2,
+        "is a file",
+    ),
     "resume a missing folder": (["study", "resume", "nowhere"], {}, 2, "nowhere"),
     "resume a folder that is no study": (
         ["study", "resume", "d"],
@@ -390,3 +408,13 @@ def test_the_table_is_large():
         argv[0] if argv[0] != "study" else f"study {argv[1]}" for argv, *_ in CASES.values()
     }
     assert {"run", "check-path", "schema", "study run", "study resume"} <= commands
+
+
+def test_a_study_with_no_completed_run_exits_1(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    text = STUDY.replace("low = 0.8\nhigh = 1.2", "low = -2.0\nhigh = -1.0")  # all invalid
+    (tmp_path / "study.toml").write_text(text)
+    rc = main(["study", "run", "study.toml", "--executor", "serial", "--no-figures"])
+    cap = capsys.readouterr()
+    assert rc == 1, cap.err
+    assert "no run of the study completed" in cap.err

@@ -190,9 +190,69 @@ def _cmd_check_path(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return 0 if check.ok else 1
 
 
+def check_study_size(est: object, *, allow_large: bool) -> None:
+    """Refuse a study above the machine's limits (disk, compute) unless ``--allow-large``.
+
+    Parameters
+    ----------
+    est : StudyEstimate
+    allow_large : bool
+    """
+    import shutil
+
+    from .errors import ScenarioError
+    from .scenarios.preflight import MAX_STEPS
+
+    if allow_large:
+        return
+    steps, size = int(getattr(est, "steps", 0)), int(getattr(est, "bytes", 0))
+    free = shutil.disk_usage(".").free
+    if size > 0.5 * free:
+        raise ScenarioError(
+            f"study: {est}; more than half of the {free / 1e9:.3g} GB free on disk "
+            "(raise simulation.decimation, lower study.runs, or pass --allow-large)"
+        )
+    if steps > 10 * MAX_STEPS:
+        raise ScenarioError(
+            f"study: {est}; more than {10 * MAX_STEPS:.3g} steps in all "
+            "(lower study.runs or simulation.t_final, or pass --allow-large)"
+        )
+
+
+#: Runs above which a study is refused before it is even planned, without --allow-large.
+MAX_RUNS = 100_000
+
+
+def _precheck_study(spec: object, *, allow_large: bool) -> None:
+    # before drawing the plan (which itself takes minutes for millions of runs)
+    from .errors import ScenarioError
+    from .scenarios import load_scenario
+    from .scenarios.preflight import MAX_STEPS
+
+    if allow_large:
+        return
+    st = spec.study  # type: ignore[attr-defined]
+    base = load_scenario(st.base, spec.overrides)  # type: ignore[attr-defined]
+    steps = st.runs * round(base.simulation.t_final / base.simulation.h)
+    if st.runs > MAX_RUNS or steps > 10 * MAX_STEPS:
+        raise ScenarioError(
+            f"study.runs: {st.runs} runs of about {steps / max(st.runs, 1):.3g} steps each "
+            f"({steps:.3g} in all) is more than this machine takes without --allow-large "
+            f"(at most {MAX_RUNS} runs and {10 * MAX_STEPS:.3g} steps)"
+        )
+
+
 def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .progress import TqdmProgress
-    from .studies import load_study, make_executor, plan_study, resume_plan, run_study
+    from .scenarios.preflight import check_writable_folder
+    from .studies import (
+        estimate_study,
+        load_study,
+        make_executor,
+        plan_study,
+        resume_plan,
+        run_study,
+    )
     from .studies.study import format_summary
 
     if args.study_command == "resume":
@@ -200,9 +260,14 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         outdir = Path(args.dir)
     else:
         spec = load_study(args.study)
+        _precheck_study(spec, allow_large=args.allow_large)
         plan = plan_study(spec)
         outdir = Path(args.out) if args.out else Path("vfoadr-out") / f"study-{spec.study.name}"
-    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=out, flush=True))
+    # everything that can be checked is checked before the first run
+    check_writable_folder(outdir, what="--out" if args.study_command == "run" else "study folder")
+    est = estimate_study(plan)
+    check_study_size(est, allow_large=args.allow_large)
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
     executor = make_executor(
         args.executor, scheduler=args.scheduler, workers=args.workers, timeout=args.timeout
     )
@@ -211,6 +276,7 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"study {plan.spec.study.name}: {len(plan.runs)} runs of {plan.spec.study.base} "
         f"into {outdir}/ on executor {executor.name}" + (f" ({where})" if where else "")
     )
+    say(f"  estimate: {est}")
     try:
         outcome = run_study(
             plan,
@@ -238,8 +304,14 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     finally:
         executor.close()
     say(f"ran {outcome.ran} runs ({outcome.skipped} were already done)")
-    say(format_summary(outcome.summary))
+    for line in outcome.damaged:
+        say(f"note: {line}")
+    if not args.quiet:
+        print(format_summary(outcome.summary), file=out)
     say(f"wrote {outdir}/: " + ", ".join(f.name for f in outcome.files))
+    if outcome.completed == 0:
+        print(f"vfoadr: no run of the study completed (see {outdir}/summary.txt)", file=err)
+        return 1
     return 0
 
 
@@ -367,6 +439,11 @@ def _parser() -> argparse.ArgumentParser:
             help="seconds to wait for a Dask scheduler (default 10)",
         )
         q.add_argument("--no-figures", action="store_true", help="skip the study figures")
+        q.add_argument(
+            "--allow-large",
+            action="store_true",
+            help="run even when the size estimate (steps, disk) is above this machine's limits",
+        )
         q.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
         q.set_defaults(func=_cmd_study)
 

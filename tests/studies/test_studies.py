@@ -231,7 +231,7 @@ def test_rerun_into_same_folder_resumes_and_other_study_is_refused(tmp_path, cap
         main(["study", "run", str(f), "--out", str(out), "--executor", "serial", "--no-figures"])
         == 0
     )
-    assert "ran 0 runs (3 were already done)" in capsys.readouterr().out
+    assert "ran 0 runs (3 were already done)" in capsys.readouterr().err
     before = {p.name: p.read_bytes() for p in (out / "runs").iterdir()}
     g = write_study(tmp_path, runs=3, chunk=3, seed=99)
     assert main(["study", "run", str(g), "--out", str(out), "--executor", "serial"]) == 2

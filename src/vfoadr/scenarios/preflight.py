@@ -23,6 +23,7 @@ __all__ = [
     "check_output_dir",
     "check_output_file",
     "check_size",
+    "check_writable_folder",
     "estimate_run",
 ]
 
@@ -184,6 +185,26 @@ def check_output_dir(outdir: str | os.PathLike[str], *, what: str = "--out") -> 
     # outputs are written into a sibling temporary folder, then renamed: the parent must take it
     _probe_writable(out.parent if out.exists() else anc, f"{what} {out}")
     return replacing
+
+
+def check_writable_folder(folder: str | os.PathLike[str], *, what: str = "--out") -> None:
+    """Check that a folder can be created (if missing) and written.
+
+    Parameters
+    ----------
+    folder : path-like
+    what : str
+        Name of the option, for messages.
+
+    Raises
+    ------
+    ScenarioError
+    """
+    out = Path(folder)
+    anc = _nearest_existing(out)
+    if not anc.is_dir():
+        raise ScenarioError(f"{what} {out}: {anc} is a file, not a folder; choose another {what}")
+    _probe_writable(anc, f"{what} {out}")
 
 
 def check_output_file(path: str | os.PathLike[str], *, what: str = "-o") -> None:

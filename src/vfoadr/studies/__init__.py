@@ -3,9 +3,12 @@
 A study names a base scenario and distributions over its keys (:mod:`.spec`); :func:`plan_study`
 draws every run from one master seed; :func:`run_study` runs them through a swappable executor
 (serial, local processes, Dask), persisting each finished run so an interrupted study resumes
-without losing or repeating any; :func:`reduce_study` writes the table, summary and figures.
+without losing or repeating any (damaged or foreign records are moved aside and run again);
+:func:`reduce_study` writes the table, summary and figures. :func:`estimate_study` sizes a
+plan before it runs (runs, steps, disk space).
 """
 
+from .estimate import StudyEstimate, estimate_study
 from .execute import (
     DaskExecutor,
     ProcessExecutor,
@@ -25,6 +28,7 @@ __all__ = [
     "ProcessExecutor",
     "RunPlan",
     "SerialExecutor",
+    "StudyEstimate",
     "StudyOutcome",
     "StudyPlan",
     "StudySpec",
@@ -32,6 +36,7 @@ __all__ = [
     "VarySpec",
     "builtin_studies",
     "check_param",
+    "estimate_study",
     "flatten_metrics",
     "format_summary",
     "load_study",

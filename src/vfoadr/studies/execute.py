@@ -10,18 +10,24 @@ row (inputs, metrics, status) plus its e_p(t) series.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import math
 import multiprocessing
+import os
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
-from ..errors import ScenarioError, VfoadrError
+from ..errors import ParameterError, ScenarioError, VfoadrError
 
 __all__ = [
     "DaskExecutor",
     "ProcessExecutor",
     "SerialExecutor",
+    "check_workers",
+    "cores",
     "flatten_metrics",
     "make_executor",
     "run_chunk",
@@ -186,30 +192,110 @@ class SerialExecutor:
         """Nothing to release."""
 
 
-def _init_worker() -> None:
+def cores() -> int:
+    """The cores this process may run on (its CPU affinity where the platform says)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def check_workers(workers: Any) -> int | None:
+    """``workers`` if it is None (the default) or an integer >= 1.
+
+    Parameters
+    ----------
+    workers : object
+
+    Returns
+    -------
+    int or None
+
+    Raises
+    ------
+    ParameterError
+        Named ``workers``, for anything else (0, negative, a float, a bool, a string).
+    """
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, int | np.integer):
+        raise ParameterError(
+            "workers", f"must be an integer >= 1 (or left out for one per core), got {workers!r}"
+        )
+    if workers < 1:
+        raise ParameterError(
+            "workers", f"must be an integer >= 1 (or left out for one per core), got {workers}"
+        )
+    return int(workers)
+
+
+def _set_threads(n: int) -> int:
+    """Set numba's thread count to ``n`` (capped at its maximum); return the previous one."""
     import numba
 
-    numba.set_num_threads(1)  # one process per core: no nested threads
+    old = numba.get_num_threads()
+    most = int(getattr(numba.config, "NUMBA_NUM_THREADS", n))
+    numba.set_num_threads(max(1, min(n, most)))
+    return int(old)
+
+
+#: Seconds between two checks of a worker process's parent.
+WATCH_INTERVAL = 0.5
+
+
+def _watch_parent(parent: int, interval: float = WATCH_INTERVAL) -> threading.Thread:
+    """Start a daemon thread that ends this process once its parent ``parent`` is gone.
+
+    An orphan is re-parented (to init or a subreaper), so ``os.getppid()`` changes. This works
+    whichever thread of the parent started the process (``prctl(PR_SET_PDEATHSIG)`` would fire
+    when that *thread* ends, which can be long before the parent does).
+    """
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(interval)
+        os._exit(70)  # no cleanup: the parent that would receive the results is gone
+
+    t = threading.Thread(target=watch, name="vfoadr-parent-watch", daemon=True)
+    t.start()
+    return t
+
+
+def _init_worker(parent: int | None = None, threads: int = 1) -> None:
+    """Initializer of a local worker process: watch the parent, take a share of the threads."""
+    if parent is not None:
+        _watch_parent(parent)
+    _set_threads(threads)  # the processes share the cores: no oversubscription
 
 
 class ProcessExecutor:
     """Local worker processes (one per core by default), results as they complete.
 
+    Each worker gives numba ``max(1, cores // workers)`` threads and exits when this process
+    is gone (killed), within :data:`WATCH_INTERVAL` s.
+
     Parameters
     ----------
     workers : int, optional
-        Number of processes (default: the number of cores).
+        Number of processes, >= 1 (default: the number of cores).
+
+    Raises
+    ------
+    ParameterError
+        When ``workers`` is not an integer >= 1.
     """
 
     name = "local"
 
     def __init__(self, workers: int | None = None) -> None:
-        n = workers or multiprocessing.cpu_count()
+        n = check_workers(workers) or cores()
+        self.workers = n
         # spawn, not fork: forking after numba's threads started is unsafe
         self._pool = cf.ProcessPoolExecutor(
             max_workers=n,
             mp_context=multiprocessing.get_context("spawn"),
             initializer=_init_worker,
+            initargs=(os.getpid(), max(1, cores() // n)),
         )
 
     def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
@@ -227,6 +313,27 @@ class ProcessExecutor:
         self._pool.shutdown(wait=False, cancel_futures=True)
 
 
+def _dask_threads(host_threads: dict[str, int]) -> int:
+    """The numba threads a Dask task may use: its host's cores over the threads of its workers."""
+    try:
+        from dask.distributed import get_worker
+
+        w = get_worker()
+        sharing = host_threads.get(w.address) or int(w.state.nthreads)
+    except (ImportError, ValueError, AttributeError):
+        sharing = 1
+    return max(1, cores() // max(1, sharing))
+
+
+def _dask_task(fn: Callable[..., Any], host_threads: dict[str, int], *job: Any) -> Any:
+    """Run ``fn(*job)`` on a Dask worker with its share of numba threads, then restore them."""
+    old = _set_threads(_dask_threads(host_threads))
+    try:
+        return fn(*job)
+    finally:
+        _set_threads(old)
+
+
 class DaskExecutor:
     """A Dask cluster: an existing scheduler, or a local ``dask.distributed`` cluster.
 
@@ -235,9 +342,14 @@ class DaskExecutor:
     address : str, optional
         Scheduler address (``tcp://host:8786``); ``None`` starts a local cluster.
     workers : int, optional
-        Workers of the local cluster (default: the number of cores).
+        Workers of the local cluster, >= 1 (default: the number of cores).
     timeout : float
         Seconds to wait for the scheduler to answer.
+
+    Notes
+    -----
+    Each task sets numba's threads to its host's cores divided by the threads of all the
+    workers on that host (``threads_per_worker`` summed), and restores them after.
     """
 
     name = "dask"
@@ -245,6 +357,7 @@ class DaskExecutor:
     def __init__(
         self, address: str | None = None, workers: int | None = None, timeout: float = 10.0
     ) -> None:
+        workers = check_workers(workers)
         try:
             from dask.distributed import Client, LocalCluster
         except ImportError:
@@ -254,7 +367,7 @@ class DaskExecutor:
         self._cluster = None
         if address is None:
             self._cluster = LocalCluster(
-                n_workers=workers or multiprocessing.cpu_count(),
+                n_workers=workers or cores(),
                 threads_per_worker=1,
                 processes=True,
                 dashboard_address=None,
@@ -274,13 +387,29 @@ class DaskExecutor:
         """Yield results as the jobs complete (any order)."""
         from dask.distributed import as_completed
 
-        futures = [self._client.submit(fn, *job, pure=False) for job in jobs]
+        host_threads = self.host_threads()
+        futures = [
+            self._client.submit(_dask_task, fn, host_threads, *job, pure=False) for job in jobs
+        ]
         try:
             for fut in as_completed(futures):
                 yield fut.result()
         finally:
             for fut in futures:
                 fut.cancel()
+
+    def host_threads(self) -> dict[str, int]:
+        """For each worker (address): the threads of all the workers on its host."""
+        try:
+            info = self._client.scheduler_info(n_workers=-1)
+        except TypeError:  # distributed before n_workers (all workers listed then)
+            info = self._client.scheduler_info()
+        workers = info.get("workers", {})
+        per_host: dict[str, int] = {}
+        for w in workers.values():
+            host = str(w.get("host", ""))
+            per_host[host] = per_host.get(host, 0) + int(w.get("nthreads", 1) or 1)
+        return {a: per_host[str(w.get("host", ""))] for a, w in workers.items()}
 
     def close(self) -> None:
         """Close the client (and the local cluster it started)."""
@@ -300,13 +429,27 @@ def make_executor(
     scheduler : str, optional
         Dask scheduler address (implies ``dask``).
     workers : int, optional
+        Processes (``local``) or local Dask workers, an integer >= 1; None (the default): one
+        per core.
     timeout : float
-        Dask connection timeout (s).
+        Dask connection timeout (s), > 0.
 
     Returns
     -------
     SerialExecutor or ProcessExecutor or DaskExecutor
+
+    Raises
+    ------
+    ParameterError
+        When ``workers`` is not None or an integer >= 1, or ``timeout`` is not > 0.
+    ScenarioError
+        For an unknown ``kind``, or when the Dask scheduler does not answer.
     """
+    workers = check_workers(workers)
+    if isinstance(timeout, bool) or not (
+        isinstance(timeout, int | float) and math.isfinite(timeout) and timeout > 0
+    ):
+        raise ParameterError("timeout", f"must be a number of seconds > 0, got {timeout!r}")
     if scheduler is not None:
         kind = "dask"
     if kind == "serial":

@@ -4,6 +4,13 @@
 draws that run's independent parameters and seeds its noise and Gauss-Markov current) and one
 for the joint quasi-random (Sobol / LHS) design. A run's draws therefore depend only on the
 master seed and its index: the plan is the same whatever executes it.
+
+Two fingerprints identify a plan. :attr:`StudyPlan.fingerprint` hashes the definition (the spec
+and the resolved base scenario): it names the study in its folder. :attr:`StudyPlan.draws`
+hashes what that definition drew (every run's index, seed, inputs and overrides, floats written
+with 12 significant digits so the last bits of a platform's ``exp`` do not count): a resume
+recomputes the plan and compares it, so another numpy, scipy or vfoadr that draws differently
+from the same definition is refused instead of mixing two plans in one folder.
 """
 
 from __future__ import annotations
@@ -22,7 +29,7 @@ from ..errors import ScenarioError
 from ..scenarios.loader import load_scenario, scenario_from_dict
 from .spec import StudySpec, VarySpec
 
-__all__ = ["RunPlan", "StudyPlan", "plan_study"]
+__all__ = ["RunPlan", "StudyPlan", "canonical", "draws_fingerprint", "json_dump", "plan_study"]
 
 
 @dataclass(frozen=True)
@@ -58,12 +65,82 @@ class StudyPlan:
     runs : tuple of RunPlan
     fingerprint : str
         Hash of the spec and the base: identifies the study in its output folder.
+    draws : str
+        Hash of the drawn runs (:func:`draws_fingerprint`): checked on resume.
     """
 
     spec: StudySpec
     base: dict[str, Any]
     runs: tuple[RunPlan, ...]
     fingerprint: str
+    draws: str = ""
+
+
+def _restore_nonfinite(as_json: Any, as_python: Any) -> Any:
+    if isinstance(as_python, float) and not math.isfinite(as_python) and as_json is None:
+        return as_python
+    if isinstance(as_json, dict) and isinstance(as_python, dict):
+        return {k: _restore_nonfinite(v, as_python.get(k)) for k, v in as_json.items()}
+    if isinstance(as_json, list) and isinstance(as_python, list | tuple):
+        if len(as_json) == len(as_python):
+            return [_restore_nonfinite(a, b) for a, b in zip(as_json, as_python, strict=True)]
+    return as_json
+
+
+def json_dump(model: Any) -> dict[str, Any]:
+    """``model.model_dump(mode="json")``, but inf, -inf and nan kept (pydantic writes None).
+
+    Parameters
+    ----------
+    model : pydantic.BaseModel
+
+    Returns
+    -------
+    dict
+    """
+    out: dict[str, Any] = _restore_nonfinite(model.model_dump(mode="json"), model.model_dump())
+    return out
+
+
+def canonical(value: Any) -> str:
+    """A value as canonical text: floats to 12 significant digits, dict keys sorted.
+
+    Parameters
+    ----------
+    value : object
+        Numbers, strings, lists, dicts (JSON-like data).
+
+    Returns
+    -------
+    str
+    """
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float):
+        return format(value, ".12g")  # inf, -inf and nan included
+    if isinstance(value, list | tuple):
+        return "[" + ",".join(canonical(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ",".join(f"{k!r}:{canonical(value[k])}" for k in sorted(value)) + "}"
+    return repr(value)
+
+
+def draws_fingerprint(runs: tuple[RunPlan, ...] | list[RunPlan]) -> str:
+    """Hash of every run's index, seed, inputs and overrides (see the module docstring).
+
+    Parameters
+    ----------
+    runs : sequence of RunPlan
+
+    Returns
+    -------
+    str
+        16 hex digits of a sha256.
+    """
+    h = hashlib.sha256()
+    for r in runs:
+        h.update(f"{r.index}|{r.seed}|{canonical(r.inputs)}|{canonical(r.overrides)}\n".encode())
+    return h.hexdigest()[:16]
 
 
 def _get(data: dict[str, Any], dotted: str) -> Any:
@@ -136,7 +213,7 @@ def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan
         If the base scenario with the fixed overrides is invalid.
     """
     if base is None:
-        base = load_scenario(spec.study.base).model_dump(mode="json")
+        base = json_dump(load_scenario(spec.study.base))
     base = copy.deepcopy(base)
     effective = scenario_from_dict(base, spec.overrides, source="study base + overrides")
     eff = effective.model_dump(mode="json")
@@ -186,7 +263,8 @@ def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan
         if gm_current:
             overrides["disturbances.current.seed"] = seed
         runs.append(RunPlan(i, seed, inputs, overrides))
-    return StudyPlan(spec, base, tuple(runs), _fingerprint(spec, base))
+    drawn = tuple(runs)
+    return StudyPlan(spec, base, drawn, _fingerprint(spec, base), draws_fingerprint(drawn))
 
 
 def _expand(inputs: dict[str, Any], eff: dict[str, Any]) -> dict[str, Any]:

@@ -55,7 +55,8 @@ def plot_distributions(table: Any) -> Figure:
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
         ax.grid(alpha=0.3)
-        ax.legend(title="window (s)")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(title="window (s)")
     fig.suptitle(f"Distribution over {len(ok)} completed runs")
     return fig
 
@@ -94,7 +95,8 @@ def plot_envelope(store: StudyStore, table: Any) -> Figure:
     ax.set_xlabel("t [s]")
     ax.set_ylabel("‖e_p‖ [-]")
     ax.grid(alpha=0.3, which="both")
-    ax.legend()
+    if series:
+        ax.legend()
     ax.set_title(f"Envelope of ‖e_p‖(t) over {len(series)} runs")
     return fig
 
@@ -134,7 +136,8 @@ def plot_worst_paths(store: StudyStore, table: Any, n: int = 3) -> Figure:
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z (down) [m]")
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
     ax.set_title("Worst runs")
     return fig
 

@@ -2,42 +2,235 @@
 
 Layout::
 
-    study.json              the spec, the resolved base scenario and the fingerprint
+    study.json              the spec, the resolved base scenario, the fingerprints of the
+                            definition and of its draws, and the versions that wrote it
+    .lock                   locked (``flock``) by the process running the study
     runs/run_000012.npz     e_p(t) and position series of run 12 (written first)
     runs/run_000012.json    the row of run 12: inputs, metrics, status (written last: the
                             marker that the run is done)
+    damaged/                records that failed their check, moved aside (never deleted), and
+                            ``log.txt``: one line per file moved, saying why
     trajectories/run_000012.nc   optional decimated trajectories
     runs.parquet, runs.csv, summary.json, summary.txt, fig_*.png   the reduction
 
-Every file is written to a temporary name and renamed into place, so a killed process leaves
-either a whole record or none.
+Every file is written to a temporary name (``.NAME.….tmp``) and renamed into place, so a killed
+process leaves either a whole record or none, and at worst a temporary file. Those are removed
+when the next run or resume starts (it holds the folder's lock, so no other process is writing
+them) and when a run is interrupted (``KeyboardInterrupt`` or any other error).
+
+**Healing.** Before it runs anything, a run or a resume checks every record in ``runs/``
+against the plan (:meth:`StudyStore.heal`): a ``run_*`` file with a malformed name, a record that
+is not valid JSON (truncated) or not a run record, one whose index, seed or drawn inputs are not
+the plan's, and one whose series (``.npz``) cannot be read are moved into ``damaged/`` and
+reported by file name, and those runs run again. A series that breaks after that is left out of
+the figures and named in the summary's notes.
+
+**JSON.** The files are standard JSON (RFC 8259, readable by any parser). JSON has no inf or NaN,
+so a float that is not finite is written as the marked object ``{"$float": "inf"}`` (or
+``"-inf"``, ``"nan"``) and :func:`loads_json` reads it back as that float: ``study.json`` and
+the run records round-trip every value a study accepts (an override such as
+``"controller.schedule.t_switch" = inf`` included). Format 1 (before the marker) wrote such
+values as ``null``; its files are still read.
 """
 
 from __future__ import annotations
 
+import contextlib
+import datetime
+import io
 import json
+import math
 import os
+import re
+import zipfile
+import zlib
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._json import finite_or_none
 from ..errors import ScenarioError
-from .plan import StudyPlan
+from .plan import StudyPlan, canonical, json_dump
 
-__all__ = ["StudyStore"]
+__all__ = [
+    "FLOAT_MARK",
+    "StudyStore",
+    "check_draws",
+    "dumps_json",
+    "loads_json",
+    "to_json_data",
+    "versions",
+]
 
-FORMAT = 1
+FORMAT = 2
+
+#: Key of the object that stands for a non-finite float in the JSON files.
+FLOAT_MARK = "$float"
+_NONFINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
+
+#: The name of a run's record or series.
+_RUN_NAME = re.compile(r"run_(\d{6})\.(json|npz)")
+_SERIES_KEYS = ("t", "e_p", "x", "y", "z")
+
+
+def to_json_data(o: Any) -> Any:
+    """A copy of ``o`` that standard JSON can hold: non-finite floats as ``{"$float": ...}``.
+
+    Numpy scalars and arrays become Python numbers and lists; dicts, lists and tuples are walked.
+
+    Parameters
+    ----------
+    o : object
+
+    Returns
+    -------
+    object
+    """
+    if isinstance(o, np.ndarray):
+        o = o.tolist()
+    if isinstance(o, np.generic):
+        o = o.item()
+    if isinstance(o, float) and not math.isfinite(o):
+        return {FLOAT_MARK: "nan" if math.isnan(o) else ("inf" if o > 0 else "-inf")}
+    if isinstance(o, dict):
+        return {k: to_json_data(v) for k, v in o.items()}
+    if isinstance(o, list | tuple):
+        return [to_json_data(v) for v in o]
+    return o
+
+
+def dumps_json(o: Any, *, indent: int | None = None) -> str:
+    """``o`` as standard JSON text, non-finite floats marked (see the module docstring).
+
+    Parameters
+    ----------
+    o : object
+    indent : int, optional
+
+    Returns
+    -------
+    str
+    """
+    return json.dumps(to_json_data(o), indent=indent, allow_nan=False)
+
+
+def _unmark(d: dict[str, Any]) -> Any:
+    if len(d) == 1 and isinstance(d.get(FLOAT_MARK), str) and d[FLOAT_MARK] in _NONFINITE:
+        return _NONFINITE[d[FLOAT_MARK]]
+    return d
+
+
+def loads_json(text: str | bytes) -> Any:
+    """Parse JSON written by :func:`dumps_json`: marked floats come back as inf, -inf, nan.
+
+    Parameters
+    ----------
+    text : str or bytes
+
+    Returns
+    -------
+    object
+
+    Raises
+    ------
+    json.JSONDecodeError
+    """
+    return json.loads(text, object_hook=_unmark)
+
+
+def _one_line(text: object, limit: int = 160) -> str:
+    s = " ".join(str(text).split())
+    return s if len(s) <= limit else s[: limit - 1] + "…"
+
+
+def _read_json(path: Path) -> tuple[Any, str | None]:
+    """The parsed content of ``path``, or ``(None, what is wrong)``."""
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        return None, f"cannot be read ({_one_line(exc)})"
+    if not data.strip():
+        return None, "is empty (truncated?)"
+    try:
+        return loads_json(data.decode("utf-8")), None
+    except UnicodeDecodeError:
+        return None, "is not UTF-8 text (damaged?)"
+    except json.JSONDecodeError as exc:
+        return None, f"is not valid JSON (truncated?): {_one_line(exc)}"
+    except RecursionError:
+        return None, "is not valid JSON (nested too deep)"
 
 
 def _atomic_bytes(path: Path, data: bytes) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def versions() -> dict[str, str]:
+    """The versions that decide a plan's draws: vfoadr, numpy, scipy."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for name in ("vfoadr", "numpy", "scipy"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = "unknown"
+    return out
+
+
+def _versions_text(v: dict[str, Any]) -> str:
+    return ", ".join(f"{k} {v.get(k, '?')}" for k in ("vfoadr", "numpy", "scipy"))
+
+
+def check_draws(doc: dict[str, Any], plan: StudyPlan, source: str | Path) -> None:
+    """Refuse a plan whose draws differ from those the study folder was started with.
+
+    Parameters
+    ----------
+    doc : dict
+        The folder's ``study.json``.
+    plan : StudyPlan
+        The plan recomputed from it (or from the study file).
+    source : str or Path
+        For the message.
+
+    Raises
+    ------
+    ScenarioError
+    """
+    stored = doc.get("draws")
+    if stored is None or stored == plan.draws:
+        return  # format 1 stored no fingerprint of the draws
+    raise ScenarioError(
+        f"{source}: the same study definition now draws different runs (draws fingerprint "
+        f"{plan.draws}, the folder's {stored}; started with "
+        f"{_versions_text(doc.get('versions') or {})}, now {_versions_text(versions())}); "
+        "resuming would mix two plans: finish it with the versions that started it, or run "
+        "the study again into a new folder"
+    )
+
+
+def _same_input(stored: Any, planned: Any) -> bool:
+    if isinstance(planned, list):
+        # list inputs are stored as one JSON string cell (see execute.json_list)
+        if not isinstance(stored, str):
+            return False
+        try:
+            stored = loads_json(stored)
+        except (json.JSONDecodeError, RecursionError):
+            return False
+    return canonical(stored) == canonical(planned)
 
 
 class StudyStore:
@@ -52,6 +245,7 @@ class StudyStore:
     def __init__(self, root: str | os.PathLike[str]) -> None:
         self.root = Path(root)
         self.runs_dir = self.root / "runs"
+        self.damaged_dir = self.root / "damaged"
 
     # -- definition -------------------------------------------------------------------------
     def initialise(self, plan: StudyPlan) -> bool:
@@ -69,18 +263,20 @@ class StudyStore:
         Raises
         ------
         ScenarioError
-            When the folder holds something else: another study, or files vfoadr did not
-            write. Nothing in it is touched then.
+            When the folder holds something else: another study, the same definition drawn
+            differently (another numpy or vfoadr), a damaged ``study.json``, or files vfoadr did
+            not write. Nothing in it is touched then.
         """
         meta = self.root / "study.json"
-        if meta.is_file():
-            old = json.loads(meta.read_text("utf-8"))
-            if old.get("fingerprint") != plan.fingerprint:
+        if meta.exists():
+            old = self.load_definition()
+            if old["fingerprint"] != plan.fingerprint:
                 raise ScenarioError(
                     f"{self.root}: holds a different study ({old.get('name')!r}, fingerprint "
                     f"{old.get('fingerprint')}); choose another --out or resume that one with "
                     f"`vfoadr study resume {self.root}`"
                 )
+            check_draws(old, plan, meta)
             return True
         if self.root.exists() and any(self.root.iterdir()):
             raise ScenarioError(
@@ -91,28 +287,129 @@ class StudyStore:
             "format": FORMAT,
             "name": plan.spec.study.name,
             "fingerprint": plan.fingerprint,
-            "spec": plan.spec.model_dump(mode="json"),
+            "draws": plan.draws,
+            "versions": versions(),
+            "spec": json_dump(plan.spec),
             "base": plan.base,
         }
-        _atomic_bytes(meta, (json.dumps(finite_or_none(doc), indent=2) + "\n").encode())
+        _atomic_bytes(meta, (dumps_json(doc, indent=2) + "\n").encode())
         return False
 
     def load_definition(self) -> dict[str, Any]:
-        """The ``study.json`` of an existing study folder."""
+        """The ``study.json`` of an existing study folder.
+
+        Raises
+        ------
+        ScenarioError
+            In one line naming the file, when it is missing, damaged (truncated, not JSON) or
+            not a study definition.
+        """
         meta = self.root / "study.json"
-        if not meta.is_file():
+        if not meta.exists():
             raise ScenarioError(f"{self.root}: not a study folder (no study.json)")
-        return json.loads(meta.read_text("utf-8"))
+        doc, problem = _read_json(meta)
+        if problem is None:
+            if not isinstance(doc, dict):
+                problem = "is not a study definition (a JSON object expected)"
+            else:
+                fmt = doc.get("format", 1)
+                if not isinstance(fmt, int) or isinstance(fmt, bool):
+                    problem = f"has an unknown format {_one_line(repr(fmt), 40)}"
+                elif fmt > FORMAT:
+                    raise ScenarioError(
+                        f"{meta}: written by a newer vfoadr (format {fmt}; this one reads up to "
+                        f"{FORMAT}): resume it with that version"
+                    )
+                else:
+                    kinds = {"fingerprint": str, "spec": dict, "base": dict}
+                    bad = [k for k, t in kinds.items() if not isinstance(doc.get(k), t)]
+                    if bad:
+                        problem = f"is not a study definition (no valid {', '.join(bad)})"
+        if problem is not None:
+            raise ScenarioError(
+                f"{meta}: {problem}; the study cannot be resumed without it: restore the file, "
+                "or run the study again into a new folder"
+            )
+        return doc  # type: ignore[no-any-return,unused-ignore]
+
+    # -- the folder's lock and temporary files ---------------------------------------------------
+    @contextlib.contextmanager
+    def lock(self) -> Iterator[None]:
+        """Hold the folder's lock (``.lock``, ``flock``) for the duration of the block.
+
+        Where the platform or the file system has no ``flock`` the block runs unlocked.
+
+        Raises
+        ------
+        ScenarioError
+            When another process holds it (it is running this study now).
+        """
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - not POSIX
+            yield
+            return
+        self.root.mkdir(parents=True, exist_ok=True)
+        with open(self.root / ".lock", "a+", encoding="utf-8") as f:
+            locked = True
+            try:
+                fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                f.seek(0)
+                who = _one_line(f.read(), 40) or "another process"
+                raise ScenarioError(
+                    f"{self.root}: another process is running this study ({who}); wait for it "
+                    f"to end (or stop it), then `vfoadr study resume {self.root}`"
+                ) from None
+            except OSError:  # pragma: no cover - a file system without locks
+                locked = False
+            try:
+                if locked:
+                    f.seek(0)
+                    f.truncate()
+                    f.write(f"pid {os.getpid()}\n")
+                    f.flush()
+                yield
+            finally:
+                if locked:
+                    fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+
+    def clean_temporaries(self) -> list[str]:
+        """Remove the temporary files (``.*.tmp``) of the writers of this folder.
+
+        Call it holding :meth:`lock`: then no process is writing them.
+
+        Returns
+        -------
+        list of str
+            The files removed, relative to the folder.
+        """
+        removed = []
+        for folder in (self.root, self.runs_dir, self.root / "trajectories"):
+            if not folder.is_dir():
+                continue
+            for p in sorted(folder.glob(".*.tmp")):
+                if p.is_file():
+                    with contextlib.suppress(FileNotFoundError):
+                        p.unlink()
+                        removed.append(str(p.relative_to(self.root)))
+        return removed
 
     # -- runs -------------------------------------------------------------------------------
     def _stem(self, index: int) -> Path:
         return self.runs_dir / f"run_{index:06d}"
 
-    def done(self) -> set[int]:
-        """Indices of the runs whose record is complete."""
+    def _records(self) -> Iterator[tuple[int, Path]]:
         if not self.runs_dir.is_dir():
-            return set()
-        return {int(p.stem[4:]) for p in self.runs_dir.glob("run_*.json")}
+            return
+        for p in sorted(self.runs_dir.glob("run_*.json")):
+            m = _RUN_NAME.fullmatch(p.name)
+            if m is not None:
+                yield int(m.group(1)), p
+
+    def done(self) -> set[int]:
+        """Indices of the runs that have a record (not checked: see :meth:`heal`)."""
+        return {i for i, _ in self._records()}
 
     def write_run(self, row: dict[str, Any]) -> None:
         """Persist one finished run (series first, then the row that marks it done)."""
@@ -120,8 +417,6 @@ class StudyStore:
         series = row.pop("_series", None)
         result = row.pop("_result", None)
         if series is not None:
-            import io
-
             buf = io.BytesIO()
             np.savez(buf, **series)
             _atomic_bytes(stem.with_suffix(".npz"), buf.getvalue())
@@ -129,17 +424,157 @@ class StudyStore:
             traj = self.root / "trajectories"
             traj.mkdir(exist_ok=True)
             result.to_netcdf(traj / f"{stem.name}.nc")
-        _atomic_bytes(stem.with_suffix(".json"), json.dumps(finite_or_none(row)).encode())
+        _atomic_bytes(stem.with_suffix(".json"), dumps_json(row).encode())
+
+    def read_rows(self) -> tuple[list[dict[str, Any]], list[str]]:
+        """All readable rows, sorted by index, and a line for each record that is not.
+
+        Returns
+        -------
+        rows : list of dict
+        problems : list of str
+        """
+        out, problems = [], []
+        for index, p in self._records():
+            row, problem = _read_json(p)
+            if problem is None and not (isinstance(row, dict) and row.get("index") == index):
+                problem = "is not the record of this run"
+            if problem is not None:
+                problems.append(f"runs/{p.name} {problem}: left out")
+                continue
+            out.append(row)
+        return sorted(out, key=lambda r: r["index"]), problems
 
     def rows(self) -> list[dict[str, Any]]:
-        """All finished rows, sorted by index."""
-        out = [json.loads(p.read_text("utf-8")) for p in sorted(self.runs_dir.glob("run_*.json"))]
-        return sorted(out, key=lambda r: r["index"])
+        """All readable rows, sorted by index (see :meth:`read_rows`)."""
+        return self.read_rows()[0]
 
-    def series(self, index: int) -> dict[str, np.ndarray] | None:
-        """The saved series of run ``index``, if any."""
+    def series_problem(self, index: int) -> str | None:
+        """What is wrong with the saved series of run ``index`` (None: fine or none saved)."""
         f = self._stem(index).with_suffix(".npz")
         if not f.is_file():
             return None
-        with np.load(f) as z:
-            return {k: z[k] for k in z.files}
+        try:
+            with np.load(f, allow_pickle=False) as z:
+                missing = [k for k in _SERIES_KEYS if k not in z.files]
+                for k in z.files:
+                    z[k]  # reads and checks (CRC) every array
+        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
+            return f"cannot be read ({type(exc).__name__}: {_one_line(exc, 80)})"
+        if missing:
+            return f"lacks {', '.join(missing)}"
+        return None
+
+    def series(self, index: int) -> dict[str, np.ndarray] | None:
+        """The saved series of run ``index``, if any and readable."""
+        f = self._stem(index).with_suffix(".npz")
+        if not f.is_file():
+            return None
+        try:
+            with np.load(f, allow_pickle=False) as z:
+                out = {k: z[k] for k in z.files}
+        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error):
+            return None
+        return out if all(k in out for k in _SERIES_KEYS) else None
+
+    # -- healing ----------------------------------------------------------------------------
+    def _record_problem(self, path: Path, index: int, plan: StudyPlan) -> str | None:
+        row, problem = _read_json(path)
+        if problem is not None:
+            return problem
+        if not isinstance(row, dict) or not isinstance(row.get("status"), str):
+            return "is not a run record (no status)"
+        got = row.get("index")
+        if type(got) is not int or got != index:
+            return f"holds run {_one_line(repr(got), 30)}, not run {index}"
+        if index >= len(plan.runs):
+            return f"is not in this study's plan of {len(plan.runs)} runs"
+        run = plan.runs[index]
+        seed = row.get("seed")
+        if type(seed) is not int or seed != run.seed:
+            return (
+                f"has seed {_one_line(repr(seed), 30)}, not the plan's {run.seed} "
+                "(a record of another study?)"
+            )
+        have = sorted(k[3:] for k in row if k.startswith("in."))
+        if have != sorted(run.inputs):
+            return (
+                f"varies {_one_line(', '.join(have) or 'nothing', 80)}, not the plan's "
+                f"{_one_line(', '.join(sorted(run.inputs)) or 'nothing', 80)}"
+            )
+        for k, v in run.inputs.items():
+            if not _same_input(row[f"in.{k}"], v):
+                return (
+                    f"has {k} = {_one_line(repr(row[f'in.{k}']), 40)}, not the plan's "
+                    f"{_one_line(repr(v), 40)} (a record of another study?)"
+                )
+        problem = self.series_problem(index)
+        return None if problem is None else f"has a series run_{index:06d}.npz that {problem}"
+
+    def _set_aside(self, path: Path) -> str:
+        self.damaged_dir.mkdir(exist_ok=True)
+        dest = self.damaged_dir / path.name
+        k = 1
+        while dest.exists():
+            dest = self.damaged_dir / f"{path.stem}~{k}{path.suffix}"
+            k += 1
+        os.replace(path, dest)
+        return dest.name
+
+    def _log(self, line: str) -> None:
+        self.damaged_dir.mkdir(exist_ok=True)
+        stamp = datetime.datetime.now().astimezone().isoformat(timespec="seconds")
+        with open(self.damaged_dir / "log.txt", "a", encoding="utf-8") as f:
+            f.write(f"{stamp} {line}\n")
+
+    def heal(self, plan: StudyPlan) -> tuple[set[int], list[str]]:
+        """Check every record of ``runs/`` against ``plan``; move the bad ones into ``damaged/``.
+
+        Bad: a ``run_*`` file whose name is not ``run_NNNNNN.json`` / ``.npz``; a record that
+        cannot be read, is not JSON (truncated) or not a run record; one whose index, seed or
+        inputs are not the plan's; one whose series cannot be read (it goes with its series).
+        Nothing is deleted. Call it holding :meth:`lock`.
+
+        Parameters
+        ----------
+        plan : StudyPlan
+
+        Returns
+        -------
+        done : set of int
+            Indices of the runs whose record is sound: they need not run again.
+        messages : list of str
+            One line per record moved aside, naming the file (also in ``damaged/log.txt``).
+        """
+        done: set[int] = set()
+        messages: list[str] = []
+        self.runs_dir.mkdir(parents=True, exist_ok=True)
+        for path in sorted(self.runs_dir.iterdir()):
+            if not path.name.startswith("run_") or not path.is_file():
+                continue
+            m = _RUN_NAME.fullmatch(path.name)
+            if m is None:
+                dest = self._set_aside(path)
+                msg = (
+                    f"runs/{path.name} is not named like a run's file (run_NNNNNN.json or "
+                    f".npz); moved to damaged/{dest}"
+                )
+                messages.append(msg)
+                self._log(msg)
+                continue
+            if m.group(2) != "json":
+                continue  # a series goes with its record; one without a record is rewritten
+            index = int(m.group(1))
+            problem = self._record_problem(path, index, plan)
+            if problem is None:
+                done.add(index)
+                continue
+            msg = f"runs/{path.name} {problem}; moved to damaged/{self._set_aside(path)}"
+            npz = path.with_suffix(".npz")
+            if npz.is_file():
+                msg += f" (and {npz.name} to damaged/{self._set_aside(npz)})"
+            if index < len(plan.runs):
+                msg += f"; run {index} runs again"
+            messages.append(msg)
+            self._log(msg)
+        return done, messages

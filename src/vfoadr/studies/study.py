@@ -1,21 +1,31 @@
-"""Plan → run → reduce: running a study into its folder, resuming it, and summarising it."""
+"""Plan → run → reduce: running a study into its folder, resuming it, and summarising it.
+
+A run or resume holds the folder's lock, removes the temporary files a killed process left,
+moves damaged or foreign records aside and runs them again (:meth:`StudyStore.heal`); the
+summary counts, per metric, the runs that gave it a value, those that stopped before and the
+invalid ones, and :attr:`StudyOutcome.completed` says how many runs completed (none: the CLI
+exits non-zero).
+"""
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+import os
+import re
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from .._json import finite_or_none
+from ..errors import ScenarioError
 from ..progress import NoProgress, ProgressMeter
 from .execute import run_chunk
 from .plan import StudyPlan, plan_study
 from .spec import StudySpec, study_from_dict
-from .store import StudyStore, _atomic_bytes
+from .store import StudyStore, _atomic_bytes, check_draws
 
 __all__ = ["KEY_METRICS", "StudyOutcome", "reduce_study", "resume_plan", "run_study"]
 
@@ -38,6 +48,16 @@ class StudyOutcome:
     table : pandas.DataFrame
         One row per run.
     files : list of Path
+    completed : int
+        Runs of the folder (this call's and earlier ones) that completed; 0 when none did
+        (the CLI exits non-zero then).
+    stopped : int
+        Runs that stopped early (pitch singularity, blow-up).
+    invalid : int
+        Runs whose drawn scenario was invalid.
+    damaged : list of str
+        One line per record found damaged or foreign and moved into ``damaged/`` (those runs
+        ran again).
     """
 
     def __init__(
@@ -48,9 +68,15 @@ class StudyOutcome:
         summary: dict[str, Any],
         table: Any,
         files: list[Path],
+        damaged: Sequence[str] = (),
     ) -> None:
         self.store, self.ran, self.skipped = store, ran, skipped
         self.summary, self.table, self.files = summary, table, files
+        self.damaged = list(damaged)
+        status = table["status"] if len(table) else []
+        self.completed = int(sum(s == "completed" for s in status))
+        self.invalid = int(sum(s == "invalid" for s in status))
+        self.stopped = len(status) - self.completed - self.invalid
 
 
 def resume_plan(root: str | Path) -> StudyPlan:
@@ -63,18 +89,31 @@ def resume_plan(root: str | Path) -> StudyPlan:
     Returns
     -------
     StudyPlan
-    """
-    doc = StudyStore(root).load_definition()
-    spec = study_from_dict(doc["spec"], source=f"{root}/study.json")
-    plan = plan_study(spec, doc["base"])
-    if plan.fingerprint != doc["fingerprint"]:
-        # the same definition must draw the same plan: anything else is a version mismatch
-        from ..errors import ScenarioError
 
+    Raises
+    ------
+    ScenarioError
+        When ``study.json`` is missing or damaged, or the definition no longer draws the plan
+        the study started with (another numpy, scipy or vfoadr): resuming would mix two plans.
+    """
+    store = StudyStore(root)
+    doc = store.load_definition()
+    meta = store.root / "study.json"
+    try:
+        spec = study_from_dict(doc["spec"], source=str(meta))
+        plan = plan_study(spec, doc["base"])
+    except ScenarioError as exc:
+        raise ScenarioError(
+            f"{meta}: its study definition is not valid here ({_one_line(str(exc))}); restore "
+            "the file, or run the study again into a new folder"
+        ) from None
+    if plan.fingerprint != doc["fingerprint"]:
+        # the same definition must give the same fingerprint: anything else is a version mismatch
         raise ScenarioError(
             f"{root}: the study definition no longer reproduces its plan "
             "(written by another vfoadr version?)"
         )
+    check_draws(doc, plan, meta)
     return plan
 
 
@@ -109,7 +148,33 @@ def run_study(
     """
     store = StudyStore(outdir)
     store.initialise(plan)
-    done = store.done()
+    with store.lock():
+        try:
+            return _run_locked(plan, store, executor, progress, figures, on_row)
+        except BaseException:
+            # interrupted (Ctrl-C) or failed: leave no temporary file behind
+            store.clean_temporaries()
+            raise
+
+
+def _run_locked(
+    plan: StudyPlan,
+    store: StudyStore,
+    executor: Any,
+    progress: ProgressMeter | None,
+    figures: bool,
+    on_row: Callable[[dict[str, Any]], None] | None,
+) -> StudyOutcome:
+    notes = []
+    removed = store.clean_temporaries()
+    if removed:
+        notes.append(
+            f"removed {len(removed)} temporary file(s) left by an interrupted run: "
+            + ", ".join(removed[:5])
+            + (", …" if len(removed) > 5 else "")
+        )
+    done, damaged = store.heal(plan)
+    notes += damaged
     todo = [r for r in plan.runs if r.index not in done]
     h = plan.spec.study
     chunks = [todo[i : i + h.chunk] for i in range(0, len(todo), h.chunk)]
@@ -136,8 +201,8 @@ def run_study(
             meter.update(finished)
     finally:
         meter.close()
-    summary, table, files = reduce_study(store, plan.spec, figures=figures)
-    return StudyOutcome(store, len(todo), len(done), summary, table, files)
+    summary, table, files = reduce_study(store, plan.spec, figures=figures, notes=notes)
+    return StudyOutcome(store, len(todo), len(done), summary, table, files, damaged)
 
 
 def _percentiles(x: np.ndarray) -> dict[str, float | None]:
@@ -156,16 +221,44 @@ def _percentiles(x: np.ndarray) -> dict[str, float | None]:
     }
 
 
+def _one_line(text: str) -> str:
+    """``text`` with its line breaks (and the blanks around them) replaced by one space."""
+    return re.sub(r"\s*[\r\n]+\s*", " ", text).strip()
+
+
+def _metric_stats(table: Any, m: str) -> dict[str, Any]:
+    x = table[m].to_numpy(dtype=float)
+    ok = np.isfinite(x)
+    status = table["status"].to_numpy(dtype=object)
+    invalid = status == "invalid"
+    stopped = (status != "completed") & ~invalid & ~ok
+    return {
+        **_percentiles(x),
+        "n": int(ok.sum()),
+        "stopped": int(stopped.sum()),
+        "invalid": int(invalid.sum()),
+    }
+
+
 def reduce_study(
-    store: StudyStore, spec: StudySpec, *, figures: bool = True
+    store: StudyStore, spec: StudySpec, *, figures: bool = True, notes: Sequence[str] = ()
 ) -> tuple[dict[str, Any], Any, list[Path]]:
     """Collect the rows into the table, the summary and the figures.
+
+    A record or series that cannot be read is left out (of the table, of the figures) and
+    named in the summary's notes.
+
+    Each metric of the summary has its percentiles over the runs that gave it a finite value
+    (``n``; a run that stopped after the metric's window ended counts), ``stopped``: the runs
+    that stopped before giving it a value, and ``invalid``: the runs whose scenario was invalid.
 
     Parameters
     ----------
     store : StudyStore
     spec : StudySpec
     figures : bool
+    notes : sequence of str
+        Lines added to the summary's notes (what a run healed).
 
     Returns
     -------
@@ -175,29 +268,40 @@ def reduce_study(
     """
     import pandas as pd
 
-    rows = store.rows()
+    rows, unreadable = store.read_rows()
     table = pd.DataFrame(rows)
     files = []
     root = store.root
     csv = root / "runs.csv"
     _atomic_bytes(csv, table.to_csv(index=False).encode())
     files.append(csv)
-    notes = []
+    notes = [_one_line(n) for n in notes] + unreadable
     try:
         import pyarrow  # noqa: F401
 
         pq = root / "runs.parquet"
-        tmp = pq.with_name(".runs.parquet.tmp")
-        table.to_parquet(tmp, index=False)
-        tmp.replace(pq)
+        tmp = pq.with_name(f".runs.parquet.{os.getpid()}.tmp")
+        try:
+            table.to_parquet(tmp, index=False)
+            tmp.replace(pq)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
         files.append(pq)
     except ImportError:
         notes.append(
             "runs.parquet not written: Parquet needs pyarrow (pip install 'vfoadr[study]')"
         )
+    for index in table["index"] if len(table) else []:
+        problem = store.series_problem(int(index))
+        if problem is not None:
+            notes.append(
+                f"runs/run_{int(index):06d}.npz {problem}: left out of the figures "
+                f"(`vfoadr study resume {root}` runs it again)"
+            )
     status = table["status"].value_counts().to_dict() if len(table) else {}
     key_cols = [c for c in table.columns if c.startswith(KEY_METRICS)]
-    stats = {m: _percentiles(table[m].to_numpy(dtype=float)) for m in key_cols}
+    stats = {m: _metric_stats(table, m) for m in key_cols}
     # the worst runs are ranked by ‖e_p‖ over the last averaging window
     ep_cols = [c for c in key_cols if c.startswith("e_p_")]
     worst_key = ep_cols[-1] if ep_cols else None
@@ -214,7 +318,7 @@ def reduce_study(
                     "index": int(r["index"]),
                     "seed": int(r["seed"]),
                     "status": r["status"],
-                    "reason": r["reason"] if isinstance(r["reason"], str) else None,
+                    "reason": _one_line(r["reason"]) if isinstance(r["reason"], str) else None,
                     "metric": worst_key,
                     "value": None if worst_key is None else r.get(worst_key),
                     "inputs": {c[3:]: r[c] for c in in_cols},
@@ -257,9 +361,15 @@ def format_summary(summary: dict[str, Any]) -> str:
         + ", ".join(f"{k}: {v}" for k, v in summary["status"].items())
     ]
     cols = ("p5", "p50", "p95", "max", "mean")
-    lines.append(f"{'metric':14s}" + "".join(f"{c:>10s}" for c in cols))
+    counts = (("n", "runs"), ("stopped", "stopped"), ("invalid", "invalid"))
+    lines.append(
+        f"{'metric':14s}"
+        + "".join(f"{c:>10s}" for c in cols)
+        + "".join(f"{label:>8s}" for _, label in counts)
+    )
     for m, st in summary["metrics"].items():
-        cells = "".join(f"{'—':>10s}" if st[c] is None else f"{st[c]:10.4g}" for c in cols)
+        cells = "".join(f"{'—':>10s}" if st.get(c) is None else f"{st[c]:10.4g}" for c in cols)
+        cells += "".join(f"{'—':>8s}" if st.get(k) is None else f"{st[k]:8d}" for k, _ in counts)
         lines.append(f"{m:14s}{cells}")
     if summary["worst"]:
         lines.append("worst runs (failed first, then by ‖e_p‖ over the last window):")
@@ -267,7 +377,7 @@ def format_summary(summary: dict[str, Any]) -> str:
             val = w.get("value")
             ok = val is not None and not (isinstance(val, float) and math.isnan(val))
             txt = f" {w['metric']} = {val:.4g}" if ok else ""
-            why = f" ({w['reason']})" if w.get("reason") else ""
+            why = f" ({_one_line(w['reason'])})" if w.get("reason") else ""
             lines.append(f"  run {w['index']:4d} seed {w['seed']:10d} {w['status']}{txt}{why}")
-    lines += summary.get("notes", [])
+    lines += [_one_line(n) for n in summary.get("notes", [])]
     return "\n".join(lines)
