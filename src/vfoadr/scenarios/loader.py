@@ -71,10 +71,10 @@ def _short(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _message(err: Any) -> str:
+def _message(err: Any, hint: str) -> str:
     kind, ctx = err["type"], err.get("ctx") or {}
     if kind == "extra_forbidden":
-        return "unknown key (check the spelling; `vfoadr schema` lists the allowed keys)"
+        return f"unknown key (check the spelling; {hint})"
     if kind == "missing":
         return "required key is missing"
     bounds = {
@@ -96,7 +96,10 @@ def _message(err: Any) -> str:
 
 
 def format_validation_error(
-    exc: ValidationError, overrides: Mapping[str, Any] | None = None
+    exc: ValidationError,
+    overrides: Mapping[str, Any] | None = None,
+    *,
+    hint: str = "`vfoadr schema` lists the allowed keys",
 ) -> str:
     """One line per problem: ``field.path: what is wrong (and what is allowed)``.
 
@@ -108,6 +111,8 @@ def format_validation_error(
     exc : pydantic.ValidationError
     overrides : mapping, optional
         The ``--set`` keys given, to name them in their lines.
+    hint : str
+        Where the allowed keys are listed (said with an unknown key).
 
     Returns
     -------
@@ -116,7 +121,7 @@ def format_validation_error(
     found: dict[str, list[tuple[bool, str]]] = {}
     for err in exc.errors():
         loc = _loc(err["loc"])
-        msg = _message(err)
+        msg = _message(err, hint)
         head, sep, rest = msg.partition(": ")
         if sep and re.fullmatch(r"[A-Za-z_]\w*(\[\d+\])?", head) and err["type"] == "value_error":
             # a table-level check naming its field: "t_final: must be ..."

@@ -159,7 +159,8 @@ def study_from_dict(
     try:
         spec = StudySpec.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(f"{source}:\n{format_validation_error(exc)}") from None
+        hint = "examples/small-study.toml and the README's study section show the study keys"
+        raise ScenarioError(f"{source}:\n{format_validation_error(exc, hint=hint)}") from None
     for v in spec.vary:
         check_param(v.param)
     for key in spec.overrides:
