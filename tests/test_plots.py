@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import subprocess
 import sys
@@ -344,3 +345,133 @@ def test_save_figures_is_atomic(result, tmp_path, monkeypatch):
         plots.save_figures(result, tmp_path)
     assert [p.name for p in tmp_path.iterdir()] == ["fig3a_path3d.png"]
     assert old.read_bytes() == b"old"
+
+
+# --------------------------------------------------------------------------------------------
+# speed: long signals, fixed layout, frame count
+
+
+def synthetic(n: int, t_end: float, seed: int = 0) -> SimulationResult:
+    """A result with every closed-loop signal, ``n`` samples of smooth noise over ``t_end`` s."""
+    from vfoadr.simulation.closed_loop import CLOSED_LOOP_SIGNALS
+
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, t_end, n)
+    specs = {s.name: s for s in CLOSED_LOOP_SIGNALS}
+    signals = {
+        name: np.cumsum(rng.standard_normal((n, s.size)), axis=0) / math.sqrt(n)
+        for name, s in specs.items()
+    }
+    signals["delta"][:, 0] = (t > 0.5 * t_end).astype(float)
+    signals["flags"][:, 1] = 1.0 + np.abs(signals["flags"][:, 1])
+    return SimulationResult(t, signals, specs, {"vehicle": "v", "path": "p"})
+
+
+def test_envelope_keeps_every_extreme_and_caps_the_points():
+    n = 200_001
+    t = np.linspace(0.0, 100.0, n)
+    y = np.sin(t)
+    spikes = np.array([7, 50_000, 123_457, n - 2])
+    y[spikes] = [5.0, -7.0, 9.0, -3.0]
+    y[90_000:90_500] = np.nan  # a gap longer than a bin
+    tx, yx = plots.envelope(t, y)
+    assert tx.size <= plots.MAX_POINTS
+    assert np.all(np.diff(tx) >= 0)
+    assert np.isin(tx, t).all()  # logged samples only
+    idx = np.searchsorted(t, tx)
+    np.testing.assert_array_equal(yx, y[idx])
+    assert set(spikes) <= set(idx.tolist())  # one-sample spikes are drawn
+    assert idx[0] == 0 and idx[-1] == n - 1
+    assert np.isnan(yx).any()  # the gap stays a gap
+    # every bin's envelope is the signal's own: compare on 1000 equal windows
+    edges = np.linspace(0, n, 1001).astype(int)
+    for lo, hi in itertools.pairwise(edges):
+        seg = y[lo:hi]
+        if np.isnan(seg).any():
+            continue
+        inside = (idx >= lo) & (idx < hi)
+        assert yx[inside].max() <= seg.max() and yx[inside].min() >= seg.min()
+    assert np.nanmax(yx) == np.nanmax(y) and np.nanmin(yx) == np.nanmin(y)
+    # short signals are not touched
+    short_t, short_y = t[:100], y[:100]
+    assert plots.envelope(short_t, short_y)[1] is short_y
+
+
+def test_long_runs_draw_at_most_max_points_per_line():
+    long = synthetic(50_001, 100.0)
+    for fig in (
+        plots.plot_errors(long),
+        plots.plot_auxiliary_errors(long),
+        plots.plot_commands(long),
+        plots.plot_controls(long),
+    ):
+        lines = [ln for ax in fig.axes for ln in data_lines(ax)]
+        assert lines
+        for ln in lines:
+            assert len(ln.get_xdata()) <= plots.MAX_POINTS
+            assert ln.get_xdata()[0] == 0.0 and ln.get_xdata()[-1] == 100.0
+    e_p = long["e_p"]
+    ax_p = plots.plot_errors(long).axes[0]
+    for i, ln in enumerate(data_lines(ax_p)):
+        assert ln.get_ydata().max() == e_p[:, i].max() and ln.get_ydata().min() == e_p[:, i].min()
+    traj = plots.plot_path_3d(long, frame_every=None).axes[0].lines[0]
+    pts = np.column_stack(traj.get_data_3d())
+    assert len(pts) <= plots.MAX_POINTS_3D
+    np.testing.assert_array_equal(pts[[0, -1]], long["eta"][[0, -1], 0:3])
+
+
+def test_path_3d_caps_the_number_of_body_frames():
+    long = synthetic(3001, 300.0)
+    ax = plots.plot_path_3d(long).axes[0]  # 1 s would give 301 frames
+    n_frames = sum(ln.get_gid() == "frame_x" for ln in ax.lines)
+    assert n_frames == 61  # every 5 s
+    assert "every 5 s" in ax.get_title()
+    ax = plots.plot_path_3d(long, frame_every=1.0, max_frames=None).axes[0]
+    assert sum(ln.get_gid() == "frame_x" for ln in ax.lines) == 301
+    ax = plots.plot_path_3d(long, frame_every=1.0, max_frames=30).axes[0]
+    assert sum(ln.get_gid() == "frame_x" for ln in ax.lines) == 16  # every 20 s
+    with pytest.raises(ValueError, match="max_frames"):
+        plots.plot_path_3d(long, max_frames=0)
+
+
+@pytest.mark.parametrize("magnitude", [None, 1.2e-4, -3.3e5])
+def test_fixed_layout_keeps_every_label_inside_the_figure(result, reference, magnitude):
+    """No layout engine (no extra draw per save), and nothing is cut off or overlaps.
+
+    ``magnitude`` rescales the signals to values with the longest plain tick labels
+    (``−0.00012``, ``−330000``); the fixture itself has a log panel spanning less than a decade
+    (minor tick labels like ``2.4×10⁰``).
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if magnitude is not None:
+        scaled = {
+            name: (arr if name in ("delta", "flags") else magnitude * (arr + 1.5))
+            for name, arr in result.signals.items()
+        }
+        result = dataclasses.replace(result, signals=scaled)
+    figures = [
+        plots.plot_errors(result),
+        plots.plot_auxiliary_errors(result),
+        plots.plot_commands(result),
+        plots.plot_controls(result),
+        plots.plot_controls(with_signal(result, "tau", np.zeros_like(result["tau"]))),
+    ]
+    if magnitude is None:  # positions of 10⁵ m crowd any 3-D box; not a layout question
+        figures.append(plots.plot_path_3d(result, reference=reference))
+    for fig in figures:
+        assert fig.get_layout_engine() is None
+        FigureCanvasAgg(fig).draw()
+        renderer = fig.canvas.get_renderer()
+        box = fig.bbox
+        title = fig._suptitle.get_window_extent(renderer)
+        assert box.x0 <= title.x0 and title.x1 <= box.x1 and title.y1 <= box.y1
+        tights = []
+        for ax in fig.axes:
+            tight = ax.get_tightbbox(renderer)
+            tights.append(tight)
+            assert box.x0 - 1 <= tight.x0 and tight.x1 <= box.x1 + 1, fig._suptitle.get_text()
+            assert box.y0 - 1 <= tight.y0 and tight.y1 <= box.y1 + 1, fig._suptitle.get_text()
+            assert tight.y1 <= title.y0 + 1 or ax.name == "3d"  # below the figure title
+        for upper, lower in itertools.pairwise(tights):
+            assert lower.y1 <= upper.y0 + 1  # panels and their titles do not overlap

@@ -14,7 +14,14 @@ imported only when a figure is made.
 :func:`plot_commands`          commanded velocities u_c, p_c, q_c, r_c, scaling factor (Fig. 3d)
 :func:`plot_controls`          applied control signals Γτ that are not all zero (Fig. 3e)
 :func:`save_figures`           all five as PNG files (:data:`FIGURE_NAMES`)
+:func:`envelope`               min/max decimation of a long time series for drawing
 =============================  ==================================================================
+
+Long runs stay quick to draw: a time series of more than :data:`MAX_POINTS` samples is drawn as
+its min/max :func:`envelope` (the same picture, every drawn point a logged sample), the 3-D
+trajectory is thinned beyond :data:`MAX_POINTS_3D` samples and at most 120 body frames are drawn
+(``max_frames``). The figures have fixed margins instead of a layout engine, which would cost an
+extra draw of each figure at every save.
 """
 
 from __future__ import annotations
@@ -38,7 +45,10 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FIGURE_NAMES",
+    "MAX_POINTS",
+    "MAX_POINTS_3D",
     "delta_switch_time",
+    "envelope",
     "plot_auxiliary_errors",
     "plot_commands",
     "plot_controls",
@@ -57,6 +67,20 @@ FIGURE_NAMES: tuple[str, ...] = (
     "fig3d_commands.png",
     "fig3e_controls.png",
 )
+
+#: Most points drawn per line of a time-series panel. A longer signal is drawn as the minimum and
+#: the maximum of each of ``MAX_POINTS // 2`` equal runs of samples (plus its first and last
+#: sample), in time order: every drawn point is a logged sample and the drawn envelope is the
+#: signal's own (a one-sample spike stays), at a small part of the drawing cost.
+MAX_POINTS = 4000
+
+#: Most points drawn of the 3-D trajectory; a longer one is thinned to every k-th sample (and
+#: the last), which keeps a smooth curve as it is.
+MAX_POINTS_3D = 8000
+
+# Fixed margins of the time-series figures (inches): y label and tick labels on the left, the
+# legends outside on the right, figure title and first panel title on top, t label below.
+_LEFT, _RIGHT, _TOP, _BOTTOM, _GAP = 1.05, 1.0, 0.6, 0.5, 0.42
 
 # Body-frame axis colours: x_B red, y_B green, z_B blue.
 _FRAME_COLOURS = ("tab:red", "tab:green", "tab:blue")
@@ -94,10 +118,45 @@ _TEX = {
 
 
 def _new_figure(width: float, height: float) -> Figure:
-    """A pyplot-free figure with constrained ("tight") layout."""
+    """A pyplot-free figure without a layout engine (the margins are fixed, see :func:`_grid`).
+
+    A layout engine (constrained or tight) costs a full extra draw of the figure at every save,
+    about a third of the save time; fixed margins in inches look the same here.
+    """
     from matplotlib.figure import Figure
 
-    return Figure(figsize=(width, height), layout="constrained")
+    fig = Figure(figsize=(width, height))
+    fig.set_layout_engine("none")  # also when the rcParams ask for a layout engine
+    return fig
+
+
+def _grid(fig: Figure, n: int, *, gap: float = _GAP) -> list[Axes]:
+    """``n`` stacked axes sharing t, with fixed margins in inches (room for the outside legends).
+
+    ``gap`` is the vertical space between two panels (inches): enough for a panel title.
+    """
+    width, height = fig.get_size_inches()
+    box = height - _TOP - _BOTTOM - (n - 1) * gap
+    axes = fig.subplots(
+        n,
+        1,
+        sharex=True,
+        squeeze=False,
+        gridspec_kw={
+            "left": _LEFT / width,
+            "right": 1.0 - _RIGHT / width,
+            "top": 1.0 - _TOP / height,
+            "bottom": _BOTTOM / height,
+            "hspace": gap / (box / n),
+        },
+    )
+    return list(axes[:, 0])
+
+
+def _title(ax: Axes, text: str) -> None:
+    """Axes title at the top edge (a fixed ``y`` skips matplotlib's search for decorations above
+    the axes, which costs a tight-bbox pass per axes at every draw; there are none here)."""
+    ax.set_title(text, y=1.0)
 
 
 def _tex(component: str) -> str:
@@ -129,7 +188,44 @@ def _suptitle(fig: Figure, result: SimulationResult, what: str) -> None:
     if result.status != "completed":
         reason = result.attrs.get("stop_reason")
         title += f" (run {result.status}" + (f": {reason})" if reason else ")")
-    fig.suptitle(title)
+    fig.suptitle(title, y=1.0 - 0.06 / fig.get_figheight(), va="top")
+
+
+def envelope(t: Array, y: Array, max_points: int = MAX_POINTS) -> tuple[Array, Array]:
+    """Min/max decimation of one time series for drawing: at most about ``max_points`` points.
+
+    Parameters
+    ----------
+    t : ndarray, shape (N,)
+        Sample times, increasing.
+    y : ndarray, shape (N,)
+        Samples (NaN allowed: a bin of NaN only gives a NaN, a gap in the line).
+    max_points : int
+        ``N <= max_points`` returns ``t, y`` themselves; otherwise the samples are cut into
+        ``max_points // 2 - 1`` runs of equal length (the last one shorter) and the minimum and
+        the maximum of each are kept, in time order, with the first and the last sample.
+
+    Returns
+    -------
+    t, y : ndarray
+        Logged samples only (a subset of the input, in order), with the same minimum and
+        maximum over every run as the full signal, so the drawn envelope is unchanged.
+    """
+    n = t.size
+    if n <= max_points or max_points < 4:
+        return t, y
+    bins = max_points // 2 - 1
+    width = -(-n // bins)
+    rows = -(-n // width)
+    pad = rows * width - n
+    lo = np.concatenate([y, np.full(pad, np.nan)]).reshape(rows, width)
+    with np.errstate(invalid="ignore"):
+        i_min = np.argmin(np.where(np.isnan(lo), np.inf, lo), axis=1)
+        i_max = np.argmax(np.where(np.isnan(lo), -np.inf, lo), axis=1)
+    base = np.arange(rows) * width
+    pairs = np.sort(np.column_stack([i_min, i_max]), axis=1) + base[:, None]
+    idx = np.concatenate([[0], np.minimum(pairs.ravel(), n - 1), [n - 1]])
+    return t[idx], y[idx]
 
 
 def delta_switch_time(result: SimulationResult) -> float | None:
@@ -181,16 +277,44 @@ def _finish_time_axes(axes: Sequence[Axes], t: Array) -> None:
     axes[-1].set_xlabel("t [s]")
 
 
+def _plot_line(ax: Axes, t: Array, y: Array, **kwargs: Any) -> None:
+    """``ax.plot(t, y, **kwargs)`` of the min/max :func:`envelope` of a long signal."""
+    ax.plot(*envelope(t, y), **kwargs)
+
+
 def _plot_components(
     ax: Axes, t: Array, data: Array, labels: Sequence[str], colours: Sequence[str] | None = None
 ) -> None:
     for i, label in enumerate(labels):
         kw: dict[str, Any] = {} if colours is None else {"color": colours[i]}
-        ax.plot(t, data[:, i], label=_tex(label), linewidth=1.3, **kw)
+        _plot_line(ax, t, data[:, i], label=_tex(label), linewidth=1.3, **kw)
 
 
 # --------------------------------------------------------------------------------------------
 # Fig. 3a
+
+
+def _thin(n: int, max_points: int) -> NDArray[np.intp] | slice:
+    """Every k-th of ``n`` samples and the last, at most about ``max_points``; all if fewer."""
+    if n <= max_points:
+        return slice(None)
+    step = -(-n // (max_points - 1))
+    idx = np.arange(0, n, step)
+    return idx if idx[-1] == n - 1 else np.append(idx, n - 1)
+
+
+def _frame_interval(t: Array, frame_every: float, max_frames: int | None) -> float:
+    """``frame_every`` times the least of 1, 2, 5, 10, 20, … that gives at most ``max_frames``."""
+    if max_frames is None or t.size == 0:
+        return frame_every
+    if max_frames < 1:
+        raise ValueError(f"max_frames must be >= 1 or None, got {max_frames!r}")
+    span = float(t[-1] - t[0])
+    factor = 1.0
+    while math.floor(span / (frame_every * factor) + 1e-9) + 1 > max_frames:
+        digits = f"{factor:e}"[0]
+        factor *= 2.5 if digits == "2" else 2.0
+    return frame_every * factor
 
 
 def _frame_indices(t: Array, frame_every: float | None) -> NDArray[np.intp]:
@@ -214,6 +338,7 @@ def plot_path_3d(
     reference: ArrayLike | None = None,
     frame_every: float | None = 1.0,
     frame_scale: float | None = None,
+    max_frames: int | None = 120,
 ) -> Figure:
     """The vehicle's trajectory in {G} with body frames, and the reference curve (Fig. 3a).
 
@@ -229,6 +354,10 @@ def plot_path_3d(
     frame_scale : float, optional
         Length (m) of the body-frame axes; default 6 % of the largest extent of the plotted
         points (at least 0.05 m).
+    max_frames : int or None
+        At most this many body frames (default 120, so the paper's 100 s run keeps one per
+        second): on a longer run the interval becomes ``frame_every`` times 2, 5, 10, 20, … as
+        needed, and the title says which. ``None``: no limit.
 
     Returns
     -------
@@ -245,6 +374,7 @@ def plot_path_3d(
     """
     import mpl_toolkits.mplot3d  # noqa: F401  (registers the "3d" projection)
     from matplotlib.ticker import MaxNLocator
+    from mpl_toolkits.mplot3d.art3d import Line3D
 
     eta = np.asarray(result["eta"], dtype=float)
     t = np.asarray(result.t, dtype=float)
@@ -254,6 +384,10 @@ def plot_path_3d(
         ref = np.asarray(reference, dtype=float)
         if ref.ndim != 2 or ref.shape[1] != 3:
             raise ValueError(f"reference must be an (M, 3) array, got shape {ref.shape}")
+    if frame_every is not None:
+        if not (math.isfinite(frame_every) and frame_every > 0):
+            raise ValueError(f"frame_every must be > 0 s or None, got {frame_every!r}")
+        frame_every = _frame_interval(t, frame_every, max_frames)
     idx = _frame_indices(t, frame_every)
     _, units = _components(result, "eta")
     unit = units[0] or "m"
@@ -269,9 +403,18 @@ def plot_path_3d(
 
     fig = _new_figure(8.0, 7.0)
     ax = fig.add_subplot(projection="3d")
-    ax.plot(*pos.T, color="tab:purple", linewidth=1.6, label="vehicle", gid="trajectory")
+    # The axes fill the figure below the two title lines (the 3-D box has its own margins).
+    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=1.0 - 0.53 / 7.0)
+
+    def line(xs: ArrayLike, ys: ArrayLike, zs: ArrayLike, **kwargs: Any) -> None:
+        # Line3D + add_line: what Axes3D.plot builds, without its per-call argument parsing
+        # and autoscaling (the limits are set below); ~100 frames make ~300 lines.
+        ax.add_line(Line3D(xs, ys, zs, **kwargs))
+
+    traj = pos[_thin(pos.shape[0], MAX_POINTS_3D)]
+    line(*traj.T, color="tab:purple", linewidth=1.6, label="vehicle", gid="trajectory")
     if ref is not None:
-        ax.plot(
+        line(
             ref[:, 0],
             ref[:, 1],
             ref[:, 2],
@@ -283,7 +426,7 @@ def plot_path_3d(
         )
     if finite.size:
         p0 = pos[0]
-        ax.plot(
+        line(
             [p0[0]],
             [p0[1]],
             [p0[2]],
@@ -298,20 +441,22 @@ def plot_path_3d(
 
     if idx.size:
         rot = R(eta[idx, 3], eta[idx, 4], eta[idx, 5])  # (n, 3, 3), columns = body axes in {G}
+        labelled = False
         for j, k in enumerate(idx):
             if not np.all(np.isfinite(eta[k])):
                 continue
             for a in range(3):
                 tip = pos[k] + frame_scale * rot[j, :, a]
-                ax.plot(
+                line(
                     [pos[k, 0], tip[0]],
                     [pos[k, 1], tip[1]],
                     [pos[k, 2], tip[2]],
                     color=_FRAME_COLOURS[a],
                     linewidth=1.4,
                     gid=f"frame_{'xyz'[a]}",
-                    label=_FRAME_LABELS[a] if j == 0 else "_nolegend_",
+                    label="_nolegend_" if labelled else _FRAME_LABELS[a],
                 )
+            labelled = True
 
     # Equal scale on all axes; no axis shorter than a quarter of the longest, so a flat or
     # straight path still gives a readable box.
@@ -330,8 +475,10 @@ def plot_path_3d(
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(nbins=6))
     ax.tick_params(axis="z", pad=6)
-    ax.set_title(
-        "Vehicle path in {G} (NED)" + (f", body frames every {frame_every:g} s" if idx.size else "")
+    _title(
+        ax,
+        "Vehicle path in {G} (NED)"
+        + (f", body frames every {frame_every:g} s" if idx.size else ""),
     )
     ax.legend(loc="upper left", fontsize="small", framealpha=0.85)
     _suptitle(fig, result, "Fig. 3a: path")
@@ -367,28 +514,26 @@ def plot_errors(result: SimulationResult, log_norm: bool = True) -> Figure:
 
     n = 3 if log_norm else 2
     fig = _new_figure(9.0, 2.6 * n + 0.6)
-    axes = list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+    axes = _grid(fig, n)
     ax_p, ax_o = axes[0], axes[-1]
 
     _plot_components(ax_p, t, e_p, p_comps)
     ax_p.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
     ax_p.set_ylabel(_unit_label("$e_p$", p_units))
-    ax_p.set_title(r"Position errors $e_p = [s_1(p),\ s_2(p)]$")
+    _title(ax_p, r"Position errors $e_p = [s_1(p),\ s_2(p)]$")
 
     if log_norm:
         ax_n = axes[1]
         norm = np.linalg.norm(e_p, axis=1)
-        ax_n.plot(t, norm, color="tab:purple", linewidth=1.3, label=r"$\Vert e_p \Vert$")
+        _plot_line(ax_n, t, norm, color="tab:purple", linewidth=1.3, label=r"$\Vert e_p \Vert$")
         ax_n.set_yscale("log", nonpositive="mask")
         ax_n.set_ylabel(_unit_label(r"$\Vert e_p \Vert$", p_units))
-        ax_n.set_title(r"Norm of the position error (log scale)")
+        _title(ax_n, r"Norm of the position error (log scale)")
 
     _plot_components(ax_o, t, e_o, o_comps)
     ax_o.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
     ax_o.set_ylabel(_unit_label("$e_o$", o_units))
-    ax_o.set_title(
-        r"Orientation errors $e_o = [\phi_d - \phi,\ \theta_d - \theta,\ \psi_d - \psi]$"
-    )
+    _title(ax_o, r"Orientation errors $e_o = [\phi_d - \phi,\ \theta_d - \theta,\ \psi_d - \psi]$")
 
     _mark_switch(axes, delta_switch_time(result))
     _finish_time_axes(axes, t)
@@ -413,13 +558,14 @@ def plot_auxiliary_errors(result: SimulationResult) -> Figure:
     e_aux = np.asarray(result["e_aux"], dtype=float)
     comps, units = _components(result, "e_aux")
     fig = _new_figure(9.0, 3.6)
-    ax = fig.add_subplot()
+    (ax,) = _grid(fig, 1)
     _plot_components(ax, t, e_aux, comps, colours=("tab:orange", "tab:green"))
     ax.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
     ax.set_ylabel(_unit_label("auxiliary error", units))
-    ax.set_title(
+    _title(
+        ax,
         r"Auxiliary errors $e_{\theta a} = \theta_a - \theta$, "
-        r"$e_{\psi a} = \psi_a - \psi$"
+        r"$e_{\psi a} = \psi_a - \psi$",
     )
     _mark_switch([ax], delta_switch_time(result))
     _finish_time_axes([ax], t)
@@ -462,11 +608,11 @@ def plot_commands(result: SimulationResult) -> Figure:
 
     n = 3 if scale is not None else 2
     fig = _new_figure(9.0, 2.6 * n + 0.6)
-    axes = list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+    axes = _grid(fig, n)
 
     _plot_components(axes[0], t, nu_c[:, lin], [comps[i] for i in lin], colours=("tab:blue",))
     axes[0].set_ylabel(_unit_label("linear", [units[i] for i in lin]))
-    axes[0].set_title("Commanded surge velocity")
+    _title(axes[0], "Commanded surge velocity")
     _plot_components(
         axes[1],
         t,
@@ -475,11 +621,11 @@ def plot_commands(result: SimulationResult) -> Figure:
         colours=("tab:orange", "tab:green", "tab:red"),
     )
     axes[1].set_ylabel(_unit_label("angular", [units[i] for i in ang]))
-    axes[1].set_title("Commanded angular velocities")
+    _title(axes[1], "Commanded angular velocities")
     if scale is not None:
-        axes[2].plot(t, scale, color="tab:gray", linewidth=1.3, label="$s$", gid="scale")
+        _plot_line(axes[2], t, scale, color="tab:gray", linewidth=1.3, label="$s$", gid="scale")
         axes[2].set_ylabel("scaling factor $s$ [-]")
-        axes[2].set_title("Command scaling factor (commands divided by $s$; $s = 1$: unscaled)")
+        _title(axes[2], "Command scaling factor (commands divided by $s$; $s = 1$: unscaled)")
         axes[2].axhline(1.0, color="0.5", linewidth=0.8, zorder=1, gid="unscaled")
     for ax in axes[:2]:
         ax.axhline(0.0, color="0.5", linewidth=0.8, zorder=1, gid="zero")
@@ -512,7 +658,7 @@ def plot_controls(result: SimulationResult) -> Figure:
 
     n = max(len(active), 1)
     fig = _new_figure(9.0, 1.9 * n + 1.0)
-    axes = list(fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0])
+    axes = _grid(fig, n, gap=0.24)  # no titles between the panels; room for a "1e7" offset
     if not active:
         axes[0].text(
             0.5,
@@ -525,9 +671,11 @@ def plot_controls(result: SimulationResult) -> Figure:
         axes[0].set_ylabel(r"$\Gamma\tau$")
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
     for ax, i in zip(axes, active, strict=False):
-        ax.plot(t, tau[:, i], color=colours[i % len(colours)], linewidth=1.2, label=_tex(comps[i]))
+        _plot_line(
+            ax, t, tau[:, i], color=colours[i % len(colours)], linewidth=1.2, label=_tex(comps[i])
+        )
         ax.set_ylabel(_unit_label(_tex(comps[i]), [units[i]]))
-    axes[0].set_title(r"Applied control signals $\Gamma\tau$")
+    _title(axes[0], r"Applied control signals $\Gamma\tau$")
     _mark_switch(axes, delta_switch_time(result))
     _finish_time_axes(axes, t)
     _suptitle(fig, result, "Fig. 3e: controls")

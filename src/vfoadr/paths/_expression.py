@@ -1,9 +1,14 @@
-"""Paths typed as expression strings, differentiated symbolically with sympy."""
+"""Paths typed as expression strings, differentiated symbolically with sympy.
+
+The symbolic work (parsing, 24 derivatives, code generation) is done once per distinct
+``(s1, s2, params)`` in a process and shared by every path built from the same text (an LRU
+cache of :data:`CACHE_SIZE` entries); name and sigma are not part of it.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from functools import cached_property
+from functools import cached_property, lru_cache
 from types import MappingProxyType
 
 import numpy as np
@@ -18,6 +23,9 @@ __all__ = ["ExpressionPath"]
 
 # Layout of the flat tuple the generated functions return: s (2), grad (2x3), hess (2x3x3).
 _N_VALUES = 2 + 6 + 18
+
+#: Distinct expression paths whose symbolic derivatives and generated functions are kept.
+CACHE_SIZE = 128
 
 
 def _derivatives(
@@ -35,6 +43,35 @@ def _drop_distributions(expression: sympy.Expr) -> sympy.Expr:
     # d²|u|/du² = 2 DiracDelta(u): zero wherever the Hessian exists at all, and not printable as
     # code, so it is dropped (abs() is only smooth away from its kink anyway).
     return expression.replace(sympy.DiracDelta, lambda *args: sympy.Integer(0))
+
+
+class _Compiled:
+    """The symbolic derivatives and generated functions of one ``(s1, s2, params)``."""
+
+    def __init__(self, s1: str, s2: str, params: dict[str, float]) -> None:
+        self.expressions = (parse_surface(s1, "s1", params), parse_surface(s2, "s2", params))
+        derivatives = [_derivatives(expression) for expression in self.expressions]
+        self.gradients = tuple(gradient for gradient, _ in derivatives)
+        self.hessians = tuple(hessian for _, hessian in derivatives)
+        flat: list[sympy.Expr] = list(self.expressions)
+        flat += [component for gradient in self.gradients for component in gradient]
+        flat += [entry for hessian in self.hessians for row in hessian for entry in row]
+        assert len(flat) == _N_VALUES
+        self.flat = flat
+        # math (not numpy) for the scalar function: on Python floats it is several times faster.
+        self.scalar: Callable[..., list[float]] = sympy.lambdify(
+            SYMBOLS, flat, modules="math", cse=True
+        )
+
+    @cached_property
+    def vectorized(self) -> Callable[..., list[FloatArray | float]]:
+        return sympy.lambdify(SYMBOLS, self.flat, modules="numpy", cse=True)
+
+
+@lru_cache(maxsize=CACHE_SIZE)
+def _compiled(s1: str, s2: str, params: tuple[tuple[str, float], ...]) -> _Compiled:
+    # (0.0 and -0.0 are one entry: sympy has no signed zero, they give the same expressions)
+    return _Compiled(s1, s2, dict(params))
 
 
 class ExpressionPath(Path):
@@ -92,26 +129,20 @@ class ExpressionPath(Path):
         self.s1_text = s1
         self.s2_text = s2
         self.params: Mapping[str, float] = MappingProxyType(checked)
-        self._expressions = (parse_surface(s1, "s1", checked), parse_surface(s2, "s2", checked))
-        derivatives = [_derivatives(expression) for expression in self._expressions]
-        self._gradients = tuple(gradient for gradient, _ in derivatives)
-        self._hessians = tuple(hessian for _, hessian in derivatives)
-        self._flat = self._flat_expressions()
-        # math (not numpy) for the scalar function: on Python floats it is several times faster.
-        self._scalar: Callable[..., list[float]] = sympy.lambdify(
-            SYMBOLS, self._flat, modules="math", cse=True
-        )
+        key = tuple(sorted(checked.items()))
+        compiled = _compiled(s1, s2, key) if isinstance(s1, str) and isinstance(s2, str) else None
+        if compiled is None:  # not text: let the parser give its message
+            compiled = _Compiled(s1, s2, checked)
+        self._compiled = compiled
+        self._expressions = compiled.expressions
+        self._gradients = compiled.gradients
+        self._hessians = compiled.hessians
+        self._flat = compiled.flat
+        self._scalar: Callable[..., list[float]] = compiled.scalar
 
-    def _flat_expressions(self) -> list[sympy.Expr]:
-        flat: list[sympy.Expr] = list(self._expressions)
-        flat += [component for gradient in self._gradients for component in gradient]
-        flat += [entry for hessian in self._hessians for row in hessian for entry in row]
-        assert len(flat) == _N_VALUES
-        return flat
-
-    @cached_property
+    @property
     def _vectorized(self) -> Callable[..., list[FloatArray | float]]:
-        return sympy.lambdify(SYMBOLS, self._flat, modules="numpy", cse=True)
+        return self._compiled.vectorized
 
     @property
     def sympy_expressions(self) -> tuple[sympy.Expr, sympy.Expr]:
