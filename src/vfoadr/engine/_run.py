@@ -252,10 +252,11 @@ def _log_to_result(
     data = log[:rows]
     signals: dict[str, Array] = {}
     col = 0
+    # views of the log, not copies: a long log is held once
     for spec in specs:
-        signals[spec.name] = data[:, col : col + spec.size].copy()
+        signals[spec.name] = data[:, col : col + spec.size]
         col += spec.size
-    return SimulationResult(data[:, col].copy(), signals, {s.name: s for s in specs}, attrs)
+    return SimulationResult(data[:, col], signals, {s.name: s for s in specs}, attrs)
 
 
 def run_batch(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import shutil
@@ -18,7 +19,7 @@ from ..errors import ScenarioError, SimulationError
 from ..progress import ProgressMeter
 from ..simulation.closed_loop import simulate_closed_loop
 from ..simulation.metrics import METRIC_LABELS, PAPER_TABLE2
-from ..simulation.results import SimulationResult
+from ..simulation.results import SimulationResult, make_temp_dir
 from .preflight import MARKER, check_output_dir, check_size, run_estimate
 from .schema import BuiltScenario, Scenario
 
@@ -245,16 +246,11 @@ def write_outputs(
     list of Path
         The files written (at their final location).
     """
-    import pandas as pd
-
     out = Path(outdir)
     check_output_dir(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    # mkdtemp makes a private (0700) folder; the run's folder is for collaborators too
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(tmp, 0o777 & ~mask)
+    # the umask's mode (mkdtemp would make a private 0700 folder of the run's outputs)
+    tmp = Path(make_temp_dir(prefix=f".{out.name}.", dir=out.parent))
     try:
         spec = run.scenario.output
         if spec.netcdf:
@@ -278,7 +274,11 @@ def write_outputs(
             + "\n",
             "utf-8",
         )
-        pd.DataFrame(metrics_rows(run.metrics)).to_csv(tmp / "metrics.csv", index=False)
+        rows = metrics_rows(run.metrics)
+        with open(tmp / "metrics.csv", "w", newline="", encoding="utf-8") as fh:
+            writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["kind"])
+            writer.writeheader()
+            writer.writerows({k: "" if v is None else v for k, v in r.items()} for r in rows)
         (tmp / "scenario.json").write_text(run.scenario.model_dump_json(indent=2) + "\n", "utf-8")
         if (spec.figures if figures is None else figures) and len(run.result.t) > 1:
             from ..plots import save_figures
