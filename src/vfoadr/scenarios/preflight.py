@@ -138,6 +138,14 @@ def _nearest_existing(p: Path) -> Path:
     return Path.cwd()
 
 
+def _existing_folder(out: Path, what: str) -> Path:
+    # the nearest existing part of the path, which must be a folder
+    anc = _nearest_existing(out)
+    if not anc.is_dir():
+        raise ScenarioError(f"{what} {out}: {anc} is a file, not a folder; choose another {what}")
+    return anc
+
+
 def _probe_writable(folder: Path, what: str) -> None:
     try:
         fd, name = tempfile.mkstemp(prefix=".vfoadr-probe.", dir=folder)
@@ -170,9 +178,7 @@ def check_output_dir(outdir: str | os.PathLike[str], *, what: str = "--out") -> 
         or nothing can be written there.
     """
     out = Path(outdir)
-    anc = _nearest_existing(out)
-    if not anc.is_dir():
-        raise ScenarioError(f"{what} {out}: {anc} is a file, not a folder; choose another {what}")
+    anc = _existing_folder(out, what)
     replacing = False
     if out.exists():
         if (out / MARKER).is_file():
@@ -201,10 +207,7 @@ def check_writable_folder(folder: str | os.PathLike[str], *, what: str = "--out"
     ScenarioError
     """
     out = Path(folder)
-    anc = _nearest_existing(out)
-    if not anc.is_dir():
-        raise ScenarioError(f"{what} {out}: {anc} is a file, not a folder; choose another {what}")
-    _probe_writable(anc, f"{what} {out}")
+    _probe_writable(_existing_folder(out, what), f"{what} {out}")
 
 
 def check_output_file(path: str | os.PathLike[str], *, what: str = "-o") -> None:
