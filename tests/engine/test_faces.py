@@ -135,6 +135,11 @@ def test_update_step_by_step_reproduces_a_run_bit_for_bit(paper, noisy):
     ctrl = VfoAdrController(b.params, b.path, b.vehicle.gamma, measured[0])
     taus = np.array([ctrl.update(e, float(t)) for e, t in zip(measured, run.t, strict=True)])
     np.testing.assert_array_equal(taus, run["tau"])
+    # and a run inside a parallel batch (the batch kernel) is the same run
+    case = Case(*args_of(b), 1.5, None, None, meas)
+    other = Case(b.vehicle, b.path, b.params, b.eta0 + 0.01, b.nu0, 1.5, None, None, meas)
+    batch = run_batch([case, other], log=True, decimation=1)
+    np.testing.assert_array_equal(batch.results[0]["tau"], taus)
     np.testing.assert_array_equal(ctrl.last.nu_c, run["nu_c"][-1])
     assert np.abs(taus).max() > 0.1
 
