@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import os
 import subprocess
 import sys
 
@@ -475,3 +476,27 @@ def test_fixed_layout_keeps_every_label_inside_the_figure(result, reference, mag
             assert tight.y1 <= title.y0 + 1 or ax.name == "3d"  # below the figure title
         for upper, lower in itertools.pairwise(tights):
             assert lower.y1 <= upper.y0 + 1  # panels and their titles do not overlap
+
+
+def test_save_figures_in_two_processes_gives_the_same_files(result, reference, tmp_path):
+    one = plots.save_figures(result, tmp_path / "one", reference=reference, dpi=60)
+    two = plots.save_figures(result, tmp_path / "two", reference=reference, dpi=60, workers=2)
+    assert [p.name for p in one] == [p.name for p in two]
+    for a, b in zip(one, two, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    assert sorted(p.name for p in (tmp_path / "two").iterdir()) == [p.name for p in two]
+
+
+def test_a_failing_child_leaves_its_figures_to_the_parent(result, reference, tmp_path):
+    drawn: list[tuple[int, int]] = []
+
+    def render(indices):
+        for i in indices:
+            if os.getpid() != parent and i == 0:
+                raise RuntimeError("the child fails")
+            drawn.append((os.getpid(), i))
+
+    parent = os.getpid()
+    plots._render_forked(render, child=(0, 3), parent=(1, 2, 4))
+    # the parent drew its own part, then the child's part after the child failed
+    assert [i for pid, i in drawn] == [1, 2, 4, 0, 3]

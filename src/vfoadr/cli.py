@@ -145,7 +145,12 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         allow_large=args.allow_large,
     )
     say(f"  simulated in {time.perf_counter() - t0:.2f} s")
-    files = write_outputs(run, outdir, figures=False if args.no_figures else None)
+    files = write_outputs(
+        run,
+        outdir,
+        figures=False if args.no_figures else None,
+        figure_workers=min(2, os.cpu_count() or 1),
+    )
     if not args.quiet:
         print(
             format_metrics_table(run.metrics, paper=scenario.name.startswith("paper-helix")),
@@ -487,5 +492,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 141
 
 
+def console() -> None:  # pragma: no cover (exercised as a process by the README tests)
+    """The ``vfoadr`` console script: :func:`main`, then a prompt exit.
+
+    Everything is written and closed when :func:`main` returns; tearing down the ~2000 imported
+    modules would cost a third of a second more, so the process ends at once.
+    """
+    rc = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(rc)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    console()

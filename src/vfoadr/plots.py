@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -692,6 +692,7 @@ def save_figures(
     reference: ArrayLike | None = None,
     dpi: int = 120,
     prefix: str = "",
+    workers: int = 1,
 ) -> list[Path]:
     """Write the five Fig. 3 panels as PNG files.
 
@@ -707,6 +708,10 @@ def save_figures(
         Resolution of the PNG files.
     prefix : str
         Prepended to each file name of :data:`FIGURE_NAMES`.
+    workers : int
+        2 draws part of the figures in a forked child process at the same time (POSIX only;
+        the parent draws the child's part itself if the child fails or hangs); 1 draws them
+        one after the other.
 
     Returns
     -------
@@ -729,12 +734,57 @@ def save_figures(
         lambda: plot_commands(result),
         lambda: plot_controls(result),
     )
-    written: list[Path] = []
-    for name, make in zip(FIGURE_NAMES, makers, strict=True):
-        fig = make()
-        path = out / f"{prefix}{name}"
-        with atomic_write(path) as tmp:
-            fig.savefig(tmp, format="png", dpi=dpi)
-        fig.clear()
-        written.append(path)
-    return written
+    paths = [out / f"{prefix}{name}" for name in FIGURE_NAMES]
+
+    def render(indices: Sequence[int]) -> None:
+        for i in indices:
+            fig = makers[i]()
+            with atomic_write(paths[i]) as tmp:
+                fig.savefig(tmp, format="png", dpi=dpi)
+            fig.clear()
+
+    if workers > 1 and hasattr(os, "fork"):
+        _render_forked(render, child=(0, 3), parent=(1, 2, 4))
+    else:
+        render(range(len(makers)))
+    return paths
+
+
+def _render_forked(
+    render: Callable[[Sequence[int]], None],
+    child: Sequence[int],
+    parent: Sequence[int],
+    timeout: float = 120.0,
+) -> None:
+    # the child inherits the imported matplotlib and the data: nothing to pickle or import
+    import time
+
+    import matplotlib.backends.backend_agg
+    import matplotlib.figure  # noqa: F401
+    import mpl_toolkits.mplot3d  # noqa: F401
+
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover (the child's own coverage is not collected)
+        code = 1
+        try:
+            render(child)
+            code = 0
+        finally:
+            os._exit(code)
+    try:
+        render(parent)
+    finally:
+        deadline = time.monotonic() + timeout
+        status = None
+        while status is None:
+            done, st = os.waitpid(pid, os.WNOHANG)
+            if done:
+                status = st
+            elif time.monotonic() > deadline:
+                os.kill(pid, 9)
+                os.waitpid(pid, 0)
+                status = -1
+            else:
+                time.sleep(0.005)
+    if status != 0:
+        render(child)  # the child failed or hung: draw its figures here

@@ -222,6 +222,7 @@ def write_outputs(
     *,
     figures: bool | None = None,
     on_file: Callable[[Path], None] | None = None,
+    figure_workers: int = 1,
 ) -> list[Path]:
     """Write a run's outputs into ``outdir``, all or nothing.
 
@@ -240,6 +241,8 @@ def write_outputs(
         Override the scenario's ``output.figures``.
     on_file : callable, optional
         Called with each final path (for reporting).
+    figure_workers : int
+        Draw the figures in this many processes (see :func:`vfoadr.plots.save_figures`).
 
     Returns
     -------
@@ -284,7 +287,7 @@ def write_outputs(
             from ..plots import save_figures
 
             ref = run.built.path.trace(run.built.eta0[:3], _curve_length(run), step=0.01)
-            save_figures(run.result, tmp, reference=ref)
+            save_figures(run.result, tmp, reference=ref, workers=figure_workers)
         (tmp / MARKER).write_text(json.dumps(status, indent=2) + "\n", "utf-8")
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
