@@ -740,7 +740,8 @@ def save_figures(
         for i in indices:
             fig = makers[i]()
             with atomic_write(paths[i]) as tmp:
-                fig.savefig(tmp, format="png", dpi=dpi)
+                # zlib level 1: a fraction of the encoding time for files about 1.1× larger
+                fig.savefig(tmp, format="png", dpi=dpi, pil_kwargs={"compress_level": 1})
             fig.clear()
 
     if workers > 1 and hasattr(os, "fork"):

@@ -263,7 +263,7 @@ def _path_eval(path: LevelSurfacePath) -> Callable[..., Any]:
         return hit[1]
     from ..engine._codegen import compile_path, python_loop
 
-    if getattr(path, "sympy_expressions", None) is not None:
+    if getattr(path, "has_expressions", False):
         fn = compile_path(path).module.path_eval
     else:
         fn = python_loop(path).module.path_eval
@@ -373,11 +373,7 @@ class VfoAdrController:
         self.params = params
         self.path = path
         self.gamma = np.asarray(gamma, dtype=float)
-        loop = (
-            compile_path(path)
-            if getattr(path, "sympy_expressions", None) is not None
-            else python_loop(path)
-        )
+        loop = compile_path(path) if getattr(path, "has_expressions", False) else python_loop(path)
         self._update = loop.module.controller_update
         self._P = _core.pack(params, float(path.sigma), self.gamma)
         self._cs = np.array(initial_state(eta0).array)

@@ -154,7 +154,7 @@ def unsupported_reason(
     -------
     str or None
     """
-    if getattr(path, "sympy_expressions", None) is None:
+    if not getattr(path, "has_expressions", False):
         return "the path is a Python callable (only expression paths are compiled)"
     if _user_measurement(measurement, components) is not None:
         return "the measurement model is a user function"

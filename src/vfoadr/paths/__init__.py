@@ -12,7 +12,16 @@ from vfoadr.paths._builtins import builtin_paths, circle, get_path, helix, line
 from vfoadr.paths._callable import CallablePath
 from vfoadr.paths._check import PathCheck, check_path, check_point
 from vfoadr.paths._expression import ExpressionPath
-from vfoadr.paths._parser import ALLOWED_FUNCTIONS, SYMBOLS
+
+
+def __getattr__(name: str) -> object:
+    # the parser's tables are sympy objects: imported on first use, not with the package
+    if name in ("ALLOWED_FUNCTIONS", "SYMBOLS"):
+        from vfoadr.paths import _parser
+
+        return getattr(_parser, name)
+    raise AttributeError(f"module 'vfoadr.paths' has no attribute {name!r}")
+
 
 __all__ = [
     "ALLOWED_FUNCTIONS",

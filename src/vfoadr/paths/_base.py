@@ -121,6 +121,11 @@ class Path(ABC):
         return s, grad, hess
 
     @property
+    def has_expressions(self) -> bool:
+        """Whether the path has symbolic surfaces (its loop can then be compiled)."""
+        return False
+
+    @property
     def sympy_expressions(self) -> tuple[sympy.Expr, sympy.Expr] | None:
         """The surfaces ``(s1, s2)`` as sympy expressions in :data:`SYMBOLS`, or ``None``.
 

@@ -10,14 +10,17 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from functools import cached_property, lru_cache
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 import numpy as np
-import sympy
 from numpy.typing import ArrayLike
 
 from vfoadr.errors import PathError
+from vfoadr.paths import _numeric_cache
 from vfoadr.paths._base import FloatArray, Path, as_points
-from vfoadr.paths._parser import SYMBOLS, parse_surface, validate_params
+
+if TYPE_CHECKING:
+    import sympy
 
 __all__ = ["ExpressionPath"]
 
@@ -31,6 +34,10 @@ CACHE_SIZE = 128
 def _derivatives(
     expression: sympy.Expr,
 ) -> tuple[tuple[sympy.Expr, ...], tuple[tuple[sympy.Expr, ...], ...]]:
+    import sympy
+
+    from vfoadr.paths._parser import SYMBOLS
+
     gradient = tuple(sympy.diff(expression, symbol) for symbol in SYMBOLS)
     hessian = tuple(
         tuple(_drop_distributions(sympy.diff(component, symbol)) for symbol in SYMBOLS)
@@ -40,6 +47,8 @@ def _derivatives(
 
 
 def _drop_distributions(expression: sympy.Expr) -> sympy.Expr:
+    import sympy
+
     # d²|u|/du² = 2 DiracDelta(u): zero wherever the Hessian exists at all, and not printable as
     # code, so it is dropped (abs() is only smooth away from its kink anyway).
     return expression.replace(sympy.DiracDelta, lambda *args: sympy.Integer(0))
@@ -49,6 +58,10 @@ class _Compiled:
     """The symbolic derivatives and generated functions of one ``(s1, s2, params)``."""
 
     def __init__(self, s1: str, s2: str, params: dict[str, float]) -> None:
+        import sympy
+
+        from vfoadr.paths._parser import SYMBOLS, parse_surface
+
         self.expressions = (parse_surface(s1, "s1", params), parse_surface(s2, "s2", params))
         derivatives = [_derivatives(expression) for expression in self.expressions]
         self.gradients = tuple(gradient for gradient, _ in derivatives)
@@ -65,7 +78,14 @@ class _Compiled:
 
     @cached_property
     def vectorized(self) -> Callable[..., list[FloatArray | float]]:
-        return sympy.lambdify(SYMBOLS, self.flat, modules="numpy", cse=True)
+        import sympy
+
+        from vfoadr.paths._parser import SYMBOLS
+
+        fn: Callable[..., list[FloatArray | float]] = sympy.lambdify(
+            SYMBOLS, self.flat, modules="numpy", cse=True
+        )
+        return fn
 
 
 @lru_cache(maxsize=CACHE_SIZE)
@@ -125,29 +145,59 @@ class ExpressionPath(Path):
         sigma: int = 1,
     ) -> None:
         super().__init__(name, sigma)
-        checked = validate_params(params)
         self.s1_text = s1
         self.s2_text = s2
-        self.params: Mapping[str, float] = MappingProxyType(checked)
-        key = tuple(sorted(checked.items()))
-        compiled = _compiled(s1, s2, key) if isinstance(s1, str) and isinstance(s2, str) else None
-        if compiled is None:  # not text: let the parser give its message
-            compiled = _Compiled(s1, s2, checked)
+        # a path built before (same texts and parameters) has its numeric functions on disk:
+        # no sympy at all then; the symbolic forms are rebuilt only when asked for
+        key = _numeric_cache.key_of(s1, s2, params)
+        found = None if key is None else _numeric_cache.load(key)
+        self._compiled: _Compiled | None = None
+        if found is not None:
+            self.params: Mapping[str, float] = MappingProxyType(
+                {k: float(v) for k, v in (params or {}).items()}
+            )
+            self._scalar: Callable[..., list[float]] = found.scalar
+            self._vectorized_fn: Callable[..., list[FloatArray | float]] | None = found.vectorized
+            return
+        from vfoadr.paths._parser import validate_params
+
+        checked = validate_params(params)
+        self.params = MappingProxyType(checked)
+        compiled = self._build(checked)
         self._compiled = compiled
-        self._expressions = compiled.expressions
-        self._gradients = compiled.gradients
-        self._hessians = compiled.hessians
-        self._flat = compiled.flat
-        self._scalar: Callable[..., list[float]] = compiled.scalar
+        self._scalar = compiled.scalar
+        self._vectorized_fn = None
+        if key is not None:
+            _numeric_cache.save(key, compiled.scalar, compiled.vectorized)
+
+    def _build(self, checked: dict[str, float]) -> _Compiled:
+        key = tuple(sorted(checked.items()))
+        s1, s2 = self.s1_text, self.s2_text
+        if isinstance(s1, str) and isinstance(s2, str):
+            return _compiled(s1, s2, key)
+        return _Compiled(s1, s2, checked)  # not text: let the parser give its message
+
+    @property
+    def _symbolic(self) -> _Compiled:
+        if self._compiled is None:
+            self._compiled = self._build(dict(self.params))
+        return self._compiled
+
+    @property
+    def has_expressions(self) -> bool:
+        """True: the path has symbolic surfaces (its loop can be compiled)."""
+        return True
 
     @property
     def _vectorized(self) -> Callable[..., list[FloatArray | float]]:
-        return self._compiled.vectorized
+        if self._vectorized_fn is None:
+            self._vectorized_fn = self._symbolic.vectorized
+        return self._vectorized_fn
 
     @property
     def sympy_expressions(self) -> tuple[sympy.Expr, sympy.Expr]:
         """The surfaces ``(s1, s2)`` as sympy expressions in :data:`SYMBOLS`, params as numbers."""
-        return self._expressions
+        return self._symbolic.expressions
 
     @property
     def sympy_derivatives(
@@ -162,7 +212,8 @@ class ExpressionPath(Path):
         hessians : tuple
             ``hessians[j][a][b]`` is ∂²s_j/∂a∂b.
         """
-        return self._gradients, self._hessians
+        c = self._symbolic
+        return c.gradients, c.hessians
 
     def evaluate(self, p: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Evaluate both surfaces, their gradients and Hessians at one point.
