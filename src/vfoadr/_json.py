@@ -3,16 +3,45 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-__all__ = ["finite_or_none"]
+__all__ = ["finite_or_none", "json_data"]
+
+
+def json_data(o: Any, nonfinite: Callable[[float], Any]) -> Any:
+    """A copy of ``o`` that standard JSON can hold.
+
+    Numpy scalars and arrays become Python numbers and lists, dicts, lists and tuples are
+    walked, and every non-finite float is replaced by ``nonfinite(value)``.
+
+    Parameters
+    ----------
+    o : object
+    nonfinite : callable
+        What a NaN or an infinity becomes.
+
+    Returns
+    -------
+    object
+    """
+    if isinstance(o, np.ndarray):
+        o = o.tolist()
+    if isinstance(o, np.generic):
+        o = o.item()
+    if isinstance(o, float) and not math.isfinite(o):
+        return nonfinite(o)
+    if isinstance(o, dict):
+        return {k: json_data(v, nonfinite) for k, v in o.items()}
+    if isinstance(o, list | tuple):
+        return [json_data(v, nonfinite) for v in o]
+    return o
 
 
 def finite_or_none(o: Any) -> Any:
-    """A copy of ``o`` with NaN and inf replaced by ``None`` (JSON has no NaN) and numpy scalars
-    turned into Python numbers; dicts, lists and tuples are walked.
+    """:func:`json_data` with NaN and inf as ``None`` (JSON has no NaN), for reports.
 
     Parameters
     ----------
@@ -22,12 +51,4 @@ def finite_or_none(o: Any) -> Any:
     -------
     object
     """
-    if isinstance(o, np.generic):
-        o = o.item()
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    if isinstance(o, dict):
-        return {k: finite_or_none(v) for k, v in o.items()}
-    if isinstance(o, list | tuple):
-        return [finite_or_none(v) for v in o]
-    return o
+    return json_data(o, lambda v: None)

@@ -50,6 +50,7 @@ from typing import Any
 
 import numpy as np
 
+from .._json import json_data
 from ..errors import ScenarioError
 from .plan import StudyPlan, canonical, json_dump
 
@@ -87,17 +88,9 @@ def to_json_data(o: Any) -> Any:
     -------
     object
     """
-    if isinstance(o, np.ndarray):
-        o = o.tolist()
-    if isinstance(o, np.generic):
-        o = o.item()
-    if isinstance(o, float) and not math.isfinite(o):
-        return {FLOAT_MARK: "nan" if math.isnan(o) else ("inf" if o > 0 else "-inf")}
-    if isinstance(o, dict):
-        return {k: to_json_data(v) for k, v in o.items()}
-    if isinstance(o, list | tuple):
-        return [to_json_data(v) for v in o]
-    return o
+    return json_data(
+        o, lambda v: {FLOAT_MARK: "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf")}
+    )
 
 
 def dumps_json(o: Any, *, indent: int | None = None) -> str:
