@@ -133,7 +133,8 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
     ss = np.zeros(N_SENSOR_STATE)
     cs = np.zeros(N_CTRL_STATE)
     out = np.zeros(N_CTRL_OUT)
-    eta = np.empty(6)
+    # measured η at [0, 6); the body velocities at [6, 12) for controllers that use them
+    eta = np.empty(12)
     pe = np.empty(26)
     K = np.empty(N_RK)
     sensor_init(Ps, x, ss)
@@ -144,6 +145,8 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
     t_stop = n * h
     for k in range(n + 1):
         t = k * h
+        for i in range(6):
+            eta[6 + i] = x[6 + i]  # true ν unless the sensor measures it
         sensor_measure(Ps, k, t, x, ss, eta)
         if k == 0:
             controller_init(Pc, eta, cs)

@@ -12,7 +12,10 @@ Sensor contract (what :mod:`vfoadr.core.loop` needs of a sensor module):
 ``init(P, x, ss)``
     Initial sensor state from the true initial state.
 ``measure(P, k, t, x, ss, eta)``
-    The measured η of sample k at time t from the true plant state ``x`` into ``eta``.
+    The measured η of sample k at time t from the true plant state ``x`` into ``eta[0:6]``.
+    ``eta`` has 12 entries: ``eta[6:12]`` arrives holding the true body velocities ν, which a
+    sensor that models velocity sensing (DVL, gyros) may overwrite; controllers that use
+    velocities (the baselines, the ideal-sensing VFO) read them there, VFO-ADR does not.
 ``pack(measurement)``
     The parameter row (Python).
 """

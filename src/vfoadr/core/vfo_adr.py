@@ -12,7 +12,8 @@ module):
 ``init(P, eta, cs)``
     Initial state from the first measured configuration.
 ``step(P, t, eta, pe, cs, out)``
-    One sample: measured η (yaw may be wrapped; unwrapped in place), the path values ``pe``
+    One sample: measured η in ``eta[0:6]`` (yaw may be wrapped; unwrapped in place) and the
+    measured body velocities in ``eta[6:12]`` (see the sensor contract; VFO-ADR reads only η), the path values ``pe``
     at the measured position (s (2), ∇s (6), Hessians (18), from the generated ``path_eval``),
     the state ``cs`` updated in place, the outputs written to ``out``.
 ``pack(params, sigma, gamma)``

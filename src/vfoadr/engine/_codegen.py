@@ -232,7 +232,7 @@ def _python_path_eval(path: Any) -> Callable[..., None]:
 
 def _python_sensor(measurement: Callable[[float, Any], Any]) -> Callable[..., None]:
     def sensor_measure(Ps: Any, k: int, t: float, x: np.ndarray, ss: Any, eta: np.ndarray) -> None:
-        eta[:] = np.asarray(measurement(t, x[:6].copy()), dtype=float).reshape(6)
+        eta[:6] = np.asarray(measurement(t, x[:6].copy()), dtype=float).reshape(6)
 
     return sensor_measure
 
