@@ -288,6 +288,17 @@ def _raise_if_stopped(out: Array, t: float) -> None:
         raise _stop(t)
 
 
+def _measured(params: ControllerParams, eta: ArrayLike, nu: ArrayLike | None) -> Array:
+    # the loop's measured vector: η at [0, 6), ν at [6, 12)
+    y = np.zeros(12)
+    y[:6] = np.asarray(eta, dtype=float).reshape(6)
+    if nu is not None:
+        y[6:] = np.asarray(nu, dtype=float).reshape(6)
+    elif params.measured_nu:
+        raise ParameterError("nu_meas", "is needed when measured_nu = 1")
+    return y
+
+
 def controller_step(
     params: ControllerParams,
     path: LevelSurfacePath,
@@ -295,6 +306,7 @@ def controller_step(
     state: ControllerState,
     eta_meas: ArrayLike,
     t: float,
+    nu_meas: ArrayLike | None = None,
 ) -> StepOutput:
     """One VFO-ADR step at sample time t_k (SPEC §5), as a pure function.
 
@@ -312,6 +324,8 @@ def controller_step(
         Measured configuration η_k (yaw may be wrapped).
     t : float
         Sample time t_k = k h (s).
+    nu_meas : array_like, shape (6,), optional
+        Measured body velocities; needed only with ``params.measured_nu = 1``.
 
     Returns
     -------
@@ -325,7 +339,7 @@ def controller_step(
     """
     P = _core.pack(params, float(path.sigma), gamma)
     cs = np.array(state.array)
-    eta = np.array(eta_meas, dtype=float).reshape(6)
+    eta = _measured(params, eta_meas, nu_meas)
     pe = np.zeros(26)
     out = np.zeros(_core.OUT.size)
     _path_eval(path)(eta[0], eta[1], eta[2], pe)
@@ -377,7 +391,7 @@ class VfoAdrController:
         self._update = loop.module.controller_update
         self._P = _core.pack(params, float(path.sigma), self.gamma)
         self._cs = np.array(initial_state(eta0).array)
-        self._eta = np.zeros(6)
+        self._eta = np.zeros(12)
         self._pe = np.zeros(26)
         self._out = np.zeros(_core.OUT.size)
 
@@ -397,7 +411,7 @@ class VfoAdrController:
             StepDiagnostics.from_output(self._out),
         )
 
-    def update(self, eta: ArrayLike, t: float) -> Array:
+    def update(self, eta: ArrayLike, t: float, nu: ArrayLike | None = None) -> Array:
         """Advance one sample and return the input to apply until the next one.
 
         Parameters
@@ -406,6 +420,8 @@ class VfoAdrController:
             Measured configuration.
         t : float
             Sample time (s); call at t = k h.
+        nu : array_like, shape (6,), optional
+            Measured body velocities; needed only with ``params.measured_nu = 1``.
 
         Returns
         -------
@@ -418,7 +434,11 @@ class VfoAdrController:
             When the output is not finite (see :func:`controller_step`).
         """
         e = self._eta
-        e[:] = eta
+        e[:6] = eta
+        if nu is not None:
+            e[6:] = nu
+        elif self.params.measured_nu:
+            raise ParameterError("nu", "is needed at every update when measured_nu = 1")
         if self._update(self._P, t, e, self._pe, self._cs, self._out) != STATUS_OK:
             raise _stop(t)
         return self._out[:6].copy()

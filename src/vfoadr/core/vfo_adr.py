@@ -13,9 +13,10 @@ module):
     Initial state from the first measured configuration.
 ``step(P, t, eta, pe, cs, out)``
     One sample: measured η in ``eta[0:6]`` (yaw may be wrapped; unwrapped in place) and the
-    measured body velocities in ``eta[6:12]`` (see the sensor contract; VFO-ADR reads only η), the path values ``pe``
-    at the measured position (s (2), ∇s (6), Hessians (18), from the generated ``path_eval``),
-    the state ``cs`` updated in place, the outputs written to ``out``.
+    measured body velocities in ``eta[6:12]`` (see the sensor contract; VFO-ADR reads them
+    only with ``measured_nu``), the path values ``pe`` at the measured position (s (2),
+    ∇s (6), Hessians (18), from the generated ``path_eval``), the state ``cs`` updated in
+    place, the outputs written to ``out``.
 ``pack(params, sigma, gamma)``
     The parameter row (Python), from the declarations in :mod:`vfoadr.core.vfo_adr_params`.
     The parameter object has ``h`` (the loop's step) and may have ``t_off`` (freezes are
@@ -63,6 +64,8 @@ STATE = Layout(
         ("XD", 18),
         # ε̂ low-passed with T_eps for the drift compensation
         ("EPS_F", 6),
+        # ν_c of the previous sample (for ε from measured ν)
+        ("NU_C_PREV", 6),
     ],
 )
 OUT = extend(
@@ -166,6 +169,22 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         out[O.EPS_HAT + i] = cs[S.X_HAT + 3 * i + 1]
         out[O.D_HAT + i] = cs[S.X_HAT + 3 * i + 2]
         out[O.ETA + i] = eta[i]
+    if P[R.MEASURED_NU] != 0.0:
+        # ideal velocity sensing: ε = η̇_c − η̇ = J(η)(ν_c⁻ − ν) (zero before the first command)
+        a0 = cs[S.NU_C_PREV] - eta[6]
+        a1 = cs[S.NU_C_PREV + 1] - eta[7]
+        a2 = cs[S.NU_C_PREV + 2] - eta[8]
+        a3 = cs[S.NU_C_PREV + 3] - eta[9]
+        a4 = cs[S.NU_C_PREV + 4] - eta[10]
+        a5 = cs[S.NU_C_PREV + 5] - eta[11]
+        if not started:
+            a0 = a1 = a2 = a3 = a4 = a5 = 0.0
+        out[O.EPS_HAT] = r00 * a0 + r01 * a1 + r02 * a2
+        out[O.EPS_HAT + 1] = r10 * a0 + r11 * a1 + r12 * a2
+        out[O.EPS_HAT + 2] = r20 * a0 + r21 * a1 + r22 * a2
+        out[O.EPS_HAT + 3] = a3 + (sphi * a4 + cphi * a5) * tth
+        out[O.EPS_HAT + 4] = cphi * a4 - sphi * a5
+        out[O.EPS_HAT + 5] = (sphi * a4 + cphi * a5) / cth
     e0, e1, e2 = out[O.EPS_HAT], out[O.EPS_HAT + 1], out[O.EPS_HAT + 2]
     e3, e4, e5 = out[O.EPS_HAT + 3], out[O.EPS_HAT + 4], out[O.EPS_HAT + 5]
     d0, d1, d2 = out[O.D_HAT], out[O.D_HAT + 1], out[O.D_HAT + 2]
@@ -368,6 +387,8 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     out[O.NU_C + 3] = p_c
     out[O.NU_C + 4] = q_s
     out[O.NU_C + 5] = r_s
+    for i in range(6):
+        cs[S.NU_C_PREV + i] = out[O.NU_C + i]
 
     # updates: η_c ← η_c + h J ν_c; x̂ ← x̂ + h x̂̇
     cs[S.ETA_C] += h * (r00 * u_s)

@@ -144,6 +144,11 @@ class ControllerParams:
     T_eps : float
         Time constant (s) of a first-order low-pass on the ε̂ that the drift compensation feeds
         into the VFO (δ_p ε̂_p, δ_o ε̂_θ, δ_o ε̂_ψ); 0 (default, the paper) feeds ε̂ as estimated.
+    measured_nu : float
+        0 (default, the paper): the controller uses the ESO's ε̂. 1: the ideal-sensing baseline
+        ``vfo-measured-nu``: ε = J(η)(ν_c⁻ − ν) computed from the measured body velocities ν
+        (``eta[6:12]`` of the loop) and the previous command ν_c⁻ replaces ε̂ everywhere it is
+        used (the ADR term K J⁻¹ε, the drift compensation and v̂); d̂ stays the ESO's.
     """
 
     h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
@@ -170,6 +175,9 @@ class ControllerParams:
     eps_freeze: float = param(1e-6, gt=0, doc="Remark-8 threshold on ĥ*_x² + ĥ*_y²")
     T_eps: float = param(
         0.0, ge=0, unit="s", doc="low-pass time constant of the ε̂ fed to δ_p, δ_o (0: none)"
+    )
+    measured_nu: float = param(
+        0.0, choices=(0.0, 1.0), doc="1: use ε from the measured ν instead of the ESO's ε̂"
     )
     eso_gains: Array = field(init=False, repr=False, compare=False)
 
