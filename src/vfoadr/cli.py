@@ -336,6 +336,69 @@ def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from .compare import compare, compare_study, load_comparison, parse_controllers
+    from .compare.compare import write_comparison
+    from .scenarios import load_scenario, parse_overrides
+    from .scenarios.preflight import check_output_dir, check_size, run_estimate
+
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
+    got = load_comparison(args.scenario)
+    overrides = dict(got[0].set) if got else {}
+    overrides.update(parse_overrides(args.set or []))
+    scen = got[1] if got else args.scenario
+    spec = got[0] if got else None
+    names = parse_controllers(
+        args.controllers
+        if args.controllers is not None
+        else (",".join(spec.controllers) if spec and spec.controllers else None)
+    )
+    threshold = args.threshold if args.threshold is not None else (spec.threshold if spec else 0.05)
+    scenario = load_scenario(scen, overrides)
+    name = spec.name if spec else scenario.name
+    outdir = Path(args.out) if args.out else Path("vfoadr-out") / f"compare-{name}"
+    study = None
+    if args.study:
+        from .studies import load_study
+
+        study = load_study(args.study)
+    # everything that can be checked is checked before the runs
+    b = scenario.build()
+    check_size(run_estimate(b), allow_large=args.allow_large)
+    replacing = check_output_dir(outdir)
+    say(
+        f"compare {name}: {', '.join(names)} on {b.vehicle.name}, {b.path.name}, "
+        f"{b.t_final:g} s at h = {b.params.h:g} s"
+    )
+    if replacing:
+        say(f"note: replacing the earlier vfoadr output in {outdir}/")
+    t0 = time.perf_counter()
+    cmp = compare(b, names, engine=args.engine, threshold=threshold)
+    say(f"  ran {len(names)} controllers in {time.perf_counter() - t0:.1f} s")
+    files = write_comparison(cmp, outdir, figures=not args.no_figures)
+    print(cmp.text(), file=out, end="")
+    if study is not None:
+        say(f"study {study.study.name}: {study.study.runs} runs per controller ...")
+        sc = compare_study(study, names, threshold=threshold)
+        from .simulation.results import atomic_write
+
+        for fname, write in (
+            ("compare_study.csv", lambda p: sc.rows.to_csv(p, index=False)),
+            ("compare_study.md", lambda p: Path(p).write_text(sc.markdown(), encoding="utf-8")),
+        ):
+            with atomic_write(outdir / fname) as tmp:
+                write(tmp)
+            files.append(outdir / fname)
+        print("", file=out)
+        print(sc.markdown(), file=out, end="")
+    say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
+    stopped = [r.name for r in cmp.runs if r.error is not None]
+    if stopped:
+        print(f"vfoadr: stopped early: {', '.join(stopped)}", file=err)
+        return 1
+    return 0
+
+
 def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .paths import builtin_paths
     from .scenarios import builtin_scenarios
@@ -346,6 +409,10 @@ def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     print("studies:   " + ", ".join(builtin_studies()), file=out)
     print("vehicles:  " + ", ".join(builtin_vehicles()), file=out)
     print("paths:     " + ", ".join(builtin_paths()), file=out)
+    from .compare import baseline_names, builtin_comparisons
+
+    print("comparisons: " + ", ".join(builtin_comparisons()), file=out)
+    print("controllers: " + ", ".join(baseline_names()), file=out)
     return 0
 
 
@@ -451,6 +518,36 @@ def _parser() -> argparse.ArgumentParser:
         )
         q.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
         q.set_defaults(func=_cmd_study)
+
+    cp = sub.add_parser(
+        "compare", help="run several controllers on one scenario and compare them"
+    )
+    cp.add_argument(
+        "scenario", help="built-in comparison (paper-compare), comparison file or scenario"
+    )
+    cp.add_argument(
+        "--controllers",
+        metavar="A,B,...",
+        help="comma-separated controllers (default all: vfo-adr, vfo, vfo-measured-nu, alos, gvf)",
+    )
+    cp.add_argument("-o", "--out", help="output folder (default vfoadr-out/compare-<name>)")
+    cp.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a scenario key, e.g. --set simulation.t_final=20 (repeatable)",
+    )
+    cp.add_argument(
+        "--threshold", type=float, default=None, help="convergence distance (m, default 0.05)"
+    )
+    cp.add_argument("--study", help="also compare over a study's Monte Carlo draws (TOML)")
+    cp.add_argument(
+        "--engine", choices=["auto", "fast", "python"], default="auto", help="as for run"
+    )
+    cp.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    cp.add_argument("--allow-large", action="store_true", help="as for run")
+    cp.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    cp.set_defaults(func=_cmd_compare)
 
     ls = sub.add_parser("list", help="list built-in scenarios, vehicles and paths")
     ls.set_defaults(func=_cmd_list)

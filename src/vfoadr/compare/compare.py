@@ -1,0 +1,484 @@
+"""Run several controllers on the same scenario and compare them on common metrics.
+
+Every controller sees the same vehicle, path, disturbances, sensor, initial state and horizon
+(the scenario's); each runs on the core loop with its own controller module. The comparison is
+judged on metrics that do not depend on how a controller represents the path: the Euclidean
+distance to the curve (by projection onto its parametric twin), convergence time, along-track
+speed, control effort, time saturated and stops (:func:`vfoadr.simulation.path_metrics.common_metrics`),
+beside the paper's surface-value metrics.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..engine import Case, run_case
+from ..errors import ParameterError, SimulationError
+from ..progress import ProgressMeter
+from .baselines import get_baseline, parse_controllers
+
+__all__ = [
+    "COLUMNS",
+    "Comparison",
+    "ControllerRun",
+    "StudyComparison",
+    "compare",
+    "compare_study",
+    "reference_twin",
+    "write_comparison",
+]
+
+#: Columns of :meth:`Comparison.table`: name → (label, unit, description).
+COLUMNS: dict[str, tuple[str, str, str]] = {
+    "controller": ("controller", "", "controller name"),
+    "status": ("status", "", "ok, or when and why the run stopped"),
+    "distance_mean": ("mean d", "m", "mean distance to the path over the window"),
+    "distance_rms": ("RMS d", "m", "RMS distance to the path over the window"),
+    "distance_max": ("max d", "m", "largest distance to the path over the window"),
+    "convergence_time": ("t conv", "s", "time from which d stays below the threshold"),
+    "along_track_speed": ("ṡ", "m/s", "mean along-track speed over the window"),
+    "tau_mean": ("mean ‖Γτ‖", "N, N m", "mean norm of the applied command over the window"),
+    "tau_sq_integral": ("∫‖Γτ‖²dt", "N² s", "control energy over the window"),
+    "saturated_time": ("t sat", "s", "time with a saturated actuator in the window"),
+    "e_p_mean": ("mean ‖e_p‖", "-", "the paper's surface-value error over the window"),
+}
+
+
+@dataclass
+class ControllerRun:
+    """One controller's run in a comparison.
+
+    Attributes
+    ----------
+    name : str
+    result : SimulationResult
+        Logged signals (partial when the run stopped).
+    metrics : dict
+        The common metrics (:data:`COLUMNS`).
+    error : SimulationError or None
+    """
+
+    name: str
+    result: Any
+    metrics: dict[str, Any]
+    error: SimulationError | None = None
+
+
+@dataclass
+class Comparison:
+    """The runs of several controllers on one scenario.
+
+    Attributes
+    ----------
+    built : BuiltScenario
+    twin : ParametricTwin
+        The reference curve every distance is measured to.
+    window : (float, float)
+        The window of the window metrics.
+    threshold : float
+        Distance below which a run counts as converged (m).
+    runs : list of ControllerRun
+    """
+
+    built: Any
+    twin: Any
+    window: tuple[float, float]
+    threshold: float
+    runs: list[ControllerRun] = field(default_factory=list)
+
+    def table(self) -> Any:
+        """A tidy table: one row per controller, the :data:`COLUMNS`.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        return pd.DataFrame([{k: r.metrics.get(k) for k in COLUMNS} for r in self.runs])
+
+    def markdown(self) -> str:
+        """The table as GitHub Markdown, units in the header.
+
+        Returns
+        -------
+        str
+        """
+        head = [f"{lab} ({u})" if u else lab for lab, u, _ in COLUMNS.values()]
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for r in self.runs:
+            lines.append("| " + " | ".join(_cell(r.metrics.get(k)) for k in COLUMNS) + " |")
+        return "\n".join(lines) + "\n"
+
+    def text(self) -> str:
+        """The table as aligned plain text (the CLI prints it).
+
+        Returns
+        -------
+        str
+        """
+        head = [lab for lab, _, _ in COLUMNS.values()]
+        rows = [[_cell(r.metrics.get(k)) for k in COLUMNS] for r in self.runs]
+        widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(head)]
+        out = ["  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True))]
+        out.append("-" * len(out[0]))
+        out += ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
+        return "\n".join(out) + "\n"
+
+
+def _cell(v: Any) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, str):
+        return v
+    v = float(v)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "never" if v > 0 else "-inf"
+    return f"{v:.4f}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"
+
+
+def reference_twin(built: Any, *, ds: float | None = None, length: float | None = None) -> Any:
+    """The parametric twin a comparison measures distances to.
+
+    Traced from the projection of the initial position along the path's direction of motion,
+    long enough for the run: 1.5 × the desired speed × the horizon, plus the initial distance.
+
+    Parameters
+    ----------
+    built : BuiltScenario
+    ds : float, optional
+        Knot spacing (m); default length / 2000, at most 0.05 m per unit of the radius of
+        the trace's scale (see :func:`vfoadr.paths.twin.trace_twin`).
+    length : float, optional
+        Arc length to trace (m).
+
+    Returns
+    -------
+    ParametricTwin
+    """
+    from ..paths.twin import trace_twin
+
+    p0 = np.asarray(built.eta0[:3], dtype=float)
+    speed = float(getattr(built.params, "u_d", 1.0))
+    if length is None:
+        d0 = float(np.linalg.norm(p0 - built.path.project(p0)))
+        length = 1.5 * speed * float(built.t_final) + 2.0 * d0 + 1.0
+    if ds is None:
+        ds = min(0.05, length / 2000.0) if length < 100.0 else length / 2000.0
+    return trace_twin(built.path, p0, length=length, ds=ds, direction=1)
+
+
+def _window(built: Any) -> tuple[float, float]:
+    avg = built.windows.averages
+    return (float(avg[-1][0]), float(avg[-1][1]))
+
+
+def compare(
+    built: Any,
+    controllers: Sequence[str] | str | None = None,
+    *,
+    engine: str = "auto",
+    threshold: float = 0.05,
+    twin: Any = None,
+    progress: ProgressMeter | None = None,
+) -> Comparison:
+    """Run each controller on the same built scenario.
+
+    Parameters
+    ----------
+    built : BuiltScenario
+        ``scenario.build()``.
+    controllers : sequence of str, or str, optional
+        Names (:func:`~vfoadr.compare.baselines.baseline_names`), or a comma-separated string;
+        default all.
+    engine : str
+        ``"auto"``, ``"fast"`` or ``"python"`` (see :data:`vfoadr.engine.ENGINES`).
+    threshold : float
+        Distance to the path below which a run counts as converged (m).
+    twin : ParametricTwin, optional
+        The reference curve (default :func:`reference_twin`).
+    progress : ProgressMeter, optional
+        Told the number of steps of each run.
+
+    Returns
+    -------
+    Comparison
+        A stopped run is kept with its error and the metrics up to the stop.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown controller or a bad threshold.
+    """
+    names = (
+        parse_controllers(controllers)
+        if controllers is None or isinstance(controllers, str)
+        else parse_controllers(",".join(controllers))
+    )
+    if not (isinstance(threshold, int | float) and math.isfinite(threshold) and threshold > 0):
+        raise ParameterError("threshold", f"must be a finite distance > 0 m, got {threshold!r}")
+    baselines = [get_baseline(n) for n in names]
+    twin = reference_twin(built) if twin is None else twin
+    window = _window(built)
+    made = [(b, *b.make(built, twin)) for b in baselines]  # every parameter checked first
+    cmp = Comparison(built, twin, window, float(threshold))
+    for b, components, params in made:
+        case = Case(
+            built.vehicle,
+            built.path,
+            params,
+            built.eta0,
+            built.nu0,
+            built.t_final,
+            built.env,
+            built.windows,
+            built.measurement_model(),
+            components,
+        )
+        error: SimulationError | None = None
+        try:
+            result = run_case(case, decimation=built.decimation, engine=engine, progress=progress)
+        except SimulationError as exc:
+            result, error = exc.result, exc
+        m = {
+            **_metrics(result, twin, window, threshold),
+            "controller": b.name,
+            "status": "ok" if error is None else _short_status(error),
+            "e_p_mean": _paper_e_p(result, window),
+        }
+        cmp.runs.append(ControllerRun(b.name, result, m, error))
+    return cmp
+
+
+_WINDOWED = (
+    "distance_mean",
+    "distance_rms",
+    "distance_max",
+    "along_track_speed",
+    "tau_mean",
+    "tau_sq_integral",
+    "saturated_time",
+)
+
+
+def _metrics(result: Any, twin: Any, window: tuple[float, float], threshold: float) -> dict:
+    from ..simulation.path_metrics import common_metrics
+
+    t = np.asarray(result.t)
+    if t.size and t[-1] > window[0] and np.any((t > window[0]) & (t <= window[1])):
+        return common_metrics(result, twin, window=window, threshold=threshold)
+    # a run that stopped before the window: no window statistics, the rest as far as it got
+    if t.size < 2:
+        return dict.fromkeys(_WINDOWED, math.nan) | {"convergence_time": math.nan}
+    m = common_metrics(result, twin, window=None, threshold=threshold)
+    return m | dict.fromkeys(_WINDOWED, math.nan) | {"convergence_time": math.nan}
+
+
+def _short_status(error: SimulationError) -> str:
+    return f"stopped at {error.time:.4g} s ({error.cause})"
+
+
+def _paper_e_p(result: Any, window: tuple[float, float]) -> float:
+    t = np.asarray(result.t)
+    e = np.asarray(result.signals["e_p"])
+    sel = (t > window[0]) & (t <= window[1])
+    if not np.any(sel):
+        return math.nan
+    return float(np.mean(np.linalg.norm(e[sel], axis=1)))
+
+
+def write_comparison(cmp: Comparison, outdir: Any, *, figures: bool = True) -> list[Any]:
+    """Write the table as CSV and Markdown, and the overlay figures, into ``outdir``.
+
+    Parameters
+    ----------
+    cmp : Comparison
+    outdir : path-like
+        Created if missing; every file is written whole or not at all.
+    figures : bool
+        Also draw :data:`vfoadr.compare.plots.COMPARE_FIGURES`.
+
+    Returns
+    -------
+    list of pathlib.Path
+    """
+    from pathlib import Path
+
+    from ..simulation.results import atomic_write
+
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    csv = out / "compare.csv"
+    with atomic_write(csv) as tmp:
+        cmp.table().to_csv(tmp, index=False)
+    files.append(csv)
+    md = out / "compare.md"
+    with atomic_write(md) as tmp:
+        head = (
+            f"# {cmp.built.scenario.name}: controllers compared\n\n"
+            f"Window ({cmp.window[0]:g}, {cmp.window[1]:g}] s; converged below "
+            f"{cmp.threshold:g} m; distance to the path by projection onto its parametric twin.\n\n"
+        )
+        Path(tmp).write_text(head + cmp.markdown(), encoding="utf-8")
+    files.append(md)
+    if figures:
+        from .plots import save_comparison_figures
+
+        files += save_comparison_figures(cmp, out)
+    return files
+
+
+@dataclass
+class StudyComparison:
+    """Every controller over the runs of one study (the same draws for each controller).
+
+    Attributes
+    ----------
+    name : str
+        The study's name.
+    controllers : tuple of str
+    rows : pandas.DataFrame
+        One row per (run, controller): ``run``, ``controller`` and the :data:`COLUMNS`.
+    """
+
+    name: str
+    controllers: tuple[str, ...]
+    rows: Any
+
+    def summary(self) -> Any:
+        """Per controller: runs, stopped runs, median and 95th percentile of the window's mean
+        distance, median mean ‖Γτ‖, median convergence time.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        out = []
+        for name in self.controllers:
+            g = self.rows[self.rows["controller"] == name]
+            ok = g[g["status"] == "ok"]
+            d = ok["distance_mean"].astype(float)
+            out.append(
+                {
+                    "controller": name,
+                    "runs": len(g),
+                    "stopped": int((g["status"] != "ok").sum()),
+                    "dist_mean_median": float(d.median()) if len(d) else math.nan,
+                    "dist_mean_p95": float(d.quantile(0.95)) if len(d) else math.nan,
+                    "tau_mean_median": float(ok["tau_mean"].astype(float).median())
+                    if len(ok)
+                    else math.nan,
+                    "t_conv_median": float(ok["convergence_time"].astype(float).median())
+                    if len(ok)
+                    else math.nan,
+                }
+            )
+        return pd.DataFrame(out)
+
+    def markdown(self) -> str:
+        """The summary as GitHub Markdown.
+
+        Returns
+        -------
+        str
+        """
+        s = self.summary()
+        head = ["controller", "runs", "stopped", "median d (m)", "p95 d (m)", "median ‖Γτ‖",
+                "median t conv (s)"]
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for _, r in s.iterrows():
+            cells = [r["controller"], str(r["runs"]), str(r["stopped"])]
+            cells += [_cell(r[k]) for k in ("dist_mean_median", "dist_mean_p95",
+                                            "tau_mean_median", "t_conv_median")]
+            lines.append("| " + " | ".join(cells) + " |")
+        return "\n".join(lines) + "\n"
+
+
+def compare_study(
+    study: Any,
+    controllers: Sequence[str] | str | None = None,
+    *,
+    threshold: float = 0.05,
+    progress: ProgressMeter | None = None,
+) -> StudyComparison:
+    """Run a study's Monte Carlo draws once per controller and compare the distributions.
+
+    Each controller runs the same drawn scenarios (uncertainty, noise seeds, initial states) as
+    one compiled batch; distances are measured to the twin of each run's own path.
+
+    Parameters
+    ----------
+    study : StudySpec
+        A validated study (:func:`vfoadr.studies.load_study`).
+    controllers : sequence of str, or str, optional
+        Default all.
+    threshold : float
+        Convergence threshold (m).
+    progress : ProgressMeter, optional
+        Told the number of runs of each controller's batch.
+
+    Returns
+    -------
+    StudyComparison
+    """
+    import pandas as pd
+
+    from ..engine import run_batch
+    from ..scenarios.loader import scenario_from_dict
+    from ..studies.plan import plan_study
+
+    names = (
+        parse_controllers(controllers)
+        if controllers is None or isinstance(controllers, str)
+        else parse_controllers(",".join(controllers))
+    )
+    plan = plan_study(study)
+    built = [
+        scenario_from_dict(plan.base, r.overrides, source=f"run {r.index}").build()
+        for r in plan.runs
+    ]
+    twins: dict[Any, Any] = {}
+
+    def twin_of(b: Any) -> Any:
+        key = (b.scenario.path.model_dump_json(), tuple(b.eta0[:3]), b.t_final, b.params.u_d)
+        if key not in twins:
+            twins[key] = reference_twin(b)
+        return twins[key]
+
+    rows = []
+    for name in names:
+        base = get_baseline(name)
+        cases = []
+        for b in built:
+            comp, params = base.make(b, twin_of(b))
+            cases.append(
+                Case(b.vehicle, b.path, params, b.eta0, b.nu0, b.t_final, b.env, b.windows,
+                     b.measurement_model(), comp)
+            )
+        if progress is not None:
+            progress.start(len(cases))
+        # the study's sampling of series (0.1 s by default) keeps B runs' logs small
+        every = study.study.series_every
+        dec = max(max(b.decimation, round(every / b.params.h)) for b in built)
+        br = run_batch(cases, log=True, decimation=dec)
+        for k, (r, b) in enumerate(zip(plan.runs, built, strict=True)):
+            res = (br.results or [])[k]
+            window = _window(b)
+            m = _metrics(res, twin_of(b), window, threshold)
+            status = "ok" if br.status[k] == "completed" else f"{br.status[k]}: {br.reasons[k]}"
+            rows.append({"run": r.index, **m, "controller": name, "status": status,
+                         "e_p_mean": _paper_e_p(res, window)})
+        if progress is not None:
+            progress.close()
+    cols = ["run", *COLUMNS]
+    return StudyComparison(study.study.name, names, pd.DataFrame(rows)[cols])

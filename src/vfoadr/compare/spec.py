@@ -1,0 +1,112 @@
+"""Comparison files: which scenario, which controllers, which convergence threshold.
+
+A comparison is a small TOML file (or a built-in of that form)::
+
+    name = "paper-compare"
+    description = "..."
+    scenario = "paper-helix"          # a built-in scenario, or a TOML file next to this one
+    controllers = ["vfo-adr", "vfo", "vfo-measured-nu", "alos", "gvf"]
+    threshold = 0.05                  # m, distance counted as converged
+    [set]                             # overrides of the scenario, as with --set
+    "simulation.decimation" = 10
+
+``vfoadr compare NAME`` takes a comparison (built-in name or ``.toml`` file with a ``scenario``
+key) or a plain scenario (then every controller runs, threshold 0.05 m).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from ..errors import ScenarioError
+from .baselines import parse_controllers
+
+__all__ = ["ComparisonSpec", "builtin_comparisons", "load_comparison"]
+
+
+class ComparisonSpec(BaseModel):
+    """A validated comparison file."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = "comparison"
+    description: str = ""
+    scenario: str
+    controllers: list[str] | None = None
+    threshold: float = Field(0.05, gt=0, allow_inf_nan=False)
+    set: dict[str, Any] = Field(default_factory=dict)
+
+    @field_validator("controllers")
+    @classmethod
+    def _known(cls, v: list[str] | None) -> list[str] | None:
+        if v is not None:
+            parse_controllers(",".join(v))
+        return v
+
+
+def builtin_comparisons() -> tuple[str, ...]:
+    """Names of the built-in comparisons.
+
+    Returns
+    -------
+    tuple of str
+    """
+    root = resources.files("vfoadr.compare") / "builtin"
+    return tuple(sorted(p.name[:-5] for p in root.iterdir() if p.name.endswith(".toml")))
+
+
+def _read(name: str) -> tuple[dict[str, Any], str, Path | None] | None:
+    if name in builtin_comparisons():
+        text = (resources.files("vfoadr.compare") / "builtin" / f"{name}.toml").read_text("utf-8")
+        return tomllib.loads(text), f"built-in comparison {name}", None
+    path = Path(name)
+    if path.suffix == ".toml" and path.is_file():
+        try:
+            data = tomllib.loads(path.read_text("utf-8"))
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+            raise ScenarioError(f"{name}: cannot read: {exc}") from None
+        if "scenario" in data and isinstance(data["scenario"], str):
+            return data, name, path.parent
+    return None
+
+
+def load_comparison(name: str) -> tuple[ComparisonSpec, str] | None:
+    """A comparison by built-in name or file, or ``None`` when ``name`` is not a comparison.
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    (ComparisonSpec, str) or None
+        The spec and the scenario to load (a built-in name or a file path, resolved next to the
+        comparison file).
+
+    Raises
+    ------
+    ScenarioError
+        For an invalid comparison file (one line naming the field).
+    """
+    got = _read(str(name))
+    if got is None:
+        return None
+    data, source, folder = got
+    try:
+        spec = ComparisonSpec.model_validate(data)
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        raise ScenarioError(f"{source}: {loc}: {e['msg']}") from None
+    scen = spec.scenario
+    if folder is not None and scen.endswith(".toml"):
+        p = Path(scen)
+        if p.is_absolute() or ".." in p.parts:
+            raise ScenarioError(f"{source}: scenario: give a file name next to the comparison")
+        scen = str(folder / p)
+    return spec, scen

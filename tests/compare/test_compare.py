@@ -1,0 +1,109 @@
+"""``vfoadr compare`` and :func:`vfoadr.compare.compare`: the same scenario for every controller.
+
+What can fail here: a controller that silently runs another law (the ablations are checked on
+their logged signals), a table that does not match the runs it reports (recomputed from the
+logged trajectories with an independent projection), the CLI's handling of names and outputs.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from vfoadr.cli import main
+from vfoadr.compare import (
+    baseline_names,
+    builtin_comparisons,
+    compare,
+    load_comparison,
+    parse_controllers,
+)
+from vfoadr.errors import ParameterError
+from vfoadr.scenarios import load_scenario, run_scenario
+
+SHORT = {"simulation.t_final": 8.0, "controller.schedule.t_switch": 4.0}
+
+
+@pytest.fixture(scope="module")
+def short_comparison():
+    b = load_scenario("paper-helix", SHORT).build()
+    return b, compare(b, ["vfo-adr", "vfo", "vfo-measured-nu"])
+
+
+def test_names_are_checked_and_listed():
+    assert parse_controllers(None) == baseline_names()
+    assert parse_controllers("vfo,vfo-adr") == ("vfo", "vfo-adr")
+    for bad, what in (("vfo,nope", "unknown controller 'nope'"), ("vfo,,", "comma-separated"),
+                      ("vfo,vfo", "named twice")):
+        with pytest.raises(ParameterError, match=what):
+            parse_controllers(bad)
+    with pytest.raises(ParameterError, match="choose from vfo-adr, vfo, vfo-measured-nu"):
+        parse_controllers("pid")
+    assert "paper-compare" in builtin_comparisons()
+    spec, scen = load_comparison("paper-compare")
+    assert scen == "paper-helix" and spec.threshold > 0
+
+
+def test_vfo_adr_in_a_comparison_is_the_plain_run(short_comparison):
+    b, cmp = short_comparison
+    plain = run_scenario(load_scenario("paper-helix", SHORT))
+    np.testing.assert_array_equal(cmp.runs[0].result["tau"], plain.result["tau"])
+
+
+def test_ablations_run_the_law_they_name(short_comparison):
+    _, cmp = short_comparison
+    full, vfo, mnu = cmp.runs
+    assert np.max(full.result["delta"]) > 0.5  # drift compensation ramps in after t_switch
+    assert np.all(vfo.result["delta"] == 0.0)  # never for "vfo"
+    # before the switch the two are the same controller
+    t = full.result.t
+    pre = t <= 4.0
+    np.testing.assert_array_equal(full.result["tau"][pre], vfo.result["tau"][pre])
+    # "vfo-measured-nu" logs ε recomputed from ν, not the ESO's estimate
+    assert not np.allclose(mnu.result["eps_hat"][t > 2], full.result["eps_hat"][t > 2])
+
+
+def _distance_to_helix(p, k=4.0):
+    # independent of the twin: minimise over z' the distance to (sin 4z', cos 4z', z') densely
+    out = np.empty(len(p))
+    for i, q in enumerate(p):
+        zz = q[2] + np.linspace(-1.0, 1.0, 40001)
+        d2 = (q[0] - np.sin(k * zz)) ** 2 + (q[1] - np.cos(k * zz)) ** 2 + (q[2] - zz) ** 2
+        out[i] = math.sqrt(d2.min())
+    return out
+
+
+def test_table_matches_the_logged_trajectories(short_comparison):
+    _, cmp = short_comparison
+    tab = cmp.table()
+    assert list(tab["controller"]) == ["vfo-adr", "vfo", "vfo-measured-nu"]
+    t0, t1 = cmp.window
+    for run, (_, row) in zip(cmp.runs, tab.iterrows(), strict=True):
+        t = run.result.t
+        sel = (t > t0) & (t <= t1)
+        d = _distance_to_helix(run.result["eta"][sel, :3])
+        assert row["distance_mean"] == pytest.approx(d.mean(), rel=1e-4, abs=1e-6)
+        assert row["distance_max"] == pytest.approx(d.max(), rel=1e-4, abs=1e-6)
+        tau = np.linalg.norm(run.result["tau"][sel], axis=1).mean()
+        assert row["tau_mean"] == pytest.approx(tau, rel=1e-12)
+        assert row["status"] == "ok"
+    md = cmp.markdown()
+    assert md.count("\n") == 2 + len(cmp.runs) and "mean d (m)" in md
+
+
+def test_cli_bad_name_is_one_clean_line(tmp_path, capsys):
+    code = main(["compare", "paper-helix", "--controllers", "vfo,lqr", "-o", str(tmp_path / "o")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert len(err) == 1 and "unknown controller 'lqr'" in err[0] and "vfo-adr" in err[0]
+    assert not (tmp_path / "o").exists()  # nothing written
+
+
+def test_cli_threshold_and_comparison_file_are_checked(tmp_path, capsys):
+    assert main(["compare", "paper-helix", "--threshold", "nan", "-o", str(tmp_path)]) == 2
+    assert "threshold" in capsys.readouterr().err
+    f = tmp_path / "c.toml"
+    f.write_text('scenario = "paper-helix"\ncontrollers = ["vfo", "bogus"]\n')
+    assert main(["compare", str(f), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "controllers" in err and "bogus" in err and len(err.strip().splitlines()) == 1
