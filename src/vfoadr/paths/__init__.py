@@ -4,14 +4,20 @@ A path gives, at any point, s_j, the gradients ∇s_j and the Hessians H_j, all 
 :class:`ExpressionPath` parses expression strings safely and differentiates them with sympy;
 :class:`CallablePath` wraps user functions. :func:`helix`, :func:`line` and :func:`circle` are
 built in (:func:`get_path` builds them by name), and :func:`check_path` / :func:`check_point` test
-the paper's Assumptions 5-7 and Remark 3.
+the paper's Assumptions 5-7 and Remark 3. :func:`trace_twin` traces a path into its
+:class:`ParametricTwin` (arc-length cubic Hermite fit; imported on first use: it brings numba).
 """
+
+from typing import TYPE_CHECKING
 
 from vfoadr.paths._base import Path
 from vfoadr.paths._builtins import builtin_paths, circle, get_path, helix, line
 from vfoadr.paths._callable import CallablePath
 from vfoadr.paths._check import PathCheck, check_path, check_point
 from vfoadr.paths._expression import ExpressionPath
+
+if TYPE_CHECKING:
+    from vfoadr.paths.twin import ParametricTwin, trace_twin
 
 
 def __getattr__(name: str) -> object:
@@ -20,6 +26,10 @@ def __getattr__(name: str) -> object:
         from vfoadr.paths import _parser
 
         return getattr(_parser, name)
+    if name in ("ParametricTwin", "trace_twin"):
+        from vfoadr.paths import twin
+
+        return getattr(twin, name)
     raise AttributeError(f"module 'vfoadr.paths' has no attribute {name!r}")
 
 
@@ -28,6 +38,7 @@ __all__ = [
     "SYMBOLS",
     "CallablePath",
     "ExpressionPath",
+    "ParametricTwin",
     "Path",
     "PathCheck",
     "builtin_paths",
@@ -37,4 +48,5 @@ __all__ = [
     "get_path",
     "helix",
     "line",
+    "trace_twin",
 ]
