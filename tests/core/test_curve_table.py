@@ -219,3 +219,17 @@ def test_plain_python_mode_agrees_with_compiled(tmp_path) -> None:
     rows = [ct.table_eval(T, 0, n, 0.0, v) for v in s]
     loc = [ct.table_locate(T, 0, n, 0.0, *p, v, 0.4) for p, v in zip(P, s, strict=True)]
     np.testing.assert_allclose(plain, np.c_[np.array(rows), np.array(loc)], rtol=0, atol=1e-12)
+
+
+def test_track_falls_back_to_the_whole_curve_when_the_point_jumps() -> None:
+    radius = 2.0
+    T = ct.flat(circle_table(radius, 161))
+    angles = np.array([0.1, 0.2, 3.0, 3.1, 5.5, 0.4, 2.0])  # jumps of up to 2.9 rad
+    P = np.c_[2.5 * np.cos(angles), 2.5 * np.sin(angles), np.full(angles.size, 0.2)]
+    s_out = np.empty(angles.size)
+    d_out = np.empty(angles.size)
+    ct.table_track(T, 0, 161, 1.0, P, 0.01, s_out, d_out)
+    np.testing.assert_allclose(d_out, np.hypot(0.5, 0.2), atol=1e-8)
+    # unwrapped: each arc length on the lap nearest the previous one
+    expected = radius * np.unwrap(angles, period=2 * np.pi)
+    np.testing.assert_allclose(s_out, expected - expected[0] + radius * angles[0], atol=1e-5)

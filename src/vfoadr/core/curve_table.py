@@ -328,19 +328,41 @@ def table_eval_many(T, o, n, closed, s, out):  # type: ignore[no-untyped-def]
 def table_track(T, o, n, closed, P, window, s_out, d_out):  # type: ignore[no-untyped-def]
     """Track a moving point: whole-curve :func:`table_locate` for ``P[0]``, then windowed.
 
-    Row ``k`` of ``P`` (shape (N, 3)) is located in a window of half-width ``window +
-    2 |P[k] - P[k-1]|`` around the previous arc length; ``s_out[k]``, ``d_out[k]`` receive the
-    arc length (unwrapped over laps of a closed curve) and the distance.
+    Row ``k`` of ``P`` (shape (N, 3)) is located in a window of half-width ``w = window +
+    2 |P[k] - P[k-1]|`` around the previous arc length. When the windowed minimum lies on the
+    window's edge (the nearest point is outside it: a jump, or a foot point that moves fast
+    near a centre of curvature), the whole curve is searched instead. ``s_out[k]``,
+    ``d_out[k]`` receive the arc length (unwrapped over laps of a closed curve: the lap
+    nearest the previous one) and the distance.
     """
+    cl = closed != 0
+    s0 = T[o]
+    sn = T[o + KNOT * (n - 1)]
+    length = sn - s0
     for k in range(P.shape[0]):
+        px = P[k, 0]
+        py = P[k, 1]
+        pz = P[k, 2]
         if k == 0:
-            s, d = table_locate(T, o, n, closed, P[0, 0], P[0, 1], P[0, 2], 0.0, -1.0)
+            s, d = table_locate(T, o, n, closed, px, py, pz, 0.0, -1.0)
         else:
-            mx = P[k, 0] - P[k - 1, 0]
-            my = P[k, 1] - P[k - 1, 1]
-            mz = P[k, 2] - P[k - 1, 2]
+            prev = s_out[k - 1]
+            mx = px - P[k - 1, 0]
+            my = py - P[k - 1, 1]
+            mz = pz - P[k - 1, 2]
             w = window + 2.0 * math.sqrt(mx * mx + my * my + mz * mz)
-            s, d = table_locate(T, o, n, closed, P[k, 0], P[k, 1], P[k, 2], s_out[k - 1], w)
+            s, d = table_locate(T, o, n, closed, px, py, pz, prev, w)
+            eps = 1e-9 * (1.0 + abs(prev) + length)
+            if cl:
+                edge = w < 0.5 * length and abs(abs(s - prev) - w) <= eps
+            else:
+                lo = min(max(prev - w, s0), sn)
+                hi = min(max(prev + w, s0), sn)
+                edge = (s <= lo + eps and lo > s0) or (s >= hi - eps and hi < sn)
+            if edge:
+                s, d = table_locate(T, o, n, closed, px, py, pz, 0.0, -1.0)
+                if cl:
+                    s += length * math.floor((prev - s) / length + 0.5)
         s_out[k] = s
         d_out[k] = d
 
