@@ -224,12 +224,13 @@ def test_plain_python_mode_agrees_with_compiled(tmp_path) -> None:
 def test_track_falls_back_to_the_whole_curve_when_the_point_jumps() -> None:
     radius = 2.0
     T = ct.flat(circle_table(radius, 161))
-    angles = np.array([0.1, 0.2, 3.0, 3.1, 5.5, 0.4, 2.0])  # jumps of up to 2.9 rad
-    P = np.c_[2.5 * np.cos(angles), 2.5 * np.sin(angles), np.full(angles.size, 0.2)]
+    # near the centre, small moves swing the foot point far: jumps of up to 2.9 rad
+    angles = np.array([0.1, 0.2, 3.0, 3.1, 5.5, 0.4, 2.0])
+    P = np.c_[0.3 * np.cos(angles), 0.3 * np.sin(angles), np.full(angles.size, 0.2)]
     s_out = np.empty(angles.size)
     d_out = np.empty(angles.size)
     ct.table_track(T, 0, 161, 1.0, P, 0.01, s_out, d_out)
-    np.testing.assert_allclose(d_out, np.hypot(0.5, 0.2), atol=1e-8)
+    np.testing.assert_allclose(d_out, np.hypot(1.7, 0.2), atol=1e-8)
     # unwrapped: each arc length on the lap nearest the previous one
     expected = radius * np.unwrap(angles, period=2 * np.pi)
     np.testing.assert_allclose(s_out, expected - expected[0] + radius * angles[0], atol=1e-5)
