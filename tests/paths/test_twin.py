@@ -96,6 +96,7 @@ def test_distance_on_a_circle_matches_the_closed_form() -> None:
         s_star, dist, q = tw.project(p)
         assert dist == pytest.approx(math.hypot(rho - radius, p[2]), abs=1e-8)
         assert dist == pytest.approx(float(np.linalg.norm(q - p)), abs=1e-12)
+        np.testing.assert_array_equal(tw.point(s_star), q)
         np.testing.assert_allclose(q, [radius * p[0] / rho, radius * p[1] / rho, 0.0], atol=1e-6)
 
 

@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from ._jit import inline_kernel, kernel
 
-__all__ = ["KNOT", "table_eval", "table_eval_many", "table_locate", "table_track"]
+__all__ = ["KNOT", "flat", "table_eval", "table_eval_many", "table_locate", "table_track"]
 
 #: Floats per knot: s, x, y, z, tx, ty, tz.
 KNOT = 7
