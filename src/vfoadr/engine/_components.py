@@ -77,8 +77,15 @@ class Components:
         return mod
 
     def sources(self) -> str:
-        """The source text of the three modules (part of the compiled loop's cache key)."""
-        return "".join(inspect.getsource(self.module(r)) for r in ("plant", "controller", "sensor"))
+        """The source text of the three modules (part of the compiled loop's cache key).
+
+        A module may name, in ``DEPENDS``, further modules whose compiled code it calls; their
+        sources join the key, so an edit there also gives a new loop.
+        """
+        mods = [self.module(r) for r in ("plant", "controller", "sensor")]
+        for mod in list(mods):
+            mods.extend(importlib.import_module(d) for d in getattr(mod, "DEPENDS", ()))
+        return "".join(inspect.getsource(m) for m in mods)
 
 
 DEFAULT = Components()
