@@ -259,6 +259,16 @@ def _log_to_result(
     return SimulationResult(data[:, col], signals, {s.name: s for s in specs}, attrs)
 
 
+def _stack(rows: list[Array]) -> Array:
+    # rows of one kind, one per run; a controller may append a variable-length section (a curve
+    # table) after its fixed row, so shorter rows are padded with zeros (never read)
+    n = max(r.shape[0] for r in rows)
+    out = np.zeros((len(rows), n))
+    for i, r in enumerate(rows):
+        out[i, : r.shape[0]] = r
+    return out
+
+
 def run_batch(
     cases: Sequence[Case],
     *,
@@ -320,9 +330,7 @@ def run_batch(
     for idx in groups.values():
         mod = loops[idx[0]].module
         sel = np.array(idx)
-        stacked = [
-            np.ascontiguousarray(np.stack([packed[b].rows[j] for b in idx])) for j in range(5)
-        ]
+        stacked = [_stack([packed[b].rows[j] for b in idx]) for j in range(5)]
         n_grid = max(packed[b].grid.shape[0] for b in idx)
         grids = np.zeros((len(idx), n_grid, 6))
         for j, b in enumerate(idx):
