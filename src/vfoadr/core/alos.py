@@ -216,14 +216,15 @@ def los_observer(angle, xi, command, h, K_f, T_f):  # type: ignore[no-untyped-de
 
     Returns
     -------
-    (angle, xi, rate) : the updated state and the rate estimate ρ/T_f = s/(T_f s + 1) of the
-        angle at the current step (MSS returns ρ itself, which is T_f times the rate at low
-        frequency; here it feeds the autopilot as the desired rate, so it is scaled).
+    (angle, xi, rate) : the updated state and the rate estimate ρ (1 − e^{−h/T_f})/h of the
+        angle at the current step, → ρ/T_f = s/(T_f s + 1) · angle as h → 0, and exact for a
+        ramp in discrete time. MSS returns ρ itself, which is T_f times the rate at low
+        frequency; here it feeds the autopilot as the desired rate, so it is scaled.
     """
     rho = angle - xi
-    rate = rho / T_f
-    new = angle + h * (rho + K_f * ap.ssa(command - angle))
     phi = math.exp(-h / T_f)
+    rate = rho * (1.0 - phi) / h
+    new = angle + h * (rho + K_f * ap.ssa(command - angle))
     xi_new = phi * xi + (1.0 - phi) * angle
     return new, xi_new, rate
 

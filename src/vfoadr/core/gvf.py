@@ -7,7 +7,8 @@ T-RO 26(4), 2010 for n dimensions) at the measured position p,
 
     χ(p) = σ (∇s₁ × ∇s₂) − k₁ s₁ ∇s₁ − k₂ s₂ ∇s₂,
 
-read as the desired direction of motion: ψ_d = atan2(χ_y, χ_x), θ_d = −atan2(χ_z, ‖χ_xy‖)
+read as the desired direction of motion: ψ_d = atan2(χ_y, χ_x) (optionally minus the measured
+sideslip, ``crab``), θ_d = −atan2(χ_z, ‖χ_xy‖)
 (NED, z down: a field pointing up asks for a positive pitch, as VFO-ADR's θ = atan(−z/‖xy‖)).
 The rates ψ̇_d, θ̇_d are exact along the vehicle's motion: χ̇ = (∂χ/∂p) ṗ with ṗ = R(Θ) ν₁ and
 
@@ -72,6 +73,10 @@ class GvfParams:
     k1, k2 : float
         Convergence gains of the field on s₁ and s₂ (units 1/[s_j]: with unit gradients,
         k = 1/Δ of a look-ahead distance Δ).
+    crab : float
+        0 (default): ψ_d is the field's course; 1: minus the measured sideslip atan2(v, u),
+        which removes the offset a hull's sideslip leaves in turns (REMUS 100) but feeds the
+        slow sway back into the heading (it destabilises the paper airship).
     autopilot : AutopilotParams
         Gains of the heading, pitch, surge and roll autopilots
         (:meth:`AutopilotParams.for_vehicle`).
@@ -82,7 +87,7 @@ class GvfParams:
     k1: float = param(0.2, gt=0, unit="1/[s1]", doc="field gain on s1")
     k2: float = param(0.2, gt=0, unit="1/[s2]", doc="field gain on s2")
     crab: float = param(
-        1.0, choices=(0.0, 1.0), doc="1: ψ_d = course − measured sideslip; 0: ψ_d = course"
+        0.0, choices=(0.0, 1.0), doc="1: ψ_d = course − measured sideslip; 0: ψ_d = course"
     )
     autopilot: AutopilotParams = group(AutopilotParams, doc="autopilot gains")  # noqa: RUF009
 
