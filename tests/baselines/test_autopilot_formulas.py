@@ -167,3 +167,65 @@ def test_gvf_points_along_the_circle_on_it_and_towards_it_off_it():
     # outside and above the circle: heading turns inwards (−x component), pitch down (+z)
     psi, th, *_ = gvf.field_angles(_pe(c, [7.0, 0.0, 0.0]), 1.0, 1.0, 1.0, 0, 0, 0)
     assert -math.pi < psi < -math.pi / 2 and th < 0.0
+
+
+@pytest.mark.parametrize("ref_model", [0.0, 1.0])
+def test_autopilot_step_composes_the_laws_with_gamma(ref_model):
+    ap = AutopilotParams.for_vehicle(paper_airship(), speed=0.3, ref_model=ref_model)
+    gamma = np.array([1.0, 0, 0, 1.0, 1.0, 1.0])
+    P = gvf.pack(gvf.GvfParams(h=0.01, autopilot=ap), 1.0, gamma)
+    cs = np.zeros(gvf.STATE.size)
+    base = gvf.S.AP
+    Z = autopilots.STATE.at
+    cs[base + Z.PSI_INT : base + Z.PSI_INT + 3] = (0.02, -0.01, 0.03)
+    cs[base + Z.REF : base + Z.REF + 3] = (0.25, 0.01, -0.002)
+    eta = np.array([1.0, 2.0, 3.0, 0.05, -0.1, 0.3, 0.28, 0.01, 0.02, 0.03, -0.04, 0.05])
+    before = cs.copy()
+    out = np.zeros(gvf.OUT.size)
+    refs = (0.5, 0.02, 0.0, 0.2, 0.01, 0.3)  # ψ_d, r_d, a_d, θ_d, q_d, u_d
+    psi_r, r_r, th_r = autopilots.step(P, gvf.AP_AT, gvf.R.GAMMA, cs, base, eta, *refs, 0.01, out)
+    psi_d, r_d, a_d, th_d, q_d, u_d = refs
+    if ref_model:
+        x, v, a = before[base + Z.REF : base + Z.REF + 3]
+        psi_d, r_d, a_d = x, v, a
+        w, z = ap.omega_ref, ap.zeta_ref
+        j = w**3 * (0.5 - x) - (2 * z + 1) * w**2 * v - (2 * z + 1) * w * a
+        np.testing.assert_allclose(
+            cs[base + Z.REF : base + Z.REF + 3], (x + 0.01 * v, v + 0.01 * a, a + 0.01 * j)
+        )
+    assert (psi_r, r_r, th_r) == (psi_d, r_d, th_d)
+    ip, it, iu = before[base + Z.PSI_INT : base + Z.PSI_INT + 3]
+    N, _, e_psi = autopilots.ism_heading(
+        0.3,
+        0.05,
+        psi_d,
+        r_d,
+        a_d,
+        ip,
+        ap.lam,
+        ap.K_d_yaw,
+        ap.K_sigma,
+        ap.phi_b,
+        ap.T_yaw,
+        ap.K_yaw,
+    )
+    M = -ap.Kp_theta * (-0.1 - th_d) - ap.Kd_theta * (-0.04 - q_d) - ap.Ki_theta * it
+    X = -ap.Kp_u * (0.28 - u_d) - ap.Ki_u * iu
+    K = -ap.Kp_phi * 0.05 - ap.Kd_phi * 0.03
+    np.testing.assert_allclose(out[:6], [X, 0, 0, K, M, N], rtol=1e-13)
+    np.testing.assert_allclose(
+        cs[base + Z.PSI_INT : base + Z.PSI_INT + 3],
+        (ip + 0.01 * e_psi, it + 0.01 * (-0.1 - th_d), iu + 0.01 * (0.28 - u_d)),
+        rtol=1e-13,
+    )
+    # an unactuated axis gets nothing
+    P2 = gvf.pack(gvf.GvfParams(h=0.01, autopilot=ap), 1.0, [1, 0, 0, 0, 1, 1])
+    autopilots.step(P2, gvf.AP_AT, gvf.R.GAMMA, before.copy(), base, eta, *refs, 0.01, out)
+    assert out[3] == 0.0
+
+
+def test_a_controllers_depends_join_the_loop_key():
+    from vfoadr.engine import Components
+
+    src = Components(controller="vfoadr.core.alos").sources()
+    assert "def ism_heading" in src and "def table_locate" in src

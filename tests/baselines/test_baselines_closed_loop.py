@@ -146,6 +146,28 @@ def test_alos_crab_estimate_converges_to_the_sideslip_of_a_cross_current(remus, 
     assert abs(a[-1, 6]) < 1e-3
 
 
+def test_alos_follows_a_3d_waypoint_list_through_its_twin(remus, auto):
+    # legs: level, descending 20 m over 128 m, climbing 10 m over 80 m (corners as knots)
+    wp = [[0, 0, 0], [120, 0, 0], [220, 80, 20], [300, 80, 10]]
+    twin = ParametricTwin.from_waypoints(wp)
+    p = _alos(auto, twin, gamma_h=0.004, gamma_v=0.004)
+    r = run_case(
+        Case(remus, LINE, p, (0, 4, 2, 0, 0, 0), NU0, 220.0, components=ALOS), decimation=20
+    )
+    a = r["alos"]
+    for t_end, leg in ((80.0, 0), (160.0, 1), (220.0, 2)):  # just before each leg's end
+        k = int(np.searchsorted(r.t, t_end))
+        d = np.subtract(wp[leg + 1], wp[leg])
+        pi_v = math.atan2(-d[2], math.hypot(d[0], d[1]))
+        pi_h = math.atan2(d[1], d[0])
+        assert a[k, 1] < 0.1, (t_end, a[k, 1])
+        # on a leg the vehicle points along it (no current: no crab, hardly any angle of attack)
+        assert r["eta"][k, 4] == pytest.approx(pi_v, abs=0.01)
+        assert r["eta"][k, 5] == pytest.approx(pi_h, abs=0.01)
+        assert r["e_o"][k, 1] == pytest.approx(pi_v - r["eta"][k, 4], abs=1e-12)
+    assert np.all(np.diff(a[:, 0]) > 0) and a[-1, 0] > twin.length - 10.0  # near the end
+
+
 def test_alos_rows_of_different_curves_run_in_one_batch(remus, auto, twins):
     a = _alos(auto, twins["line"])
     b = _alos(auto, ParametricTwin.from_waypoints([[-10.0, 0.0, 0.0], [50, 0, 0], [400, 1, 0]]))
