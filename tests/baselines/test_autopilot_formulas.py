@@ -141,7 +141,9 @@ def _pe(path, p):
 
 @pytest.mark.parametrize("sig", [1.0, -1.0])
 def test_gvf_rates_are_the_derivatives_of_its_angles_along_the_motion(sig):
-    path = ExpressionPath("x**2/9 + y**2/4 - 1 + 0.1*z", "z - 0.3*x + 0.2*y*y")
+    path = ExpressionPath(
+        "x**2/9 + y**2/4 - 1 + 0.1*z + 0.05*x*y", "z - 0.3*x + 0.2*y*y + 0.1*x*z + 0.05*z*z"
+    )
     p = np.array([2.2, 1.1, 0.4])
     vel = np.array([0.3, -0.5, 0.2])
     k1, k2 = 0.7, 1.3
@@ -229,3 +231,56 @@ def test_a_controllers_depends_join_the_loop_key():
 
     src = Components(controller="vfoadr.core.alos").sources()
     assert "def ism_heading" in src and "def table_locate" in src
+
+
+def _rz(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def _ry(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def test_path_frame_errors_are_the_rotated_offset():
+    d = np.array([1.3, -0.7, 2.1])
+    for pi_h, pi_v in ((0.3, 0.2), (-2.5, -0.4), (3.0, 1.0)):
+        e = (_ry(pi_v).T @ _rz(pi_h).T) @ d
+        np.testing.assert_allclose(alos.path_frame_errors(*d, pi_h, pi_v), e, rtol=1e-14)
+    # below a level path heading north: positive z_e; right of it (east): positive y_e
+    assert alos.path_frame_errors(0.0, 1.0, 2.0, 0.0, 0.0) == (0.0, 1.0, 2.0)
+
+
+def test_alos_step_gives_the_guidance_law_on_an_inclined_leg():
+    from vfoadr.paths.twin import ParametricTwin
+
+    a, b = np.array([0.0, 0.0, 0.0]), np.array([60.0, 40.0, -15.0])
+    twin = ParametricTwin.from_waypoints([a, b])
+    ap = AutopilotParams.for_vehicle(remus100())
+    prm = alos.AlosParams(
+        twin=twin, h=0.05, delta_h=7.0, delta_v=9.0, gamma_h=0.3, gamma_v=0.2, autopilot=ap
+    )
+    P = alos.pack(prm, 1.0, [1, 0, 0, 0, 1, 1])
+    eta = np.array([20.0, 18.0, -2.0, 0.0, 0.05, 0.4, 1.5, 0, 0, 0, 0, 0])
+    cs = np.zeros(alos.STATE.size)
+    alos.init(P, eta, cs)
+    cs[alos.S.BETA_HAT], cs[alos.S.ALPHA_HAT] = 0.05, -0.03
+    out = np.zeros(alos.OUT.size)
+    alos.step(P, 0.0, eta, np.zeros(26), cs, out)
+    # independent: the foot point on the segment, the leg's angles, the rotated errors
+    t = (b - a) / np.linalg.norm(b - a)
+    p = eta[:3]
+    s_star = (p - a) @ t
+    pi_h = math.atan2(t[1], t[0])
+    pi_v = math.atan2(-t[2], math.hypot(t[0], t[1]))
+    e = (_ry(pi_v).T @ _rz(pi_h).T) @ (p - (a + s_star * t))
+    assert abs(e[0]) < 1e-9
+    psi_ref = pi_h - 0.05 - math.atan(e[1] / 7.0)
+    theta_ref = pi_v - 0.03 + math.atan(e[2] / 9.0)
+    beta = 0.05 + 0.05 * 0.3 * 7.0 / math.hypot(7.0, e[1]) * e[1]
+    alpha = -0.03 + 0.05 * 0.2 * 9.0 / math.hypot(9.0, e[2]) * e[2]
+    got = out[alos.O.ALOS : alos.O.ALOS + 9]
+    want = [s_star, np.linalg.norm(p - (a + s_star * t)), *e, beta, alpha, psi_ref, theta_ref]
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(out[alos.O.E_O : alos.O.E_O + 3], [0.0, pi_v - 0.05, pi_h - 0.4])

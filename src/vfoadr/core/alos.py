@@ -57,6 +57,7 @@ __all__ = [
     "init",
     "los_observer",
     "pack",
+    "path_frame_errors",
     "smooth_projection",
     "step",
 ]
@@ -207,6 +208,21 @@ def smooth_projection(theta_hat, tau, M, eps):  # type: ignore[no-untyped-def]
 
 
 @kernel
+def path_frame_errors(dx, dy, dz, pi_h, pi_v):  # type: ignore[no-untyped-def]
+    """[x_e, y_e, z_e] = R_y(π_v)ᵀ R_z(π_h)ᵀ [dx, dy, dz] (MSS ``ALOS3D.m``).
+
+    R_z(π) = [[c, −s, 0], [s, c, 0], [0, 0, 1]], R_y(υ) = [[c, 0, s], [0, 1, 0], [−s, 0, c]]:
+    along-track, cross-track (positive to the right of the path seen along it) and
+    vertical-track (positive below it) errors.
+    """
+    ch, sh = math.cos(pi_h), math.sin(pi_h)
+    cv, sv = math.cos(pi_v), math.sin(pi_v)
+    x1 = ch * dx + sh * dy
+    y_e = -sh * dx + ch * dy
+    return cv * x1 - sv * dz, y_e, sv * x1 + cv * dz
+
+
+@kernel
 def los_observer(angle, xi, command, h, K_f, T_f):  # type: ignore[no-untyped-def]
     """One step of the LOS observer (MSS ``GNC/LOSobserver.m`` @ 736a3d1).
 
@@ -260,14 +276,7 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     xc, yc, zc, tx, ty, tz = table_eval(P, o, n, closed, s)
     pi_h = math.atan2(ty, tx)
     pi_v = math.atan2(-tz, math.sqrt(tx * tx + ty * ty))
-    ch, sh = math.cos(pi_h), math.sin(pi_h)
-    cv, sv = math.cos(pi_v), math.sin(pi_v)
-    dx, dy, dz = x - xc, y - yc, z - zc
-    # R_z(π_h)ᵀ then R_y(π_v)ᵀ, R_y(υ) = [[c, 0, s], [0, 1, 0], [−s, 0, c]]
-    x1 = ch * dx + sh * dy
-    y_e = -sh * dx + ch * dy
-    x_e = cv * x1 - sv * dz
-    z_e = sv * x1 + cv * dz
+    x_e, y_e, z_e = path_frame_errors(x - xc, y - yc, z - zc, pi_h, pi_v)
     dh, dv = P[R.DELTA_H], P[R.DELTA_V]
     beta = cs[S.BETA_HAT]
     alpha = cs[S.ALPHA_HAT]
