@@ -85,6 +85,13 @@ def test_gvf_converges_to_the_path_on_remus(remus, auto, name, path, start):
     # moving along the path at the commanded speed, in its direction (σ = +1)
     assert np.abs(r["nu"][late, 0] - U_D).max() < 0.01
     assert np.all(np.abs(r["e_o"][late, 2]) < 0.1)
+    # errors to the field's own angles (logged), and to the tangent (along +x for the line)
+    eta, g = r["eta"], r["gvf"]
+    wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    np.testing.assert_allclose(r["e_aux"][:, 0], g[:, 1] - eta[:, 4], atol=1e-12)
+    np.testing.assert_allclose(wrap(r["e_aux"][:, 1] - (g[:, 0] - eta[:, 5])), 0, atol=1e-12)
+    if name == "line":
+        np.testing.assert_allclose(r["e_o"], np.c_[-eta[:, 3:5], wrap(-eta[:, 5])], atol=1e-12)
 
 
 def test_gvf_plain_course_leaves_the_turn_offset_that_crab_compensation_removes(remus, auto):
