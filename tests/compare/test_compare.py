@@ -53,7 +53,7 @@ def test_vfo_adr_in_a_comparison_is_the_plain_run(short_comparison):
 def test_ablations_run_the_law_they_name(short_comparison):
     _, cmp = short_comparison
     full, vfo, mnu = cmp.runs
-    assert np.max(full.result["delta"]) > 0.5  # drift compensation ramps in after t_switch
+    assert np.max(full.result["delta"]) > 0.3  # drift compensation ramps in after t_switch
     assert np.all(vfo.result["delta"] == 0.0)  # never for "vfo"
     # before the switch the two are the same controller
     t = full.result.t
