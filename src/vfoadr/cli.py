@@ -373,13 +373,14 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if replacing:
         say(f"note: replacing the earlier vfoadr output in {outdir}/")
     t0 = time.perf_counter()
-    cmp = compare(b, names, engine=args.engine, threshold=threshold)
+    tuning = spec.tuning if spec else None
+    cmp = compare(b, names, engine=args.engine, threshold=threshold, tuning=tuning)
     say(f"  ran {len(names)} controllers in {time.perf_counter() - t0:.1f} s")
     files = write_comparison(cmp, outdir, figures=not args.no_figures)
     print(cmp.text(), file=out, end="")
     if study is not None:
         say(f"study {study.study.name}: {study.study.runs} runs per controller ...")
-        sc = compare_study(study, names, threshold=threshold)
+        sc = compare_study(study, names, threshold=threshold, tuning=tuning)
         from .simulation.results import atomic_write
 
         for fname, write in (
@@ -519,9 +520,7 @@ def _parser() -> argparse.ArgumentParser:
         q.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
         q.set_defaults(func=_cmd_study)
 
-    cp = sub.add_parser(
-        "compare", help="run several controllers on one scenario and compare them"
-    )
+    cp = sub.add_parser("compare", help="run several controllers on one scenario and compare them")
     cp.add_argument(
         "scenario", help="built-in comparison (paper-compare), comparison file or scenario"
     )

@@ -33,8 +33,11 @@ def short_comparison():
 def test_names_are_checked_and_listed():
     assert parse_controllers(None) == baseline_names()
     assert parse_controllers("vfo,vfo-adr") == ("vfo", "vfo-adr")
-    for bad, what in (("vfo,nope", "unknown controller 'nope'"), ("vfo,,", "comma-separated"),
-                      ("vfo,vfo", "named twice")):
+    for bad, what in (
+        ("vfo,nope", "unknown controller 'nope'"),
+        ("vfo,,", "comma-separated"),
+        ("vfo,vfo", "named twice"),
+    ):
         with pytest.raises(ParameterError, match=what):
             parse_controllers(bad)
     with pytest.raises(ParameterError, match="choose from vfo-adr, vfo, vfo-measured-nu"):
@@ -45,7 +48,7 @@ def test_names_are_checked_and_listed():
 
 
 def test_vfo_adr_in_a_comparison_is_the_plain_run(short_comparison):
-    b, cmp = short_comparison
+    _, cmp = short_comparison
     plain = run_scenario(load_scenario("paper-helix", SHORT))
     np.testing.assert_array_equal(cmp.runs[0].result["tau"], plain.result["tau"])
 

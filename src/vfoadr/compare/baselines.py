@@ -13,8 +13,18 @@ for every controller; only the controller differs.
                        the ε that feeds δ_p, δ_o (see :data:`MEASURED_NU_T_EPS`)
 =====================  ===========================================================================
 
-The parametric baselines (3-D ALOS, the guiding vector field) register themselves here too; see
-:func:`baseline_names`.
+``alos``               3-D ALOS guidance on the path's parametric twin with the LOS observer and
+                       the autopilots (:mod:`vfoadr.core.alos`, :mod:`vfoadr.core.autopilots`)
+``gvf``                the 3-D guiding vector field on the two surfaces with the same autopilots
+                       (:mod:`vfoadr.core.gvf`)
+=====================  ===========================================================================
+
+Their tuning for a scenario (:func:`guidance_tuning`) is geometric: the look-ahead distance is a
+quarter of the twin's smallest radius of curvature, at most MSS's 20 m; the crab-angle adaptation
+is critically damped for the linearised cross-track loop, γ = u_d / (4Δ²); the field gains of the
+GVF are k = 1/Δ; the autopilots follow from the vehicle's inertia and damping
+(:meth:`~vfoadr.core.autopilots.AutopilotParams.for_vehicle` at the desired speed). A comparison
+file overrides any of these per controller.
 """
 
 from __future__ import annotations
@@ -57,7 +67,8 @@ class Baseline:
     description : str
         One line: what it is and where it comes from.
     make : callable
-        ``make(built, twin) -> (Components, params)``.
+        ``make(built, twin, overrides=None) -> (Components, params)``; ``overrides`` are
+        parameter values that replace the tuning rule's (a comparison file's table).
     parametric : bool
         Whether it follows the twin (a parametric curve) rather than the two surfaces.
     """
@@ -74,21 +85,112 @@ def _components(built: Any, controller: str) -> Components:
     return replace(base, controller=controller)
 
 
-def _vfo_adr(built: Any, twin: Any) -> tuple[Components, Any]:
-    return _components(built, "vfoadr.core.vfo_adr"), built.params
+def _vfo_adr(
+    built: Any, twin: Any, overrides: dict[str, Any] | None = None
+) -> tuple[Components, Any]:
+    p = built.params.with_(**overrides) if overrides else built.params
+    return _components(built, "vfoadr.core.vfo_adr"), p
 
 
-def _vfo(built: Any, twin: Any) -> tuple[Components, Any]:
-    p = built.params
-    return _components(built, "vfoadr.core.vfo_adr"), p.with_(
-        schedule=replace(p.schedule, delta_p=0.0, delta_o=0.0)
+def _vfo(built: Any, twin: Any, overrides: dict[str, Any] | None = None) -> tuple[Components, Any]:
+    comp, p = _vfo_adr(built, twin, overrides)
+    return comp, p.with_(schedule=replace(p.schedule, delta_p=0.0, delta_o=0.0))
+
+
+def _vfo_measured_nu(
+    built: Any, twin: Any, overrides: dict[str, Any] | None = None
+) -> tuple[Components, Any]:
+    comp, p = _vfo_adr(built, twin, overrides)
+    t_eps = p.T_eps if p.T_eps > 0 else max(MEASURED_NU_T_EPS, p.h)
+    return comp, p.with_(measured_nu=1.0, T_eps=t_eps)
+
+
+def guidance_tuning(built: Any, twin: Any) -> dict[str, float]:
+    """The scenario-relative tuning of the guidance baselines.
+
+    Parameters
+    ----------
+    built : BuiltScenario
+    twin : ParametricTwin
+
+    Returns
+    -------
+    dict
+        ``delta`` (m, look-ahead), ``gamma`` (adaptation gain), ``k`` (1/m, field gain),
+        ``rho_min`` (m, smallest radius of curvature of the twin), ``u_d`` (m/s), ``window``
+        (m, half-width of ALOS's projection window).
+    """
+    import numpy as np
+
+    t = np.asarray(twin.tangents)
+    ds = np.diff(np.asarray(twin.s))
+    keep = ds > 0  # corners of a polyline are zero-length segments
+    turn = np.linalg.norm(np.diff(t, axis=0), axis=1)[keep] / ds[keep]
+    kappa = float(np.max(turn)) if turn.size else 0.0
+    rho = 1.0 / kappa if kappa > 1e-9 else float("inf")
+    delta = min(20.0, rho / 4.0)
+    u_d = float(built.params.u_d)
+    # the window must not reach the next turn of a helix: at most Δ, at least a few knots
+    window = max(10.0 * twin.max_spacing, min(2.0 * delta, 5.0))
+    return {
+        "delta": delta,
+        "gamma": u_d / (4.0 * delta * delta),
+        "k": 1.0 / delta,
+        "rho_min": rho,
+        "u_d": u_d,
+        "window": window,
+    }
+
+
+def _autopilot(built: Any, overrides: dict[str, Any]) -> Any:
+    from ..core.autopilots import AutopilotParams
+
+    kw = {"speed": float(built.params.u_d), "omega_u": 1.0, **overrides}
+    return AutopilotParams.for_vehicle(built.vehicle, **kw)
+
+
+def _split(overrides: dict[str, Any] | None) -> tuple[dict[str, Any], dict[str, Any]]:
+    o = dict(overrides or {})
+    ap = o.pop("autopilot", {})
+    if not isinstance(ap, dict):
+        raise ParameterError("autopilot", "give a table of autopilot settings")
+    return o, ap
+
+
+def _alos(built: Any, twin: Any, overrides: dict[str, Any] | None = None) -> tuple[Components, Any]:
+    from ..core.alos import AlosParams
+
+    o, ap = _split(overrides)
+    g = guidance_tuning(built, twin)
+    kw: dict[str, Any] = {
+        "h": built.params.h,
+        "u_d": g["u_d"],
+        "delta_h": g["delta"],
+        "delta_v": g["delta"],
+        "gamma_h": g["gamma"],
+        "gamma_v": g["gamma"],
+        "window": g["window"],
+        **o,
+    }
+    return _components(built, "vfoadr.core.alos"), AlosParams(
+        twin=twin, autopilot=_autopilot(built, ap), **kw
     )
 
 
-def _vfo_measured_nu(built: Any, twin: Any) -> tuple[Components, Any]:
-    p = built.params
-    t_eps = p.T_eps if p.T_eps > 0 else max(MEASURED_NU_T_EPS, p.h)
-    return _components(built, "vfoadr.core.vfo_adr"), p.with_(measured_nu=1.0, T_eps=t_eps)
+def _gvf(built: Any, twin: Any, overrides: dict[str, Any] | None = None) -> tuple[Components, Any]:
+    from ..core.gvf import GvfParams
+
+    o, ap = _split(overrides)
+    g = guidance_tuning(built, twin)
+    kw: dict[str, Any] = {
+        "h": built.params.h,
+        "u_d": g["u_d"],
+        "k1": g["k"],
+        "k2": g["k"],
+        "crab": 1.0,
+        **o,
+    }
+    return _components(built, "vfoadr.core.gvf"), GvfParams(autopilot=_autopilot(built, ap), **kw)
 
 
 BASELINES: dict[str, Baseline] = {
@@ -111,6 +213,19 @@ BASELINES: dict[str, Baseline] = {
             "VFO, measured ν",
             "VFO-ADR fed ε from the measured ν instead of the ESO's ε̂ (ideal velocity sensing)",
             _vfo_measured_nu,
+        ),
+        Baseline(
+            "alos",
+            "3-D ALOS",
+            "3-D ALOS guidance (Fossen & Aguiar 2024; MSS ALOS3D.m) on the twin, with autopilots",
+            _alos,
+            parametric=True,
+        ),
+        Baseline(
+            "gvf",
+            "GVF",
+            "3-D guiding vector field (Yao et al. 2021) on the two surfaces, with autopilots",
+            _gvf,
         ),
     )
 }

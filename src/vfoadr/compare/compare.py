@@ -4,8 +4,8 @@ Every controller sees the same vehicle, path, disturbances, sensor, initial stat
 (the scenario's); each runs on the core loop with its own controller module. The comparison is
 judged on metrics that do not depend on how a controller represents the path: the Euclidean
 distance to the curve (by projection onto its parametric twin), convergence time, along-track
-speed, control effort, time saturated and stops (:func:`vfoadr.simulation.path_metrics.common_metrics`),
-beside the paper's surface-value metrics.
+speed, control effort, time saturated and stops
+(:func:`vfoadr.simulation.path_metrics.common_metrics`), beside the paper's surface-value metrics.
 """
 
 from __future__ import annotations
@@ -187,6 +187,7 @@ def compare(
     engine: str = "auto",
     threshold: float = 0.05,
     twin: Any = None,
+    tuning: dict[str, dict[str, Any]] | None = None,
     progress: ProgressMeter | None = None,
 ) -> Comparison:
     """Run each controller on the same built scenario.
@@ -204,6 +205,10 @@ def compare(
         Distance to the path below which a run counts as converged (m).
     twin : ParametricTwin, optional
         The reference curve (default :func:`reference_twin`).
+    tuning : dict, optional
+        Per controller name, parameter values replacing its tuning rule's (for ``alos`` and
+        ``gvf`` a nested ``autopilot`` table goes to
+        :meth:`~vfoadr.core.autopilots.AutopilotParams.for_vehicle`).
     progress : ProgressMeter, optional
         Told the number of steps of each run.
 
@@ -227,7 +232,8 @@ def compare(
     baselines = [get_baseline(n) for n in names]
     twin = reference_twin(built) if twin is None else twin
     window = _window(built)
-    made = [(b, *b.make(built, twin)) for b in baselines]  # every parameter checked first
+    tuning = _check_tuning(tuning, names)
+    made = [(b, *_make(b, built, twin, tuning)) for b in baselines]  # every parameter first
     cmp = Comparison(built, twin, window, float(threshold))
     for b, components, params in made:
         case = Case(
@@ -243,6 +249,7 @@ def compare(
             components,
         )
         error: SimulationError | None = None
+        result: Any
         try:
             result = run_case(case, decimation=built.decimation, engine=engine, progress=progress)
         except SimulationError as exc:
@@ -255,6 +262,30 @@ def compare(
         }
         cmp.runs.append(ControllerRun(b.name, result, m, error))
     return cmp
+
+
+def _make(baseline: Any, built: Any, twin: Any, tuning: dict[str, dict[str, Any]]) -> Any:
+    try:
+        return baseline.make(built, twin, tuning.get(baseline.name))
+    except TypeError as exc:  # an unknown parameter name in a tuning table
+        import re
+
+        m = re.search(r"keyword argument '(\w+)'", str(exc))
+        what = f"unknown parameter {m.group(1)!r}" if m else "a parameter is not accepted"
+        raise ParameterError(f"tuning.{baseline.name}", what) from None
+    except ParameterError as exc:
+        raise ParameterError(f"tuning.{baseline.name}.{exc.name}", exc.problem) from None
+
+
+def _check_tuning(
+    tuning: dict[str, dict[str, Any]] | None, names: Sequence[str]
+) -> dict[str, dict[str, Any]]:
+    tuning = dict(tuning or {})
+    for k, v in tuning.items():
+        get_baseline(k)
+        if not isinstance(v, dict):
+            raise ParameterError(f"tuning.{k}", "give a table of parameter values")
+    return tuning
 
 
 _WINDOWED = (
@@ -393,13 +424,22 @@ class StudyComparison:
         str
         """
         s = self.summary()
-        head = ["controller", "runs", "stopped", "median d (m)", "p95 d (m)", "median ‖Γτ‖",
-                "median t conv (s)"]
+        head = [
+            "controller",
+            "runs",
+            "stopped",
+            "median d (m)",
+            "p95 d (m)",
+            "median ‖Γτ‖",
+            "median t conv (s)",
+        ]
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for _, r in s.iterrows():
             cells = [r["controller"], str(r["runs"]), str(r["stopped"])]
-            cells += [_cell(r[k]) for k in ("dist_mean_median", "dist_mean_p95",
-                                            "tau_mean_median", "t_conv_median")]
+            cells += [
+                _cell(r[k])
+                for k in ("dist_mean_median", "dist_mean_p95", "tau_mean_median", "t_conv_median")
+            ]
             lines.append("| " + " | ".join(cells) + " |")
         return "\n".join(lines) + "\n"
 
@@ -409,6 +449,7 @@ def compare_study(
     controllers: Sequence[str] | str | None = None,
     *,
     threshold: float = 0.05,
+    tuning: dict[str, dict[str, Any]] | None = None,
     progress: ProgressMeter | None = None,
 ) -> StudyComparison:
     """Run a study's Monte Carlo draws once per controller and compare the distributions.
@@ -424,6 +465,8 @@ def compare_study(
         Default all.
     threshold : float
         Convergence threshold (m).
+    tuning : dict, optional
+        As for :func:`compare`.
     progress : ProgressMeter, optional
         Told the number of runs of each controller's batch.
 
@@ -442,6 +485,7 @@ def compare_study(
         if controllers is None or isinstance(controllers, str)
         else parse_controllers(",".join(controllers))
     )
+    tuning = _check_tuning(tuning, names)
     plan = plan_study(study)
     built = [
         scenario_from_dict(plan.base, r.overrides, source=f"run {r.index}").build()
@@ -460,10 +504,20 @@ def compare_study(
         base = get_baseline(name)
         cases = []
         for b in built:
-            comp, params = base.make(b, twin_of(b))
+            comp, params = _make(base, b, twin_of(b), tuning)
             cases.append(
-                Case(b.vehicle, b.path, params, b.eta0, b.nu0, b.t_final, b.env, b.windows,
-                     b.measurement_model(), comp)
+                Case(
+                    b.vehicle,
+                    b.path,
+                    params,
+                    b.eta0,
+                    b.nu0,
+                    b.t_final,
+                    b.env,
+                    b.windows,
+                    b.measurement_model(),
+                    comp,
+                )
             )
         if progress is not None:
             progress.start(len(cases))
@@ -476,8 +530,15 @@ def compare_study(
             window = _window(b)
             m = _metrics(res, twin_of(b), window, threshold)
             status = "ok" if br.status[k] == "completed" else f"{br.status[k]}: {br.reasons[k]}"
-            rows.append({"run": r.index, **m, "controller": name, "status": status,
-                         "e_p_mean": _paper_e_p(res, window)})
+            rows.append(
+                {
+                    "run": r.index,
+                    **m,
+                    "controller": name,
+                    "status": status,
+                    "e_p_mean": _paper_e_p(res, window),
+                }
+            )
         if progress is not None:
             progress.close()
     cols = ["run", *COLUMNS]

@@ -9,6 +9,9 @@ A comparison is a small TOML file (or a built-in of that form)::
     threshold = 0.05                  # m, distance counted as converged
     [set]                             # overrides of the scenario, as with --set
     "simulation.decimation" = 10
+    [tuning.alos]                     # parameters replacing a controller's tuning rule
+    M_theta = 1.2
+    autopilot = { lam = 2.0 }
 
 ``vfoadr compare NAME`` takes a comparison (built-in name or ``.toml`` file with a ``scenario``
 key) or a plain scenario (then every controller runs, threshold 0.05 m).
@@ -40,12 +43,20 @@ class ComparisonSpec(BaseModel):
     controllers: list[str] | None = None
     threshold: float = Field(0.05, gt=0, allow_inf_nan=False)
     set: dict[str, Any] = Field(default_factory=dict)
+    tuning: dict[str, dict[str, Any]] = Field(default_factory=dict)
 
     @field_validator("controllers")
     @classmethod
     def _known(cls, v: list[str] | None) -> list[str] | None:
         if v is not None:
             parse_controllers(",".join(v))
+        return v
+
+    @field_validator("tuning")
+    @classmethod
+    def _known_tuned(cls, v: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+        for name in v:
+            parse_controllers(name)
         return v
 
 
