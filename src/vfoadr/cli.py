@@ -376,22 +376,16 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     tuning = spec.tuning if spec else None
     cmp = compare(b, names, engine=args.engine, threshold=threshold, tuning=tuning)
     say(f"  ran {len(names)} controllers in {time.perf_counter() - t0:.1f} s")
-    files = write_comparison(cmp, outdir, figures=not args.no_figures)
-    print(cmp.text(), file=out, end="")
+    sc = None
     if study is not None:
         say(f"study {study.study.name}: {study.study.runs} runs per controller ...")
         sc = compare_study(study, names, threshold=threshold, tuning=tuning)
-        from .simulation.results import atomic_write
-
-        for fname, write in (
-            ("compare_study.csv", lambda p: sc.rows.to_csv(p, index=False)),
-            ("compare_study.md", lambda p: Path(p).write_text(sc.markdown(), encoding="utf-8")),
-        ):
-            with atomic_write(outdir / fname) as tmp:
-                write(tmp)
-            files.append(outdir / fname)
-        print("", file=out)
-        print(sc.markdown(), file=out, end="")
+    files = write_comparison(cmp, outdir, figures=not args.no_figures, study=sc)
+    if not args.quiet:
+        print(cmp.text(), file=out, end="")
+        if sc is not None:
+            print("", file=out)
+            print(sc.markdown(), file=out, end="")
     say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
     stopped = [r.name for r in cmp.runs if r.error is not None]
     if stopped:

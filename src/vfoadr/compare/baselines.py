@@ -20,7 +20,8 @@ for every controller; only the controller differs.
 =====================  ===========================================================================
 
 Their tuning for a scenario (:func:`guidance_tuning`) is geometric: the look-ahead distance is a
-quarter of the twin's smallest radius of curvature, at most MSS's 20 m; the crab-angle adaptation
+quarter of the twin's smallest radius of curvature, at most :data:`LOOKAHEAD_TIME` times the
+desired speed (MSS's REMUS demo: 20 m at 1.5 m/s, 13 s) and at most 20 m; the crab-angle adaptation
 is critically damped for the linearised cross-track loop, γ = u_d / (4Δ²); the field gains of the
 GVF are k = 1/Δ; the autopilots follow from the vehicle's inertia and damping
 (:meth:`~vfoadr.core.autopilots.AutopilotParams.for_vehicle` at the desired speed). A comparison
@@ -38,10 +39,12 @@ from ..errors import ParameterError
 
 __all__ = [
     "BASELINES",
+    "LOOKAHEAD_TIME",
     "MEASURED_NU_T_EPS",
     "Baseline",
     "baseline_names",
     "get_baseline",
+    "guidance_tuning",
     "parse_controllers",
 ]
 
@@ -52,6 +55,10 @@ __all__ = [
 #: filter, 0.116 with 50 ms). The ESO's ε̂ has its own lag; this gives the measured one a
 #: comparable one, the scaling filter's T_f of the paper scenario.
 MEASURED_NU_T_EPS = 0.05
+
+#: Longest look-ahead of the guidance baselines, in seconds of travel at the desired speed: the
+#: cross-track error of the linearised LOS loop decays with time constant Δ/u_d.
+LOOKAHEAD_TIME = 5.0
 
 
 @dataclass(frozen=True)
@@ -128,8 +135,8 @@ def guidance_tuning(built: Any, twin: Any) -> dict[str, float]:
     turn = np.linalg.norm(np.diff(t, axis=0), axis=1)[keep] / ds[keep]
     kappa = float(np.max(turn)) if turn.size else 0.0
     rho = 1.0 / kappa if kappa > 1e-9 else float("inf")
-    delta = min(20.0, rho / 4.0)
     u_d = float(built.params.u_d)
+    delta = min(20.0, rho / 4.0, LOOKAHEAD_TIME * u_d)
     # the window must not reach the next turn of a helix: at most Δ, at least a few knots
     window = max(10.0 * twin.max_spacing, min(2.0 * delta, 5.0))
     return {

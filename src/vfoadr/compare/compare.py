@@ -325,48 +325,6 @@ def _paper_e_p(result: Any, window: tuple[float, float]) -> float:
     return float(np.mean(np.linalg.norm(e[sel], axis=1)))
 
 
-def write_comparison(cmp: Comparison, outdir: Any, *, figures: bool = True) -> list[Any]:
-    """Write the table as CSV and Markdown, and the overlay figures, into ``outdir``.
-
-    Parameters
-    ----------
-    cmp : Comparison
-    outdir : path-like
-        Created if missing; every file is written whole or not at all.
-    figures : bool
-        Also draw :data:`vfoadr.compare.plots.COMPARE_FIGURES`.
-
-    Returns
-    -------
-    list of pathlib.Path
-    """
-    from pathlib import Path
-
-    from ..simulation.results import atomic_write
-
-    out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
-    files = []
-    csv = out / "compare.csv"
-    with atomic_write(csv) as tmp:
-        cmp.table().to_csv(tmp, index=False)
-    files.append(csv)
-    md = out / "compare.md"
-    with atomic_write(md) as tmp:
-        head = (
-            f"# {cmp.built.scenario.name}: controllers compared\n\n"
-            f"Window ({cmp.window[0]:g}, {cmp.window[1]:g}] s; converged below "
-            f"{cmp.threshold:g} m; distance to the path by projection onto its parametric twin.\n\n"
-        )
-        Path(tmp).write_text(head + cmp.markdown(), encoding="utf-8")
-    files.append(md)
-    if figures:
-        from .plots import save_comparison_figures
-
-        files += save_comparison_figures(cmp, out)
-    return files
-
-
 @dataclass
 class StudyComparison:
     """Every controller over the runs of one study (the same draws for each controller).
@@ -543,3 +501,66 @@ def compare_study(
             progress.close()
     cols = ["run", *COLUMNS]
     return StudyComparison(study.study.name, names, pd.DataFrame(rows)[cols])
+
+
+def write_comparison(
+    cmp: Comparison,
+    outdir: Any,
+    *,
+    figures: bool = True,
+    study: StudyComparison | None = None,
+) -> list[Any]:
+    """Write the table as CSV and Markdown and the overlay figures into ``outdir``, all or nothing.
+
+    Files: ``compare.csv``, ``compare.md``, the :data:`vfoadr.compare.plots.COMPARE_FIGURES`,
+    ``compare_study.csv`` / ``compare_study.md`` with a study, and the marker file
+    ``vfoadr-run.json``. Everything is written into a temporary sibling folder renamed onto
+    ``outdir`` at the end; an existing ``outdir`` is replaced only if vfoadr wrote it.
+
+    Parameters
+    ----------
+    cmp : Comparison
+    outdir : path-like
+    figures : bool
+        Also draw the overlay figures.
+    study : StudyComparison, optional
+        A study comparison to write beside it.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written (at their final location).
+    """
+    from pathlib import Path
+
+    from ..scenarios.preflight import output_folder
+
+    out = Path(outdir)
+    status = {
+        "comparison": cmp.built.scenario.name,
+        "controllers": [r.name for r in cmp.runs],
+        "stopped": [r.name for r in cmp.runs if r.error is not None],
+    }
+    names = []
+    with output_folder(out, status) as tmp:
+        cmp.table().to_csv(tmp / "compare.csv", index=False)
+        head = (
+            f"# {cmp.built.scenario.name}: controllers compared\n\n"
+            f"Window ({cmp.window[0]:g}, {cmp.window[1]:g}] s; converged below "
+            f"{cmp.threshold:g} m; distance to the path by projection onto its parametric twin.\n\n"
+        )
+        (tmp / "compare.md").write_text(head + cmp.markdown(), encoding="utf-8")
+        names += ["compare.csv", "compare.md"]
+        if figures:
+            from .plots import save_comparison_figures
+
+            names += [p.name for p in save_comparison_figures(cmp, tmp)]
+        if study is not None:
+            study.rows.to_csv(tmp / "compare_study.csv", index=False)
+            (tmp / "compare_study.md").write_text(
+                f"# {study.name}: {len(study.rows) // max(1, len(study.controllers))} runs per "
+                "controller\n\n" + study.markdown(),
+                encoding="utf-8",
+            )
+            names += ["compare_study.csv", "compare_study.md"]
+    return [out / n for n in names]

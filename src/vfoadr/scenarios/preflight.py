@@ -247,3 +247,53 @@ def run_estimate(built: Any) -> RunEstimate:
     from ..core.loop import N_LOG
 
     return estimate_run(built.t_final, built.params.h, built.decimation, N_LOG)
+
+
+class output_folder:
+    """Write a folder of outputs all or nothing: a temporary sibling renamed onto ``outdir``.
+
+    ``with output_folder(out, status) as tmp:`` yields the temporary folder; on success the
+    :data:`MARKER` file (holding ``status`` as JSON) is written and the folder replaces ``out``
+    (which is replaced only if vfoadr wrote it, see :func:`check_output_dir`); on any error the
+    temporary folder is removed and ``out`` stays as it was.
+
+    Parameters
+    ----------
+    outdir : path-like
+    status : dict
+        What the marker file records.
+    """
+
+    def __init__(self, outdir: str | os.PathLike[str], status: dict[str, Any]) -> None:
+        self.out = Path(outdir)
+        self.status = status
+        self.tmp: Path | None = None
+
+    def __enter__(self) -> Path:
+        from ..simulation.results import make_temp_dir
+
+        check_output_dir(self.out)
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        self.tmp = Path(make_temp_dir(prefix=f".{self.out.name}.", dir=self.out.parent))
+        return self.tmp
+
+    def __exit__(self, kind: Any, value: Any, tb: Any) -> None:
+        import json
+        import shutil
+
+        assert self.tmp is not None
+        if kind is not None:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            return
+        try:
+            (self.tmp / MARKER).write_text(json.dumps(self.status, indent=2) + "\n", "utf-8")
+            if self.out.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.old.", dir=self.out.parent))
+                os.replace(self.out, old / "x")
+                os.replace(self.tmp, self.out)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.replace(self.tmp, self.out)
+        except BaseException:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            raise
