@@ -105,7 +105,7 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
 def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .progress import TqdmProgress
     from .scenarios import load_scenario, parse_overrides, run_scenario, write_outputs
-    from .scenarios.preflight import check_output_dir, check_size, run_estimate
+    from .scenarios.preflight import check_output_dir, check_output_file, check_size, run_estimate
     from .scenarios.runner import choose_engine
 
     scenario = load_scenario(args.scenario, parse_overrides(args.set or []))
@@ -116,6 +116,11 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     est = run_estimate(b)
     check_size(est, allow_large=args.allow_large)
     replacing = check_output_dir(outdir)
+    if args.mcap:
+        from .robot.mcap_log import require_mcap
+
+        check_output_file(args.mcap, what="--mcap")
+        require_mcap()
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
     say(
         f"scenario {scenario.name}: {b.vehicle.name} on {b.path.name}, "
@@ -157,6 +162,10 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             file=out,
         )
     say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
+    if args.mcap:
+        from .robot.mcap_log import write_run_mcap
+
+        say(f"wrote {write_run_mcap(run, args.mcap)}")
     if run.error is not None:
         print(f"vfoadr: run stopped: {run.error}", file=err)
         return 1
@@ -381,6 +390,11 @@ def _parser() -> argparse.ArgumentParser:
         help="run even when the size estimate (memory, steps) is above this machine's limits",
     )
     r.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    r.add_argument(
+        "--mcap",
+        metavar="FILE",
+        help="also write the run as MCAP (ROS 2 messages, for Foxglove and ros2 bag)",
+    )
     r.set_defaults(func=_cmd_run)
 
     c = sub.add_parser(
@@ -454,6 +468,11 @@ def _parser() -> argparse.ArgumentParser:
 
     ls = sub.add_parser("list", help="list built-in scenarios, vehicles and paths")
     ls.set_defaults(func=_cmd_list)
+
+    # the robot face: vfoadr node, sim-node, sil (vfoadr.robot.cli)
+    from .robot.cli import add_parsers as add_robot_parsers
+
+    add_robot_parsers(sub)
     return p
 
 

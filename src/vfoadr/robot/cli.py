@@ -1,0 +1,304 @@
+"""The ``vfoadr node``, ``vfoadr sim-node`` and ``vfoadr sil`` subcommands (thin, over the library).
+
+:mod:`vfoadr.cli` calls :func:`add_parsers`; every command checks its input (topics, frames,
+files) before it touches DDS, so bad input is one line and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import signal
+import threading
+from typing import Any, TextIO
+
+__all__ = ["add_parsers", "settings_from_args"]
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", help="built-in scenario name (vfoadr list) or a TOML file")
+    p.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", help="override a scenario key (repeatable)"
+    )
+    p.add_argument("--pose-topic", default="/vfoadr/odom", help="measurements (default %(default)s)")
+    p.add_argument("--wrench-topic", default="/vfoadr/wrench", help="commands (default %(default)s)")
+    p.add_argument(
+        "--input",
+        choices=["odometry", "pose"],
+        default="odometry",
+        help="nav_msgs/Odometry (default) or geometry_msgs/PoseStamped measurements",
+    )
+    p.add_argument(
+        "--frames",
+        choices=["enu", "ned"],
+        default="enu",
+        help="enu (default): ROS REP 103 ENU world, FLU body; ned: messages in NED / FRD",
+    )
+    p.add_argument("--world-frame", default="map", help="world frame id (default %(default)s)")
+    p.add_argument("--body-frame", default="base_link", help="body frame id (default %(default)s)")
+    p.add_argument(
+        "--domain", type=int, default=None, help="DDS domain id (default ROS_DOMAIN_ID or 0)"
+    )
+    p.add_argument(
+        "--dds",
+        choices=["loopback", "system"],
+        default="loopback",
+        help="loopback (default): this machine only (a CYCLONEDDS_URI in the environment "
+        "wins); system: Cyclone DDS's own configuration, for a vehicle's network",
+    )
+    p.add_argument("-q", "--quiet", action="store_true", help="no status lines")
+
+
+def add_parsers(sub: Any) -> None:
+    """Add ``node``, ``sim-node`` and ``sil`` to the ``vfoadr`` subparsers."""
+    n = sub.add_parser("node", help="run the controller as a ROS 2-compatible DDS node")
+    _common(n)
+    n.add_argument(
+        "--timeout",
+        type=float,
+        default=0.5,
+        help="seconds without a good measurement before the command falls to zero (default 0.5)",
+    )
+    n.add_argument(
+        "--best-effort",
+        action="store_true",
+        help="subscribe best-effort (to a sensor-data publisher)",
+    )
+    n.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
+    n.add_argument("--mcap", metavar="FILE", help="log measurements and commands to MCAP")
+    n.set_defaults(func=cmd_node)
+
+    s = sub.add_parser("sim-node", help="run the scenario's vehicle as a DDS node (SIL)")
+    _common(s)
+    s.add_argument(
+        "--mode",
+        choices=["lockstep", "realtime"],
+        default="lockstep",
+        help="lockstep (default): wait for the command of each sample; realtime: step every h",
+    )
+    s.add_argument("--wait", type=float, default=30.0, help="seconds to wait for the node")
+    s.add_argument("--result", metavar="FILE", help="write the trajectory as NetCDF")
+    s.add_argument("--mcap", metavar="FILE", help="write the trajectory as MCAP")
+    s.set_defaults(func=cmd_sim_node)
+
+    sil = sub.add_parser(
+        "sil", help="software-in-the-loop: node and vehicle as two processes, vs in-process"
+    )
+    _common(sil)
+    sil.add_argument("--mode", choices=["lockstep", "realtime"], default="lockstep")
+    sil.add_argument(
+        "--tolerance",
+        type=float,
+        default=1e-6,
+        help="largest position difference from the in-process run, m (default 1e-6; lockstep)",
+    )
+    sil.set_defaults(func=cmd_sil)
+
+
+def settings_from_args(args: argparse.Namespace) -> Any:
+    """The :class:`vfoadr.robot.dds.DdsSettings` of the command-line options (validated)."""
+    from .dds import DdsSettings
+    from .frames import Frames
+
+    return DdsSettings(
+        pose_topic=args.pose_topic,
+        wrench_topic=args.wrench_topic,
+        input=args.input,
+        frames=Frames(args.frames, args.world_frame, args.body_frame),
+        best_effort_input=bool(getattr(args, "best_effort", False)),
+        domain_id=args.domain,
+        dds=args.dds,
+    )
+
+
+def _load(args: argparse.Namespace) -> tuple[Any, Any]:
+    from ..scenarios import load_scenario, parse_overrides
+
+    scenario = load_scenario(args.scenario, parse_overrides(args.set or []))
+    return scenario, scenario.build()
+
+
+def _logger(quiet: bool, err: TextIO) -> logging.Logger:
+    log = logging.getLogger("vfoadr.robot")
+    log.handlers[:] = []
+    if not quiet:
+        h = logging.StreamHandler(err)
+        h.setFormatter(logging.Formatter("vfoadr node: %(message)s"))
+        log.addHandler(h)
+    log.setLevel(logging.WARNING if not quiet else logging.CRITICAL)
+    log.propagate = False
+    return log
+
+
+def _check_file(path: str | None, what: str) -> None:
+    if path:
+        from ..scenarios.preflight import check_output_file
+
+        check_output_file(path, what=what)
+
+
+class _Interrupt:
+    """SIGINT sets the event (and a second one raises KeyboardInterrupt as usual)."""
+
+    def __init__(self, stop: threading.Event) -> None:
+        self.stop = stop
+
+    def __enter__(self) -> _Interrupt:
+        def handler(signum: int, frame: Any) -> None:
+            if self.stop.is_set():
+                raise KeyboardInterrupt
+            self.stop.set()
+
+        self.old = signal.signal(signal.SIGINT, handler)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        signal.signal(signal.SIGINT, self.old)
+
+
+def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``vfoadr node``: the controller on DDS until SIGINT (or ``--duration``)."""
+    from .dds import require_cyclonedds, run_controller
+    from .node import ControllerNode
+
+    settings = settings_from_args(args)
+    _check_file(args.mcap, "--mcap")
+    _, built = _load(args)
+    require_cyclonedds()
+    log = _logger(args.quiet, err)
+    node = ControllerNode.from_built(built, timeout=args.timeout, logger=log)
+    node.prepare()
+    mcap = None
+    if args.mcap:
+        from ..engine import CLOSED_LOOP_SIGNALS
+        from .mcap_log import McapLog
+
+        mcap = McapLog(
+            args.mcap,
+            CLOSED_LOOP_SIGNALS,
+            metadata={"scenario": built.scenario.name, "h": built.params.h, "source": "node"},
+        )
+    names = [s.name for s in _controller_signals()]
+    sizes = [s.size for s in _controller_signals()]
+
+    def on_command(sample: Any, cmd: Any) -> None:
+        if mcap is None or sample is None or cmd.logged is None:
+            return
+        sig, col = {}, 0
+        for name, size in zip(names, sizes, strict=True):
+            sig[name] = cmd.logged[col : col + size]
+            col += size
+        mcap.sample(cmd.stamp_ns, sample.eta, sample.nu, sig)
+
+    if not args.quiet:
+        print(f"vfoadr node: {built.scenario.name} ready; {settings.describe()}", file=err)
+    stop = threading.Event()
+    ok = False
+    try:
+        with _Interrupt(stop):
+            stats = run_controller(node, settings, stop, duration=args.duration, on_command=on_command)
+        ok = True
+    finally:
+        if mcap is not None:
+            mcap.close(ok=ok)
+    print(json.dumps(stats), file=out, flush=True)
+    return 0
+
+
+def _controller_signals() -> tuple[Any, ...]:  # noqa: N802
+    """The signals of a controller output's logged head (those after η and ν)."""
+    from ..engine import CLOSED_LOOP_SIGNALS
+
+    return tuple(s for s in CLOSED_LOOP_SIGNALS if s.name not in ("eta", "nu"))
+
+
+def cmd_sim_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``vfoadr sim-node``: the scenario's vehicle on DDS to its horizon."""
+    import numpy as np
+
+    from .dds import require_cyclonedds, run_sim
+    from .sil import final_position_error
+    from .sim_node import SimVehicle
+
+    settings = settings_from_args(args)
+    _check_file(args.result, "--result")
+    _check_file(args.mcap, "--mcap")
+    if args.mcap:
+        from .mcap_log import require_mcap
+
+        require_mcap()
+    _, built = _load(args)
+    require_cyclonedds()
+    sim = SimVehicle(built)
+    if not args.quiet:
+        print(
+            f"vfoadr sim-node: {built.scenario.name}, {sim.n} steps of {sim.h:g} s "
+            f"({args.mode}); {settings.describe()}",
+            file=err,
+        )
+    stop = threading.Event()
+    with _Interrupt(stop):
+        tr = run_sim(sim, settings, mode=args.mode, wait=args.wait, stop=stop)
+    result = sim.result({"transport": args.mode})
+    _write(result, built, args.result, args.mcap)
+    lat = tr["latency_s"]
+    summary = {
+        "steps": tr["steps"],
+        "final_e_p": final_position_error(result, built.path),
+        "latency_median_ms": float(np.median(lat) * 1e3) if len(lat) else None,
+        "resent": tr["resent"],
+        "late": tr["late"],
+        "wall_s": tr["wall_s"],
+        "stopped": sim.error,
+    }
+    print(json.dumps(summary), file=out)
+    return 1 if sim.error is not None or stop.is_set() else 0
+
+
+def _write(result: Any, built: Any, nc: str | None, mcap: str | None) -> None:
+    if nc:
+        result.to_netcdf(nc)
+    if mcap:
+        from .mcap_log import reference_points, write_result_mcap
+
+        write_result_mcap(result, mcap, reference=reference_points(built))
+
+
+def cmd_sil(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``vfoadr sil``: node and vehicle as two processes, compared with the in-process run."""
+    import numpy as np
+
+    from .dds import require_cyclonedds
+    from .sil import run_sil
+
+    settings = settings_from_args(args)
+    scenario, _ = _load(args)
+    require_cyclonedds()
+    if not args.quiet:
+        print(f"vfoadr sil: {scenario.name} ({args.mode}); {settings.describe()}", file=err)
+    o = run_sil(scenario, str(args.scenario), list(args.set or []), settings, mode=args.mode)
+    lat = o.transport["latency_s"]
+    c = o.comparison
+    lines = [
+        f"steps                        {o.transport['steps']}",
+        f"final ‖e_p‖ (SIL)            {o.final_e_p:.4g}",
+        f"max |Δp| vs in-process (m)   {c['position_m']:.3g}",
+        f"max |Δη| attitude (rad)      {c['attitude_rad']:.3g}",
+        f"max |Δτ|                     {c['tau']:.3g}",
+        f"latency median / p99 (ms)    {np.median(lat) * 1e3:.3f} / "
+        f"{np.percentile(lat, 99) * 1e3:.3f}"
+        if len(lat)
+        else "latency                      -",
+        f"resent / late                {o.transport['resent']} / {o.transport['late']}",
+        f"node                         {o.node_stats}",
+    ]
+    print("\n".join(lines), file=out)
+    if args.mode == "lockstep" and c["position_m"] > args.tolerance:
+        print(
+            f"vfoadr: the SIL trajectory is {c['position_m']:.3g} m off the in-process run "
+            f"(tolerance {args.tolerance:g} m)",
+            file=err,
+        )
+        return 1
+    return 0

@@ -1,0 +1,330 @@
+"""The controller node's core, free of any transport: a measurement in, a command out.
+
+:class:`ControllerNode` wraps :class:`vfoadr.control.VfoAdrController` (the compiled step) with
+what a real-time loop needs around it:
+
+* one controller step per accepted measurement, at the controller time
+  ``t = (stamp − stamp₀) / 10⁹`` of its timestamp (the first accepted one is t = 0, where the
+  controller state is initialised from it, as in the simulation loop);
+* a measurement with a non-finite number (or a zero quaternion) is **rejected**: logged, the
+  controller not stepped, the command in force answered again under the new timestamp (held);
+* a **duplicate** timestamp (a resent sample) is answered with the command of that sample, the
+  controller not stepped; an **out-of-order** (older) timestamp is dropped without an answer;
+* when no good measurement has come for ``timeout`` seconds of the node's clock, the command
+  falls to **zero** (reported once, and answered by :meth:`ControllerNode.poll` as long as it
+  lasts); the next good measurement resumes control (reported).
+
+The controller assumes samples ``h`` apart (its ESO and filters integrate with the scenario's
+``h``); intervals more than 50 % off ``h`` are counted in :attr:`ControllerNode.stats`.
+
+Actuator set-points (hook)
+--------------------------
+A vehicle driven by actuators rather than by generalised forces needs an allocation τ → set-points.
+No actuated vehicle exists in vfoadr yet; :class:`ActuatorAllocator` is the hook for it: give one
+to :class:`ControllerNode` and every command carries ``actuators`` (its set-points), which the
+DDS transport publishes as ``std_msgs/Float64MultiArray`` on the actuator topic.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import ParameterError, SimulationError
+
+__all__ = ["ActuatorAllocator", "Command", "ControllerNode", "Sample"]
+
+Array = NDArray[np.float64]
+LOG = logging.getLogger("vfoadr.robot")
+
+#: Rejections of each kind logged one by one before they are only counted.
+LOG_FIRST = 5
+
+
+@dataclass(frozen=True)
+class Sample:
+    """A pose measurement as the node's core takes it.
+
+    Attributes
+    ----------
+    stamp_ns : int
+        Measurement time (ns), from the message header.
+    eta : ndarray, shape (6,)
+        Measured configuration in vfoadr's frames (NED position, ZYX Euler angles of FRD).
+    nu : ndarray, shape (6,) or None
+        Body velocity (FRD) when the message carries one (logged only: the controller is
+        output-feedback).
+    """
+
+    stamp_ns: int
+    eta: Array
+    nu: Array | None = None
+
+
+@dataclass(frozen=True)
+class Command:
+    """The node's answer.
+
+    Attributes
+    ----------
+    stamp_ns : int
+        The timestamp of the measurement it answers (or, for a timeout command, the last
+        measurement's plus the time elapsed since).
+    tau : ndarray, shape (6,)
+        Generalised forces Γτ in FRD (X, Y, Z, K, M, N).
+    status : str
+        ``ok`` (a controller step), ``held`` (a rejected measurement: the command in force),
+        ``duplicate`` (a resent measurement), ``timeout`` (zero command) or ``failed`` (the
+        controller returned a non-finite command: zero).
+    t : float
+        Controller time of the answer (s).
+    logged : ndarray or None
+        The logged head of the controller output (the signals after η, ν of
+        :data:`vfoadr.engine.CLOSED_LOOP_SIGNALS`) for a controller step.
+    actuators : ndarray or None
+        Actuator set-points from the :class:`ActuatorAllocator`, when there is one.
+    """
+
+    stamp_ns: int
+    tau: Array
+    status: str
+    t: float
+    logged: Array | None = None
+    actuators: Array | None = None
+
+
+class ActuatorAllocator(Protocol):
+    """The hook for actuated vehicles: generalised forces to actuator set-points."""
+
+    names: tuple[str, ...]
+
+    def allocate(self, tau: Array) -> Array:
+        """Set-points (len(names),) realising the generalised forces τ (6,) (FRD)."""
+        ...
+
+
+@dataclass
+class NodeStats:
+    """Counters of a node's life (reported at its end)."""
+
+    received: int = 0
+    steps: int = 0
+    rejected_nonfinite: int = 0
+    duplicates: int = 0
+    out_of_order: int = 0
+    timeouts: int = 0
+    failed: int = 0
+    irregular_intervals: int = 0
+    intervals: list[float] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The counters (and the interval statistics) as plain numbers."""
+        d = {k: v for k, v in self.__dict__.items() if k != "intervals"}
+        if self.intervals:
+            a = np.asarray(self.intervals)
+            d["interval_mean_s"] = float(a.mean())
+            d["interval_std_s"] = float(a.std())
+        return d
+
+
+class ControllerNode:
+    """The transport-agnostic controller node (see the module notes).
+
+    Parameters
+    ----------
+    params : ControllerParams
+        Gains and settings; ``params.h`` is the expected sample period.
+    path : Path
+        Path to follow.
+    gamma : array_like, shape (6,)
+        Diagonal of the vehicle's Γ.
+    timeout : float
+        Seconds without a good measurement before the command falls to zero (> 0).
+    actuators : ActuatorAllocator, optional
+        Allocation to actuator set-points (the hook for actuated vehicles).
+    clock : callable, optional
+        Monotonic clock in seconds (default :func:`time.monotonic`; tests pass their own).
+    logger : logging.Logger, optional
+    """
+
+    def __init__(
+        self,
+        params: Any,
+        path: Any,
+        gamma: ArrayLike,
+        *,
+        timeout: float = 0.5,
+        actuators: ActuatorAllocator | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        logger: logging.Logger = LOG,
+    ) -> None:
+        if not (isinstance(timeout, int | float) and math.isfinite(timeout) and timeout > 0):
+            raise ParameterError("timeout", f"must be a positive number of seconds, got {timeout}")
+        self.params, self.path = params, path
+        self.gamma = np.asarray(gamma, dtype=float).reshape(6)
+        self.h = float(params.h)
+        self.timeout = float(timeout)
+        self.actuators = actuators
+        self.clock = clock
+        self.log = logger
+        self.stats = NodeStats()
+        self._ctrl: Any = None
+        self._stamp0: int | None = None
+        self._last_stamp: int | None = None
+        self._last_rx: float | None = None
+        self._last: Command | None = None
+        self._timed_out = False
+
+    @classmethod
+    def from_built(cls, built: Any, **kwargs: Any) -> ControllerNode:
+        """A node for a built scenario (:meth:`vfoadr.scenarios.Scenario.build`).
+
+        Parameters
+        ----------
+        built : BuiltScenario
+        **kwargs
+            As for :class:`ControllerNode`.
+
+        Returns
+        -------
+        ControllerNode
+        """
+        return cls(built.params, built.path, built.vehicle.gamma, **kwargs)
+
+    def prepare(self) -> None:
+        """Compile (or load from the cache) the controller's step now, not on the first sample."""
+        from ..control.controller import VfoAdrController
+
+        eta = np.zeros(6)
+        VfoAdrController(self.params, self.path, self.gamma, eta).update(eta, 0.0)
+
+    @property
+    def status(self) -> str:
+        """``waiting`` (nothing yet), ``timeout`` (zero command) or ``ok``."""
+        if self._last is None:
+            return "waiting"
+        return "timeout" if self._timed_out else "ok"
+
+    @property
+    def last(self) -> Command | None:
+        """The last command answered."""
+        return self._last
+
+    def _warn(self, kind: str, count: int, message: str) -> None:
+        if count <= LOG_FIRST:
+            self.log.warning(message + ("" if count < LOG_FIRST else " (further ones counted)"))
+
+    def _answer(self, stamp_ns: int, status: str, tau: Array) -> Command:
+        t = (stamp_ns - (self._stamp0 or 0)) / 1e9
+        act = None if self.actuators is None else np.asarray(self.actuators.allocate(tau), float)
+        return Command(stamp_ns, tau, status, t, None, act)
+
+    def on_sample(self, sample: Sample) -> Command | None:
+        """Take one measurement; the command to publish, or None (nothing to answer).
+
+        Parameters
+        ----------
+        sample : Sample
+
+        Returns
+        -------
+        Command or None
+            None before the first good measurement when this one is rejected, and for an
+            out-of-order timestamp.
+        """
+        st = self.stats
+        st.received += 1
+        stamp = int(sample.stamp_ns)
+        eta = np.asarray(sample.eta, dtype=float).reshape(6)
+        finite = bool(np.all(np.isfinite(eta))) and (
+            sample.nu is None or bool(np.all(np.isfinite(sample.nu)))
+        )
+        if not finite:
+            st.rejected_nonfinite += 1
+            self._warn(
+                "nan",
+                st.rejected_nonfinite,
+                f"measurement at stamp {stamp} ns rejected: a non-finite number; "
+                "the last good command is held",
+            )
+            if self._last is None:
+                return None
+            held = self._answer(stamp, "held", self._last.tau.copy())
+            return held
+        if self._last_stamp is not None and stamp <= self._last_stamp:
+            if stamp == self._last_stamp and self._last is not None:
+                st.duplicates += 1
+                self._warn("dup", st.duplicates, f"duplicate stamp {stamp} ns: command resent")
+                return Command(
+                    stamp, self._last.tau.copy(), "duplicate", self._last.t, None, None
+                )
+            st.out_of_order += 1
+            self._warn(
+                "ooo",
+                st.out_of_order,
+                f"out-of-order stamp {stamp} ns (last {self._last_stamp} ns) dropped",
+            )
+            return None
+        now = self.clock()
+        if self._timed_out:
+            self.log.warning(f"measurements resumed at stamp {stamp} ns: control resumes")
+            self._timed_out = False
+        if self._last_stamp is not None:
+            dt = (stamp - self._last_stamp) / 1e9
+            st.intervals.append(dt)
+            if abs(dt - self.h) > 0.5 * self.h:
+                st.irregular_intervals += 1
+        if self._ctrl is None:
+            from ..control.controller import VfoAdrController
+
+            self._stamp0 = stamp
+            self._ctrl = VfoAdrController(self.params, self.path, self.gamma, eta)
+        self._last_stamp, self._last_rx = stamp, now
+        t = (stamp - (self._stamp0 or 0)) / 1e9
+        try:
+            tau = self._ctrl.update(eta, t)
+            status = "ok"
+        except SimulationError as exc:
+            st.failed += 1
+            self._warn("fail", st.failed, f"controller failed at t = {t:g} s: {exc}; zero command")
+            tau, status = np.zeros(6), "failed"
+        from ..core.vfo_adr import LOGGED
+
+        logged = np.array(self._ctrl._out[:LOGGED]) if status == "ok" else None
+        act = None if self.actuators is None else np.asarray(self.actuators.allocate(tau), float)
+        st.steps += 1
+        self._last = Command(stamp, tau, status, t, logged, act)
+        return self._last
+
+    def poll(self) -> Command | None:
+        """The watchdog: a zero command while no good measurement came for ``timeout`` s.
+
+        Call it periodically (the DDS transport does, every ``timeout / 5``).
+
+        Returns
+        -------
+        Command or None
+            A ``timeout`` command (zero) while the measurements are stale, else None.
+        """
+        if self._last_rx is None or self._last_stamp is None:
+            return None
+        elapsed = self.clock() - self._last_rx
+        if elapsed <= self.timeout:
+            return None
+        if not self._timed_out:
+            self._timed_out = True
+            self.stats.timeouts += 1
+            self.log.warning(
+                f"no good measurement for {elapsed:.3g} s (timeout {self.timeout:g} s): "
+                "zero command"
+            )
+        zero = self._answer(self._last_stamp + round(elapsed * 1e9), "timeout", np.zeros(6))
+        self._last = Command(zero.stamp_ns, zero.tau, "timeout", self._last.t if self._last else 0.0)
+        return zero

@@ -1,0 +1,124 @@
+"""The simulated vehicle of software-in-the-loop runs, free of any transport.
+
+:class:`SimVehicle` is the plant of a scenario stepped one command at a time: it measures
+sample k (the scenario's sensor model on the true state, stamped ``t_k = k h``), takes the
+command answering it, and advances the plant from t_k to t_k + h with the project's RK4 step
+(:class:`vfoadr.simulation.integrators.Plant`), the command held. In lock-step (one command per
+sample, matched by timestamp) this is the step order of the in-process loop
+(:mod:`vfoadr.core.loop`), so a software-in-the-loop run reproduces the in-process run up to the
+rounding of the frame conversions and of the timestamps.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..core import rigid_body, sensor
+from ..core.status import STATUS_NAMES, STATUS_OK, state_status, stop_message
+from ..simulation.integrators import Plant
+from ..simulation.results import ETA, NU, TAU, SimulationResult
+from .node import Sample
+
+__all__ = ["SimVehicle"]
+
+Array = NDArray[np.float64]
+
+
+class SimVehicle:
+    """A scenario's plant and sensor, stepped one command at a time.
+
+    Parameters
+    ----------
+    built : BuiltScenario
+        The scenario (vehicle, environment, initial state, h, horizon, sensor, decimation).
+    """
+
+    def __init__(self, built: Any) -> None:
+        self.built = built
+        self.h = float(built.params.h)
+        self.n = int(round(built.t_final / self.h))
+        self.plant = Plant(built.vehicle, built.env, self.h, float(built.t_final))
+        self.x = np.zeros(rigid_body.NX)
+        self.x[:6] = built.eta0
+        self.x[6:12] = built.nu0
+        self._Ps = sensor.pack(built.measurement_model())
+        self._ss = np.zeros(sensor.STATE.size)
+        sensor.init(self._Ps, self.x, self._ss)
+        self.k = 0
+        self.error: str | None = None
+        self._rows: list[Array] = []
+        self._dec = max(1, int(built.decimation))
+
+    @property
+    def done(self) -> bool:
+        """Whether the horizon is reached (the last sample answered) or the run stopped."""
+        return self.k > self.n or self.error is not None
+
+    def stamp_ns(self, k: int | None = None) -> int:
+        """Timestamp (ns) of sample k (default the current one): round(k h 10⁹)."""
+        return int(round((self.k if k is None else k) * self.h * 1e9))
+
+    def measure(self) -> Sample:
+        """Sample k: the measured η (scenario's sensor), the true ν, stamped k h."""
+        eta = np.zeros(6)
+        sensor.measure(self._Ps, self.k, self.k * self.h, self.x, self._ss, eta)
+        return Sample(self.stamp_ns(), eta, self.x[6:12].copy())
+
+    def apply(self, tau: ArrayLike) -> None:
+        """Log sample k with the command answering it, then advance the plant to t_{k+1}.
+
+        Parameters
+        ----------
+        tau : array_like, shape (6,)
+            Γτ (FRD), held over the step.
+        """
+        u = np.asarray(tau, dtype=float).reshape(6)
+        k, t = self.k, self.k * self.h
+        if k % self._dec == 0 or k == self.n:
+            self._rows.append(np.concatenate([self.x[:12], u, [t]]))
+        self.k += 1
+        if k == self.n:
+            return
+        self.plant.hold(t, self.x)
+        self.plant.step(t, self.x, u, self.h)
+        status = state_status(self.x)
+        if status != STATUS_OK:
+            self.error = stop_message(STATUS_NAMES[status], t + self.h)
+
+    def result(self, attrs: dict[str, Any] | None = None) -> SimulationResult:
+        """The logged samples (every ``decimation``-th and the last) as a result.
+
+        Parameters
+        ----------
+        attrs : dict, optional
+            Extra metadata.
+
+        Returns
+        -------
+        SimulationResult
+            Signals ``eta``, ``nu`` (true state) and ``tau`` (the commands received).
+        """
+        data = np.array(self._rows) if self._rows else np.zeros((0, 19))
+        b = self.built
+        meta: dict[str, Any] = {
+            "vehicle": b.vehicle.name,
+            "path": getattr(b.path, "name", type(b.path).__name__),
+            "h": self.h,
+            "t_final": float(b.t_final),
+            "integrator": "rk4",
+            "engine": "sil",
+            "status": "completed" if self.error is None and self.k > self.n else "stopped",
+            "scenario": b.scenario.name,
+        }
+        if self.error is not None:
+            meta["stop_reason"] = self.error
+        meta.update(attrs or {})
+        return SimulationResult(
+            data[:, 18],
+            {"eta": data[:, :6], "nu": data[:, 6:12], "tau": data[:, 12:18]},
+            {"eta": ETA, "nu": NU, "tau": TAU},
+            meta,
+        )
