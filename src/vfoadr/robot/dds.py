@@ -219,20 +219,25 @@ class _Bus:
             _DOMAINS[settings.domain] = Domain(settings.domain, LOOPBACK_XML)
         self.dp = DomainParticipant(settings.domain)
         self._duration = duration
+        # XCDR1 (the "CDR v0" of the policy) only: the encoding ROS 2 sends and expects
+        xcdr1 = Policy.DataRepresentation(use_cdrv0_representation=True)
         self._reliable = Qos(
             Policy.Reliability.Reliable(duration(milliseconds=100)),
             Policy.History.KeepLast(10),
             Policy.Durability.Volatile,
+            xcdr1,
         )
         self._best_effort = Qos(
             Policy.Reliability.BestEffort,
             Policy.History.KeepLast(10),
             Policy.Durability.Volatile,
+            xcdr1,
         )
         self._latched = Qos(
             Policy.Reliability.Reliable(duration(milliseconds=100)),
             Policy.History.KeepLast(1),
             Policy.Durability.TransientLocal,
+            xcdr1,
         )
         self._topics: dict[str, Any] = {}
         self.waitset = WaitSet(self.dp)

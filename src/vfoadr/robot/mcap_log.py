@@ -43,7 +43,14 @@ from ..simulation.results import Signal, SimulationResult, atomic_write
 from .dds import RobotError
 from .frames import Frames
 
-__all__ = ["MSGDEFS", "McapLog", "read_mcap_signals", "reference_points", "write_result_mcap"]
+__all__ = [
+    "MSGDEFS",
+    "McapLog",
+    "read_mcap_signals",
+    "reference_points",
+    "write_result_mcap",
+    "write_run_mcap",
+]
 
 Array = NDArray[np.float64]
 
@@ -363,16 +370,19 @@ def read_mcap_signals(path: str | os.PathLike[str]) -> dict[str, tuple[Array, Ar
     dict
     """
     require_mcap()
-    from mcap_ros2.reader import read_ros2_messages
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
 
     rows: dict[str, tuple[list[float], list[list[float]]]] = {}
-    for m in read_ros2_messages(str(path)):
-        if m.schema is None or m.schema.name != "std_msgs/Float64MultiArray":
-            continue
-        name = m.channel.topic.removeprefix("/vfoadr/signals/")
-        ts, vs = rows.setdefault(name, ([], []))
-        ts.append(m.log_time_ns / 1e9)
-        vs.append(list(m.ros_msg.data))
+    with open(path, "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, msg in reader.iter_decoded_messages():
+            if schema is None or schema.name != "std_msgs/Float64MultiArray":
+                continue
+            name = channel.topic.removeprefix("/vfoadr/signals/")
+            ts, vs = rows.setdefault(name, ([], []))
+            ts.append(message.log_time / 1e9)
+            vs.append(list(msg.data))
     return {k: (np.array(t), np.array(v)) for k, (t, v) in rows.items()}
 
 

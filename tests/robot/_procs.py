@@ -1,0 +1,61 @@
+"""Helpers of the process tests: a free DDS domain per test, spawning and stopping vfoadr."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+_COUNT = [0]
+
+
+def domain() -> int:
+    """A domain id of this test process (the process id spreads concurrent runs apart)."""
+    _COUNT[0] += 1
+    return 20 + (os.getpid() * 7 + _COUNT[0]) % 200
+
+
+def spawn(*args: str) -> subprocess.Popen[str]:
+    """``python -m vfoadr ARGS`` with this environment (PYTHONPATH inherited)."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "vfoadr", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+
+
+def interrupt(proc: subprocess.Popen[str], timeout: float = 15.0) -> tuple[int, str, str]:
+    """SIGINT, then the exit status and output (killed if it does not stop in time)."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, err = proc.communicate(timeout=5)
+        return -9, out, err
+    return proc.returncode, out, err
+
+
+def kill(proc: subprocess.Popen[str]) -> None:
+    """Make sure a child is gone (in ``finally``)."""
+    if proc.poll() is None:
+        proc.kill()
+        try:
+            proc.communicate(timeout=5)
+        except subprocess.TimeoutExpired:  # pragma: no cover
+            pass
+
+
+def wait_for(pred, timeout: float, step: float = 0.01) -> bool:
+    """Poll ``pred()`` until true or ``timeout`` s."""
+    t_end = time.monotonic() + timeout
+    while time.monotonic() < t_end:
+        if pred():
+            return True
+        time.sleep(step)
+    return False

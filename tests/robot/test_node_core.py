@@ -1,0 +1,146 @@
+"""The transport-free controller node: the simulation's numbers, and its rules for bad samples.
+
+Rejections (non-finite numbers), duplicates, out-of-order stamps and the timeout are driven with
+a fake clock, so nothing here waits.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pytest
+
+from vfoadr.errors import ParameterError
+from vfoadr.robot.node import ControllerNode, Sample
+from vfoadr.robot.sim_node import SimVehicle
+from vfoadr.scenarios import load_scenario, parse_overrides, run_scenario
+
+SETS = ["simulation.t_final=1.5", "simulation.decimation=1"]
+
+
+class Clock:
+    def __init__(self) -> None:
+        self.now = 100.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    sc = load_scenario("paper-helix", parse_overrides(SETS))
+    return sc, sc.build()
+
+
+def test_node_and_sim_vehicle_in_lockstep_reproduce_the_in_process_run(scenario):
+    sc, b = scenario
+    ref = run_scenario(sc, built=b).result
+    node = ControllerNode.from_built(b)
+    sim = SimVehicle(b)
+    statuses = set()
+    while not sim.done:
+        cmd = node.on_sample(sim.measure())
+        statuses.add(cmd.status)
+        sim.apply(cmd.tau)
+    res = sim.result()
+    assert statuses == {"ok"} and res.status == "completed"
+    assert np.array_equal(res.t, ref.t)
+    # same compiled step and plant: only t = stamp / 1e9 vs k h may differ by an ulp
+    assert np.allclose(res["eta"], ref["eta"], rtol=0, atol=1e-12)
+    assert np.allclose(res["tau"], ref["tau"], rtol=0, atol=1e-9)
+    assert np.allclose(res["nu"], ref["nu"], rtol=0, atol=1e-12)
+
+
+def _samples(b, n):
+    sim = SimVehicle(b)
+    out = []
+    for _ in range(n):
+        s = sim.measure()
+        out.append(s)
+        sim.apply(np.zeros(6))
+    return out
+
+
+def test_nan_rejected_logged_and_last_good_command_held(scenario, caplog):
+    _, b = scenario
+    clock = Clock()
+    node = ControllerNode.from_built(b, clock=clock)
+    s = _samples(b, 4)
+    assert node.on_sample(Sample(s[0].stamp_ns, np.full(6, np.nan))) is None  # nothing to hold
+    good = node.on_sample(s[0])
+    bad_eta = s[1].eta.copy()
+    bad_eta[2] = np.nan
+    with caplog.at_level(logging.WARNING, logger="vfoadr.robot"):
+        held = node.on_sample(Sample(s[1].stamp_ns, bad_eta, s[1].nu))
+        held_nu = node.on_sample(Sample(s[1].stamp_ns, s[1].eta, np.array([np.inf, 0, 0, 0, 0, 0])))
+    assert "non-finite" in caplog.text
+    assert held.status == held_nu.status == "held"
+    assert held.stamp_ns == s[1].stamp_ns
+    assert np.array_equal(held.tau, good.tau)
+    assert node.stats.rejected_nonfinite == 3 and node.stats.steps == 1
+    # the rejected stamp is not taken: its good resend steps the controller
+    assert node.on_sample(s[1]).status == "ok" and node.stats.steps == 2
+
+
+def test_duplicates_resent_out_of_order_dropped(scenario):
+    _, b = scenario
+    node = ControllerNode.from_built(b, clock=Clock())
+    s = _samples(b, 4)
+    node.on_sample(s[0])
+    c2 = node.on_sample(s[2])
+    dup = node.on_sample(s[2])
+    assert dup.status == "duplicate" and np.array_equal(dup.tau, c2.tau)
+    assert node.on_sample(s[1]) is None  # older than the last: no answer
+    assert node.stats.duplicates == 1 and node.stats.out_of_order == 1
+    assert node.stats.steps == 2
+    assert node.stats.irregular_intervals == 1  # s0 → s2 is 2 h
+
+
+def test_timeout_zero_command_then_resume(scenario, caplog):
+    _, b = scenario
+    clock = Clock()
+    node = ControllerNode.from_built(b, timeout=0.5, clock=clock)
+    s = _samples(b, 1600)
+    for smp in s[:1200]:  # past t_off = 1 s: the command is not zero
+        last = node.on_sample(smp)
+    assert np.any(last.tau != 0)
+    clock.now += 0.4
+    assert node.poll() is None and node.status == "ok"  # held, within the timeout
+    clock.now += 0.2
+    with caplog.at_level(logging.WARNING, logger="vfoadr.robot"):
+        z = node.poll()
+        z2 = node.poll()
+    assert z.status == "timeout" and np.array_equal(z.tau, np.zeros(6))
+    assert z2.status == "timeout" and node.stats.timeouts == 1  # reported once
+    assert z.stamp_ns == s[1199].stamp_ns + round(0.6 * 1e9)
+    assert "zero command" in caplog.text and node.status == "timeout"
+    # a NaN while timed out holds the command in force: zero
+    held = node.on_sample(Sample(s[1200].stamp_ns, np.full(6, np.nan)))
+    assert np.array_equal(held.tau, np.zeros(6))
+    with caplog.at_level(logging.WARNING, logger="vfoadr.robot"):
+        back = node.on_sample(s[1200])
+    assert back.status == "ok" and node.status == "ok" and "resumed" in caplog.text
+    assert np.any(back.tau != 0)
+
+
+def test_bad_timeout_refused(scenario):
+    _, b = scenario
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ParameterError, match="timeout"):
+            ControllerNode.from_built(b, timeout=bad)
+
+
+class Allocator:
+    names = ("a", "b")
+
+    def allocate(self, tau):
+        return np.array([tau[0], tau[5]])
+
+
+def test_actuator_hook_carries_set_points(scenario):
+    _, b = scenario
+    node = ControllerNode.from_built(b, actuators=Allocator(), clock=Clock())
+    s = _samples(b, 2)
+    c = node.on_sample(s[0])
+    assert np.array_equal(c.actuators, [c.tau[0], c.tau[5]])
