@@ -37,9 +37,7 @@ def quat_matrix(q):
     )
 
 
-angles = st.tuples(
-    st.floats(-3.1, 3.1), st.floats(-1.5, 1.5), st.floats(-3.1, 3.1)
-)
+angles = st.tuples(st.floats(-3.1, 3.1), st.floats(-1.5, 1.5), st.floats(-3.1, 3.1))
 
 
 @settings(max_examples=60, deadline=None)
@@ -78,7 +76,9 @@ def test_level_vehicle_heading_north_and_east():
     for yaw_enu in (-2.0, 0.3, 1.2):
         q = [0, 0, math.sin(yaw_enu / 2), math.cos(yaw_enu / 2)]
         psi = fr.eta_from_pose([0, 0, 0], q)[5]
-        assert math.isclose(math.remainder(psi - (math.pi / 2 - yaw_enu), 2 * math.pi), 0, abs_tol=1e-12)
+        assert math.isclose(
+            math.remainder(psi - (math.pi / 2 - yaw_enu), 2 * math.pi), 0, abs_tol=1e-12
+        )
 
 
 def test_body_and_world_vectors_and_ned_passthrough():

@@ -1,4 +1,4 @@
-"""``vfoadr run --mcap``: the MCAP file reads back (with the ``mcap`` reader) to the run's signals."""
+"""``vfoadr run --mcap``: the MCAP file reads back (``mcap`` reader) to the run's signals."""
 
 from __future__ import annotations
 
@@ -53,9 +53,13 @@ def test_run_writes_an_mcap_that_reads_back_to_the_same_signals(tmp_path, capsys
         [
             fr.eta_from_pose(
                 [o.pose.pose.position.x, o.pose.pose.position.y, o.pose.pose.position.z],
-                [o.pose.pose.orientation.x, o.pose.pose.orientation.y,
-                 o.pose.pose.orientation.z, o.pose.pose.orientation.w],
-            )  # fmt: skip
+                [
+                    o.pose.pose.orientation.x,
+                    o.pose.pose.orientation.y,
+                    o.pose.pose.orientation.z,
+                    o.pose.pose.orientation.w,
+                ],
+            )
             for _, _, o in odom
         ]
     )
@@ -75,7 +79,9 @@ def test_run_writes_an_mcap_that_reads_back_to_the_same_signals(tmp_path, capsys
 
 
 def test_mcap_option_checked_before_the_run(tmp_path, capsys):
-    rc = main(["run", "paper-helix", "-o", str(tmp_path / "o"), "--mcap", str(tmp_path / "no" / "x.mcap")])
+    rc = main(
+        ["run", "paper-helix", "-o", str(tmp_path / "o"), "--mcap", str(tmp_path / "no" / "x.mcap")]
+    )
     assert rc == 2
     err = capsys.readouterr().err
     assert "--mcap" in err and len(err.strip().splitlines()) == 1

@@ -30,7 +30,7 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
     settings = DdsSettings(domain_id=dom)
     fr = settings.frames
     node = spawn(
-        "node", "paper-helix", *sum((["--set", s] for s in SETS), []),
+        "node", "paper-helix", *[a for s in SETS for a in ("--set", s)],
         "--domain", str(dom), "--timeout", "1.0",
     )  # fmt: skip
     bus = _Bus(settings)

@@ -1,8 +1,9 @@
 """Software-in-the-loop: ``vfoadr node`` and ``vfoadr sim-node`` as two processes over loopback DDS.
 
 The lock-step SIL run of the paper scenario on the synthetic body (h = 5 ms, 10 s: 2000 steps)
-converges to the helix and matches the in-process run to 1e-9 m (in fact to the rounding of the ENU ↔ NED and
-quaternion ↔ Euler conversions, ~1e-15 m); the node's MCAP log holds the same commands.
+converges to the helix and matches the in-process run to 1e-9 m (in fact to the rounding of the
+ENU ↔ NED and quaternion ↔ Euler conversions, ~1e-15 m); the node's MCAP log holds the same
+commands.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ TOLERANCE = 1e-9
 
 
 def _sets() -> list[str]:
-    return sum((["--set", s] for s in SETS), [])
+    return [a for s in SETS for a in ("--set", s)]
 
 
 @pytest.mark.slow

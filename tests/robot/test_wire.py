@@ -102,7 +102,9 @@ def test_odometry_bytes_decode_to_the_pose_and_back():
 
 
 def test_a_zero_quaternion_reads_as_non_finite():
-    msg = m.PoseStamped(m.Header(m.Time(1, 0), "map"), m.Pose(m.Point(1, 2, 3), m.Quaternion(0, 0, 0, 0)))
+    msg = m.PoseStamped(
+        m.Header(m.Time(1, 0), "map"), m.Pose(m.Point(1, 2, 3), m.Quaternion(0, 0, 0, 0))
+    )
     s = sample_from_message(msg, Frames())
     assert np.isnan(s.eta).all() and s.nu is None
 

@@ -21,8 +21,12 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--set", action="append", metavar="KEY=VALUE", help="override a scenario key (repeatable)"
     )
-    p.add_argument("--pose-topic", default="/vfoadr/odom", help="measurements (default %(default)s)")
-    p.add_argument("--wrench-topic", default="/vfoadr/wrench", help="commands (default %(default)s)")
+    p.add_argument(
+        "--pose-topic", default="/vfoadr/odom", help="measurements (default %(default)s)"
+    )
+    p.add_argument(
+        "--wrench-topic", default="/vfoadr/wrench", help="commands (default %(default)s)"
+    )
     p.add_argument(
         "--input",
         choices=["odometry", "pose"],
@@ -197,7 +201,9 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     ok = False
     try:
         with _Interrupt(stop):
-            stats = run_controller(node, settings, stop, duration=args.duration, on_command=on_command)
+            stats = run_controller(
+                node, settings, stop, duration=args.duration, on_command=on_command
+            )
         ok = True
     finally:
         if mcap is not None:
@@ -206,7 +212,7 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return 0
 
 
-def _controller_signals() -> tuple[Any, ...]:  # noqa: N802
+def _controller_signals() -> tuple[Any, ...]:
     """The signals of a controller output's logged head (those after η and ν)."""
     from ..engine import CLOSED_LOOP_SIGNALS
 

@@ -22,7 +22,7 @@ import re
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -150,7 +150,7 @@ class DdsSettings:
     path_topic: str = "/vfoadr/path"
     clock_topic: str = "/clock"
     input: str = "odometry"
-    frames: Frames = Frames()
+    frames: Frames = field(default_factory=Frames)
     best_effort_input: bool = False
     domain_id: int | None = None
     dds: str = "loopback"
@@ -270,8 +270,7 @@ class _Bus:
 
     def close(self) -> None:
         # entities are deleted with their participant
-        self.waitset = None
-        self.dp = None
+        self.waitset = self.dp = None  # type: ignore[assignment]
 
 
 def _ns(t: Any) -> int:
@@ -571,5 +570,7 @@ def _path_message(m: Any, sim: SimVehicle, frames: Frames) -> Any:
     poses = []
     for p in pts:
         pp, _ = frames.pose_from_eta(np.concatenate([p, np.zeros(3)]))
-        poses.append(m.PoseStamped(m.Header(m.Time(0, 0), frames.world_frame), m.Pose(m.Point(*pp))))
+        poses.append(
+            m.PoseStamped(m.Header(m.Time(0, 0), frames.world_frame), m.Pose(m.Point(*pp)))
+        )
     return m.Path(m.Header(m.Time(0, 0), frames.world_frame), poses)

@@ -165,7 +165,7 @@ class McapLog:
         self.signals = {s.name: s for s in signals}
         self._atomic = atomic_write(self.path)
         self._tmp = self._atomic.__enter__()
-        self._fh = open(self._tmp, "wb")  # noqa: SIM115 (closed in close())
+        self._fh = open(self._tmp, "wb")
         self._w = Writer(self._fh)
         self._schemas = {n: self._w.register_msgdef(n, msgdef(n)) for n in MSGDEFS}
         meta = {
@@ -175,7 +175,9 @@ class McapLog:
                 {s.name: {"components": s.components, "units": s.units} for s in signals}
             ),
         }
-        meta.update({k: v if isinstance(v, str) else json.dumps(v) for k, v in (metadata or {}).items()})
+        meta.update(
+            {k: v if isinstance(v, str) else json.dumps(v) for k, v in (metadata or {}).items()}
+        )
         self._w.add_metadata("vfoadr", meta)
         self._closed = False
 
@@ -189,7 +191,9 @@ class McapLog:
         poses = []
         for p in np.asarray(points, dtype=float).reshape(-1, 3):
             pp, _ = fr.pose_from_eta(np.concatenate([p, np.zeros(3)]))
-            poses.append({"header": hdr, "pose": {"position": _vec(pp), "orientation": _quat([0, 0, 0, 1])}})
+            poses.append(
+                {"header": hdr, "pose": {"position": _vec(pp), "orientation": _quat([0, 0, 0, 1])}}
+            )
         self._write("/vfoadr/path", "nav_msgs/Path", {"header": hdr, "poses": poses}, ns)
 
     def sample(
@@ -226,7 +230,10 @@ class McapLog:
             {
                 "header": hdr,
                 "child_frame_id": fr.body_frame,
-                "pose": {"pose": {"position": _vec(p), "orientation": _quat(q)}, "covariance": [0.0] * 36},
+                "pose": {
+                    "pose": {"position": _vec(p), "orientation": _quat(q)},
+                    "covariance": [0.0] * 36,
+                },
                 "twist": {"twist": twist, "covariance": [0.0] * 36},
             },
             ns,
@@ -341,7 +348,11 @@ def write_result_mcap(
     Path
     """
     specs = list(result.specs.values())
-    meta = {k: result.attrs[k] for k in ("scenario", "vehicle", "path", "h", "engine") if k in result.attrs}
+    meta: dict[str, Any] = {
+        k: result.attrs[k]
+        for k in ("scenario", "vehicle", "path", "h", "engine")
+        if k in result.attrs
+    }
     t_ns = np.round(np.asarray(result.t) * 1e9).astype(np.int64)
     others = [n for n in result.signals if n not in ("eta", "nu")]
     with McapLog(path, specs, frames=frames, metadata=meta) as log:

@@ -1,3 +1,5 @@
+# mypy: disable-error-code="type-arg,assignment,valid-type"
+# (cyclonedds' IDL annotations, sequence[T] and array[T, N], are run-time type markers)
 """ROS 2 message types as IDL structs for Cyclone DDS, and ROS 2's names and QoS.
 
 The types are the ROS 2 interfaces vfoadr speaks (``builtin_interfaces/Time``,

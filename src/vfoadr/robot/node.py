@@ -262,9 +262,7 @@ class ControllerNode:
             if stamp == self._last_stamp and self._last is not None:
                 st.duplicates += 1
                 self._warn("dup", st.duplicates, f"duplicate stamp {stamp} ns: command resent")
-                return Command(
-                    stamp, self._last.tau.copy(), "duplicate", self._last.t, None, None
-                )
+                return Command(stamp, self._last.tau.copy(), "duplicate", self._last.t, None, None)
             st.out_of_order += 1
             self._warn(
                 "ooo",
@@ -326,5 +324,7 @@ class ControllerNode:
                 "zero command"
             )
         zero = self._answer(self._last_stamp + round(elapsed * 1e9), "timeout", np.zeros(6))
-        self._last = Command(zero.stamp_ns, zero.tau, "timeout", self._last.t if self._last else 0.0)
+        self._last = Command(
+            zero.stamp_ns, zero.tau, "timeout", self._last.t if self._last else 0.0
+        )
         return zero

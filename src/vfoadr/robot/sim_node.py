@@ -39,7 +39,7 @@ class SimVehicle:
     def __init__(self, built: Any) -> None:
         self.built = built
         self.h = float(built.params.h)
-        self.n = int(round(built.t_final / self.h))
+        self.n = round(built.t_final / self.h)
         self.plant = Plant(built.vehicle, built.env, self.h, float(built.t_final))
         self.x = np.zeros(rigid_body.NX)
         self.x[:6] = built.eta0
@@ -59,7 +59,7 @@ class SimVehicle:
 
     def stamp_ns(self, k: int | None = None) -> int:
         """Timestamp (ns) of sample k (default the current one): round(k h 10⁹)."""
-        return int(round((self.k if k is None else k) * self.h * 1e9))
+        return round((self.k if k is None else k) * self.h * 1e9)
 
     def measure(self) -> Sample:
         """Sample k: the measured η (scenario's sensor), the true ν, stamped k h."""
