@@ -18,13 +18,16 @@ def domain() -> int:
 
 
 def spawn(*args: str) -> subprocess.Popen[str]:
-    """``python -m vfoadr ARGS`` with this environment (PYTHONPATH inherited)."""
+    """``python -m vfoadr ARGS``: this environment, the vfoadr this process imported."""
+    from vfoadr.robot.sil import child_environment
+
+    env = child_environment()
     return subprocess.Popen(
         [sys.executable, "-m", "vfoadr", *args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        env=env,
     )
 
 

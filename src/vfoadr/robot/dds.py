@@ -457,7 +457,8 @@ def run_sim(
     dict
         ``steps``, ``latency_s`` (array: publication of a sample to the arrival of its
         command), ``resent`` (lock-step resends), ``late`` (real time: samples whose command
-        did not arrive within the step), ``stale`` (commands for other samples), ``wall_s``.
+        did not arrive within the step), ``stale`` (commands for other samples),
+        ``published`` (samples sent), ``received`` (commands taken), ``wall_s``.
 
     Raises
     ------
@@ -476,7 +477,7 @@ def run_sim(
     cmd_r = bus.reader(s.wrench_topic, m.WrenchStamped)
     make = odometry_message if s.input == "odometry" else pose_message
     latency: list[float] = []
-    resent = late = stale = 0
+    resent = late = stale = received = 0
     try:
         if not _wait_matched(pose_w, cmd_r, wait, stop):
             raise RobotError(
@@ -500,6 +501,7 @@ def run_sim(
                     for c in cmd_r.take(N=16):
                         if not isinstance(c, m.WrenchStamped):
                             continue
+                        received += 1
                         if _ns(c.header.stamp) == sample.stamp_ns:
                             got = c
                         else:
@@ -528,6 +530,7 @@ def run_sim(
                     for c in cmd_r.take(N=16):
                         if not isinstance(c, m.WrenchStamped):
                             continue
+                        received += 1
                         ns = _ns(c.header.stamp)
                         if ns == sample.stamp_ns:
                             answered = True
@@ -558,6 +561,8 @@ def run_sim(
         "resent": resent,
         "late": late,
         "stale": stale,
+        "published": len(latency) + late + resent,
+        "received": received,
         "wall_s": wall,
         "mode": mode,
     }

@@ -3,7 +3,7 @@
 vfoadr works in a north-east-down world frame {G} and a forward-right-down body frame {B}
 (Fossen), with the attitude as ZYX Euler angles (φ, θ, ψ). ROS messages carry an east-north-up
 world frame (``map``/``odom``) and a forward-left-up body frame (``base_link``), with the
-attitude as a unit quaternion (x, y, z, w). SPEC §11 states the conversions:
+attitude as a unit quaternion (x, y, z, w). SPEC §10 states the conversions:
 
 * world vectors: ``p_NED = T p_ENU`` with ``T = [[0, 1, 0], [1, 0, 0], [0, 0, -1]]`` (x and y
   swapped, z negated); T is its own inverse;

@@ -24,7 +24,14 @@ from ..simulation.results import SimulationResult
 from .dds import DdsSettings, RobotError, run_sim
 from .sim_node import SimVehicle
 
-__all__ = ["SilOutcome", "compare_results", "node_command", "run_sil"]
+__all__ = [
+    "SilOutcome",
+    "child_environment",
+    "compare_results",
+    "final_position_error",
+    "node_command",
+    "run_sil",
+]
 
 
 @dataclass
@@ -106,6 +113,22 @@ def node_command(scenario: str, overrides: list[str], settings: DdsSettings) -> 
     return cmd
 
 
+def child_environment() -> dict[str, str]:
+    """This environment for a child ``python -m vfoadr``, importing the vfoadr this process runs.
+
+    The folder holding the imported package goes first on ``PYTHONPATH`` (absolute), so a
+    relative ``PYTHONPATH=src`` still holds after a change of the working folder.
+    """
+    import vfoadr
+
+    env = dict(os.environ)
+    here = os.path.dirname(os.path.dirname(os.path.abspath(vfoadr.__file__)))
+    rest = [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
+    env["PYTHONPATH"] = os.pathsep.join([here, *rest])
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    return env
+
+
 def final_position_error(result: SimulationResult, path: Any) -> float:
     """‖s(p)‖ at the last sample of a run."""
     if len(result.t) == 0:
@@ -152,8 +175,7 @@ def run_sil(
     """
     built = scenario.build()
     sim = SimVehicle(built)
-    env = dict(os.environ)
-    env.setdefault("PYTHONUNBUFFERED", "1")
+    env = child_environment()
     proc = subprocess.Popen(
         node_command(spec, overrides, settings),
         stdout=subprocess.PIPE,
@@ -171,6 +193,7 @@ def run_sil(
         raise
     finally:
         if proc.poll() is None:
+            time.sleep(0.2)  # the samples still in flight reach the node before it stops
             proc.send_signal(signal.SIGINT)
     try:
         out, err = proc.communicate(timeout=20)
