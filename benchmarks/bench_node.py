@@ -63,7 +63,8 @@ def main() -> int:
         samples_lost = tr["published"] - node.get("received", 0)
         commands_lost = node.get("published", 0) - tr["received"]
         steps = tr["steps"]
-        print(f"\n{mode}: {steps} steps in {tr['wall_s']:.2f} s ({tr['wall_s'] / steps * 1e3:.3f} ms/step)")
+        per = tr["wall_s"] / steps * 1e3
+        print(f"\n{mode}: {steps} steps in {tr['wall_s']:.2f} s ({per:.3f} ms/step)")
         print(
             f"  round trip (ms): median {np.median(lat):.3f}  p90 {np.percentile(lat, 90):.3f}  "
             f"p99 {np.percentile(lat, 99):.3f}  max {lat.max():.3f}  jitter (std) {lat.std():.3f}"

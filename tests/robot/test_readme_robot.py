@@ -39,7 +39,7 @@ def test_readme_two_terminal_sil_runs_as_printed(tmp_path, monkeypatch):
     sim = spawn(*sim_cmd[1:])
     try:
         out, err = sim.communicate(timeout=90)
-        rc, nout, nerr = interrupt(node)
+        rc, _, nerr = interrupt(node)
     finally:
         kill(sim)
         kill(node)
