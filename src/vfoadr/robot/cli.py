@@ -13,41 +13,52 @@ import signal
 import threading
 from typing import Any, TextIO
 
-__all__ = ["add_parsers", "settings_from_args"]
+__all__ = ["DEFAULTS", "add_parsers", "resolve_args", "settings_from_args"]
+
+
+#: Option defaults, applied after a node configuration file (which the command line overrides).
+DEFAULTS: dict[str, Any] = {
+    "pose_topic": "/vfoadr/odom",
+    "wrench_topic": "/vfoadr/wrench",
+    "input": "odometry",
+    "frames": "enu",
+    "world_frame": "map",
+    "body_frame": "base_link",
+    "dds": "loopback",
+    "timeout": 0.5,
+    "best_effort": False,
+}
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", help="built-in scenario name (vfoadr list) or a TOML file")
+    p.add_argument(
+        "scenario",
+        help="built-in scenario name (vfoadr list), a scenario TOML file, or a node "
+        "configuration TOML (a top-level 'scenario' key; see vfoadr.robot.config)",
+    )
     p.add_argument(
         "--set", action="append", metavar="KEY=VALUE", help="override a scenario key (repeatable)"
     )
-    p.add_argument(
-        "--pose-topic", default="/vfoadr/odom", help="measurements (default %(default)s)"
-    )
-    p.add_argument(
-        "--wrench-topic", default="/vfoadr/wrench", help="commands (default %(default)s)"
-    )
+    p.add_argument("--pose-topic", help="measurements (default /vfoadr/odom)")
+    p.add_argument("--wrench-topic", help="commands (default /vfoadr/wrench)")
     p.add_argument(
         "--input",
         choices=["odometry", "pose"],
-        default="odometry",
         help="nav_msgs/Odometry (default) or geometry_msgs/PoseStamped measurements",
     )
     p.add_argument(
         "--frames",
         choices=["enu", "ned"],
-        default="enu",
         help="enu (default): ROS REP 103 ENU world, FLU body; ned: messages in NED / FRD",
     )
-    p.add_argument("--world-frame", default="map", help="world frame id (default %(default)s)")
-    p.add_argument("--body-frame", default="base_link", help="body frame id (default %(default)s)")
+    p.add_argument("--world-frame", help="world frame id (default map)")
+    p.add_argument("--body-frame", help="body frame id (default base_link)")
     p.add_argument(
         "--domain", type=int, default=None, help="DDS domain id (default ROS_DOMAIN_ID or 0)"
     )
     p.add_argument(
         "--dds",
         choices=["loopback", "system"],
-        default="loopback",
         help="loopback (default): this machine only (a CYCLONEDDS_URI in the environment "
         "wins); system: Cyclone DDS's own configuration, for a vehicle's network",
     )
@@ -61,12 +72,12 @@ def add_parsers(sub: Any) -> None:
     n.add_argument(
         "--timeout",
         type=float,
-        default=0.5,
         help="seconds without a good measurement before the command falls to zero (default 0.5)",
     )
     n.add_argument(
         "--best-effort",
         action="store_true",
+        default=None,
         help="subscribe best-effort (to a sensor-data publisher)",
     )
     n.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
@@ -100,10 +111,42 @@ def add_parsers(sub: Any) -> None:
     sil.set_defaults(func=cmd_sil)
 
 
+def resolve_args(args: argparse.Namespace) -> argparse.Namespace:
+    """Fill the options from a node configuration file (when given one), then the defaults.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Changed in place: ``scenario`` becomes the configuration's scenario, its ``set`` goes
+        before the command line's, every option the command line left out takes the file's
+        value or its default.
+
+    Returns
+    -------
+    argparse.Namespace
+    """
+    from .config import load_node_config
+
+    loaded = load_node_config(str(args.scenario))
+    if loaded is not None:
+        cfg, scenario = loaded
+        args.scenario = scenario
+        args.set = [*cfg.set, *(args.set or [])]
+        for key, value in cfg.options().items():
+            if getattr(args, key, None) is None:
+                setattr(args, key, value)
+    for key, value in DEFAULTS.items():
+        if hasattr(args, key) and getattr(args, key) is None:
+            setattr(args, key, value)
+    return args
+
+
 def settings_from_args(args: argparse.Namespace) -> Any:
     """The :class:`vfoadr.robot.dds.DdsSettings` of the command-line options (validated)."""
     from .dds import DdsSettings
     from .frames import Frames
+
+    resolve_args(args)
 
     return DdsSettings(
         pose_topic=args.pose_topic,
