@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import shutil
+import sys
 from pathlib import Path
+
+import pytest
 
 from vfoadr.cli import _parser, main
 from vfoadr.robot.cli import resolve_args, settings_from_args
@@ -52,3 +55,20 @@ def test_bad_config_is_one_line_exit_2(tmp_path, capsys):
         assert main(["node", str(cfg)]) == 2, body
         err = capsys.readouterr().err
         assert len(err.strip().splitlines()) == 1 and err.startswith("vfoadr: error:"), err
+
+
+def test_missing_packages_give_the_install_line(monkeypatch, capsys, tmp_path):
+    from vfoadr.robot.dds import RobotError, require_cyclonedds
+    from vfoadr.robot.mcap_log import require_mcap
+
+    monkeypatch.setitem(sys.modules, "cyclonedds", None)  # import fails as when not installed
+    monkeypatch.setitem(sys.modules, "mcap_ros2", None)
+    with pytest.raises(RobotError, match=r"pip install 'vfoadr\[robot\]'"):
+        require_cyclonedds()
+    with pytest.raises(RobotError, match=r"pip install 'vfoadr\[robot\]'"):
+        require_mcap()
+    assert main(["node", "paper-helix", "--duration", "0.1"]) == 2
+    assert "vfoadr[robot]" in capsys.readouterr().err
+    out = tmp_path / "o"
+    assert main(["run", "paper-helix", "-o", str(out), "--mcap", str(tmp_path / "x.mcap")]) == 2
+    assert "vfoadr[robot]" in capsys.readouterr().err and not out.exists()
