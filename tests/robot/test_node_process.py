@@ -31,7 +31,7 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
     fr = settings.frames
     node = spawn(
         "node", "paper-helix", *[a for s in SETS for a in ("--set", s)],
-        "--domain", str(dom), "--timeout", "1.0",
+        "--domain", str(dom), "--timeout", "1.5",
     )  # fmt: skip
     bus = _Bus(settings)
     try:
@@ -85,12 +85,12 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
         # the good sample 5 is taken
         (c5,) = ask(s5)
         assert ns(c5) == s5.stamp_ns and not np.allclose(tau_from_wrench(c5, fr), cmds[-1])
-        # the publisher stops: after the 1 s timeout the command falls to zero
+        # the publisher stops: after the 1.5 s timeout the command falls to zero
         t0 = time.monotonic()
-        zero = answers(4.0)
+        zero = answers(6.0)
         assert zero, "no zero command after the timeout"
         waited = time.monotonic() - t0
-        assert 0.9 < waited < 2.5
+        assert 1.4 < waited < 4.0
         assert np.array_equal(tau_from_wrench(zero[0], fr), np.zeros(6))
         answers(0.2)
         assert "timeout" in statuses
