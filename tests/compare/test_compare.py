@@ -110,3 +110,24 @@ def test_cli_threshold_and_comparison_file_are_checked(tmp_path, capsys):
     assert main(["compare", str(f), "-o", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "controllers" in err and "bogus" in err and len(err.strip().splitlines()) == 1
+
+
+#: Mean distance to the path over the last window, (90, 100] s, from the scenario's offset start.
+TOLERANCE = {"vfo-adr": 0.01, "vfo": 0.01, "vfo-measured-nu": 0.01, "alos": 0.02, "gvf": 0.002}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", ["line-synthetic", "circle-synthetic"])
+def test_every_controller_follows_a_line_and_a_circle(scenario):
+    b = load_scenario(scenario).build()
+    cmp = compare(b)
+    assert [r.name for r in cmp.runs] == list(TOLERANCE)
+    for run in cmp.runs:
+        d0 = run.metrics["distance_final"]
+        assert run.error is None, run.name
+        assert run.metrics["distance_mean"] < TOLERANCE[run.name], (run.name, run.metrics)
+        assert run.metrics["distance_max"] < 2 * TOLERANCE[run.name], run.name
+        assert d0 < 2 * TOLERANCE[run.name]
+    # the start is off the path: every controller had something to correct
+    _, d = cmp.twin.track(cmp.runs[0].result["eta"][:1, :3])
+    assert d[0] > 0.5
