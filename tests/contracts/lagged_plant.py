@@ -15,8 +15,24 @@ from vfoadr.core.layout import Layout
 
 NX = 18
 NU = 6
+NA = 6
+LOGGED = 6
+SIGNALS = (("f_lag", ("X", "Y", "Z", "K", "M", "N"), ("N",) * 3 + ("N m",) * 3, "lagged force f"),)
 ROW = Layout("Lagged", [*rigid_body.ROW.fields, ("T_LAG", 1)])
 R = ROW.at
+
+
+@kernel
+def init(P, grid, x):  # type: ignore[no-untyped-def]
+    for i in range(6):
+        x[12 + i] = 0.0
+
+
+@kernel
+def command(P, grid, t, x, u, ua, lg):  # type: ignore[no-untyped-def]
+    for i in range(6):
+        ua[i] = u[i]
+        lg[i] = x[12 + i]
 
 
 @kernel

@@ -1,8 +1,9 @@
 """The closed loop (SPEC §5 step order), written once for every plant, controller and path.
 
 At each t_k = k h: the sensor measures η_k from the true state, the path is evaluated at the
-measured position, the controller steps, the metrics accumulate, the sample is logged, then the
-plant advances from t_k to t_k + h with classic RK4 and the command held.
+measured position, the controller steps, the metrics accumulate, the plant turns the command into
+its set-points (``command`` of the plant contract: a copy for the rigid body), the sample is
+logged, then the plant advances from t_k to t_k + h with classic RK4 and the set-points held.
 
 This module is importable and runs as it is (the paper's helix below as ``path_eval``, the
 Fossen rigid body, VFO-ADR, white-noise sensor), which keeps it visible to readers, IDEs, linters
@@ -26,7 +27,11 @@ from vfoadr.core._jit import kernel, parallel_kernel, prange
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
 from vfoadr.core.metrics import reset as metrics_reset
+from vfoadr.core.rigid_body import LOGGED as PLANT_LOGGED
+from vfoadr.core.rigid_body import NA as PLANT_NA
 from vfoadr.core.rigid_body import NX as PLANT_NX
+from vfoadr.core.rigid_body import command as plant_command
+from vfoadr.core.rigid_body import init as plant_init
 from vfoadr.core.rigid_body import rhs as plant_rhs
 from vfoadr.core.sensor import STATE as SENSOR_STATE
 from vfoadr.core.sensor import init as sensor_init
@@ -71,8 +76,9 @@ def env_hook(Pp, t, x):  # type: ignore[no-untyped-def]
 #: Run row: step, number of steps, initial η and ν.
 RUN_H, RUN_N, RUN_ETA0, RUN_NU0 = 0, 1, 2, 8
 RUN_SIZE = 14
-#: Log row: plant η and ν, the logged head of the controller output, t.
-N_LOG = 12 + CTRL_LOGGED + 1
+#: Log row: plant η and ν, the logged head of the controller output, the plant's logged
+#: entries (none for the rigid body), t.
+N_LOG = 12 + CTRL_LOGGED + PLANT_LOGGED + 1
 #: Work space of the RK4 step: four stage derivatives and the stage state.
 N_RK = 5 * PLANT_NX
 # sizes as plain integers, which numba freezes into the machine code
@@ -84,7 +90,7 @@ N_METRICS = METRICS_ACC.size
 
 @kernel
 def rk4_step(Pp, grid, t, h, x, u, K):  # type: ignore[no-untyped-def]
-    """x ← x + one classic RK4 step of the plant with the command u held (in place).
+    """x ← x + one classic RK4 step of the plant with the set-points u held (in place).
 
     ``K`` holds the four stage derivatives at [0, NX), ..., [3 NX, 4 NX) and the stage state at
     [4 NX, 5 NX).
@@ -136,6 +142,9 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
     eta = np.empty(6)
     pe = np.empty(26)
     K = np.empty(N_RK)
+    ua = np.zeros(PLANT_NA)
+    lg = np.zeros(PLANT_LOGGED)
+    plant_init(Pp, grid, x)
     sensor_init(Ps, x, ss)
     metrics_reset(m)
     want_log = log.shape[0] > 0
@@ -152,17 +161,22 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
             t_stop = t
             break
         metrics_add(Pm, t, out, m)
+        # the plant turns the command into what it applies over the step (a copy for the rigid
+        # body; allocation and saturation for an actuated vehicle) and says what it logs
+        plant_command(Pp, grid, t, x, out, ua, lg)
         if want_log and (k % decimation == 0 or k == n) and rows < log.shape[0]:
             for i in range(12):
                 log[rows, i] = x[i]
             for i in range(CTRL_LOGGED):
                 log[rows, 12 + i] = out[i]
-            log[rows, 12 + CTRL_LOGGED] = t
+            for i in range(PLANT_LOGGED):
+                log[rows, 12 + CTRL_LOGGED + i] = lg[i]
+            log[rows, 12 + CTRL_LOGGED + PLANT_LOGGED] = t
             rows += 1
         if k == n:
             break
         env_hook(Pp, t, x)
-        rk4_step(Pp, grid, t, h, x, out, K)
+        rk4_step(Pp, grid, t, h, x, ua, K)
         status = state_status(x)
         if status != STATUS_OK:
             t_stop = t + h

@@ -20,15 +20,29 @@ Plant contract (what :mod:`vfoadr.core.loop` needs of a plant module):
     Work space of :func:`rhs` (floats).
 ``ROW``
     :class:`~vfoadr.core.layout.Layout` of the plant's parameter row.
+``NA``
+    Size of the plant's set-point array ``ua``: what :func:`rhs` reads as its held input.
+``LOGGED``, ``SIGNALS``
+    Number of the plant's own entries logged every sample (after the controller's), and their
+    description as signals (name, components, units, description); 0 and ``()`` here.
+``init(P, grid, x)``
+    Sets the plant's own initial states ``x[12:NX]`` (η and ν are set by the loop).
+``command(P, grid, t, x, u, ua, lg)``
+    Once per step, at t_k, before the RK4 step: turns the controller's command ``u`` (its
+    ``OUT`` head, six generalised forces first) and the state into the set-points ``ua`` held
+    over the step (allocation and saturation of an actuated vehicle), and writes the ``LOGGED``
+    entries of this sample into ``lg``. Here: ``ua = u[0:6]``, nothing logged.
 ``rhs(P, grid, t, X, xo, u, D, do, w)``
-    Writes ẋ of the state ``X[xo:xo+NX]`` into ``D[do:do+NX]``; ``grid`` holds sampled
-    environment data (current samples), ``w`` is work space.
+    Writes ẋ of the state ``X[xo:xo+NX]`` with the held set-points ``u`` (= ``ua``) into
+    ``D[do:do+NX]``; ``grid`` holds sampled environment data (current samples), ``w`` is work
+    space.
 ``pack(vehicle, env, h, t_final)``
     The parameter row and the environment grid of one run (Python).
 
-A new plant is a new module with these names, chosen with :class:`vfoadr.engine.Components`;
-``tests/contracts/lagged_plant.py`` (this body behind first-order actuators, 18 states) is a
-second one.
+A new plant is a new module with these names, chosen with :class:`vfoadr.engine.Components`
+(or implied by a vehicle with a ``plant_module`` attribute); ``tests/contracts/lagged_plant.py``
+(this body behind first-order actuators, 18 states) and :mod:`vfoadr.core.remus_actuated`
+(REMUS 100 with propeller and fins, 15 states) are two more.
 """
 
 from __future__ import annotations
@@ -42,13 +56,29 @@ from numpy.typing import NDArray
 from ._jit import inline_kernel, kernel
 from .layout import Layout
 
-__all__ = ["NU", "NX", "N_WORK", "ROW", "pack", "rhs", "rotation"]
+__all__ = [
+    "LOGGED",
+    "NA",
+    "NU",
+    "NX",
+    "N_WORK",
+    "ROW",
+    "SIGNALS",
+    "command",
+    "init",
+    "pack",
+    "rhs",
+    "rotation",
+]
 
 Array = NDArray[np.float64]
 
 NX = 12
 NU = 6
+NA = 6
 N_WORK = 1
+LOGGED = 0
+SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...] = ()
 
 #: Current types in the row: none, constant, Gauss-Markov grid (linear interpolation between
 #: samples of step dt), and a user function of time sampled at the integrator's stage times.
@@ -204,6 +234,19 @@ def _current(P, grid, t):  # type: ignore[no-untyped-def]
         (b1 - a1) / dt,
         (b2 - a2) / dt,
     )
+
+
+@kernel
+def init(P, grid, x):  # type: ignore[no-untyped-def]
+    """No states of its own: nothing to set."""
+    return
+
+
+@kernel
+def command(P, grid, t, x, u, ua, lg):  # type: ignore[no-untyped-def]
+    """The generalised forces act as commanded: ``ua = u[0:6]`` (Γ is applied in :func:`rhs`)."""
+    for i in range(6):
+        ua[i] = u[i]
 
 
 @kernel

@@ -21,7 +21,7 @@ _NAME = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
 
 #: What each contract needs of a module (names only; the loop's compile checks the rest).
 _CONTRACTS = {
-    "plant": ("NX", "NU", "ROW", "rhs", "pack"),
+    "plant": ("NX", "NU", "NA", "LOGGED", "SIGNALS", "ROW", "init", "command", "rhs", "pack"),
     "controller": ("ROW", "STATE", "OUT", "LOGGED", "SIGNALS", "init", "step", "pack"),
     "sensor": ("ROW", "STATE", "init", "measure", "pack"),
 }

@@ -7,6 +7,7 @@ reasons, the same result layout, whether the loop is compiled or runs as Python.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Sequence
@@ -126,6 +127,28 @@ class BatchResult:
     engines: list[str] = field(default_factory=list)
 
 
+def components_of(case: Case) -> Components:
+    """The components a case runs with: its own, with the plant its vehicle implies.
+
+    A vehicle with a ``plant_module`` attribute (an actuated vehicle, such as
+    ``remus100-actuated``) names the plant module it needs; it replaces the default plant (a
+    plant named explicitly in ``case.components`` is kept).
+
+    Parameters
+    ----------
+    case : Case
+
+    Returns
+    -------
+    Components
+    """
+    comp = case.components
+    implied = getattr(case.vehicle, "plant_module", None)
+    if implied is not None and comp.plant == DEFAULT.plant:
+        return dataclasses.replace(comp, plant=str(implied))
+    return comp
+
+
 def _user_measurement(measurement: Any, components: Components) -> Any:
     # a Python function standing in for the default sensor (another sensor module takes its
     # parameter object through its own pack)
@@ -189,7 +212,7 @@ def _pack(c: Case) -> _Packed:
     if cur is not None and not isinstance(cur, ConstantCurrent | GaussMarkovCurrent):
         if not callable(cur):
             raise ParameterError("env.current", f"must be a current object, got {cur!r}")
-    comp = c.components
+    comp = components_of(c)
     plant, ctrl, sens = comp.module("plant"), comp.module("controller"), comp.module("sensor")
     Pp, grid = plant.pack(c.vehicle, c.env, h, float(c.t_final))
     Pc = ctrl.pack(c.params, float(getattr(c.path, "sigma", 1)), c.vehicle.gamma)
@@ -204,18 +227,19 @@ def _pack(c: Case) -> _Packed:
 
 
 def _loop_of(c: Case, engine: str) -> CompiledLoop:
-    reason = unsupported_reason(c.path, c.env, c.measurement, components=c.components)
+    comp = components_of(c)
+    reason = unsupported_reason(c.path, c.env, c.measurement, components=comp)
     if engine == "fast" and reason is not None:
         raise ParameterError("engine", f"the fast engine cannot run this case: {reason}")
     if engine == "python" or reason is not None:
         wrench = None if c.env is None else c.env.wrench
         return python_loop(
             c.path,
-            _user_measurement(c.measurement, c.components),
+            _user_measurement(c.measurement, comp),
             None if wrench is None or isinstance(wrench, ConstantWrench) else wrench,
-            c.components,
+            comp,
         )
-    return compile_path(c.path, c.components)
+    return compile_path(c.path, comp)
 
 
 def prepare(path: Any) -> tuple[float, bool]:
@@ -248,7 +272,7 @@ def prepare(path: Any) -> tuple[float, bool]:
 def _log_to_result(
     log: Array, rows: int, attrs: dict[str, Any], components: Components = DEFAULT
 ) -> SimulationResult:
-    specs = signals_of(components.module("controller"))
+    specs = signals_of(components.module("controller"), components.module("plant"))
     data = log[:rows]
     signals: dict[str, Array] = {}
     col = 0
@@ -386,7 +410,7 @@ def run_batch(
             if status[b] != STATUS_OK:
                 attrs["stop_reason"] = names[b]
                 attrs["stop_time"] = float(t_stop[b])
-            results.append(_log_to_result(logs[b], int(rows[b]), attrs, c.components))
+            results.append(_log_to_result(logs[b], int(rows[b]), attrs, components_of(c)))
     return BatchResult(metrics, names, t_stop, results, compile_s, run_s, hits, reasons, engines)
 
 
