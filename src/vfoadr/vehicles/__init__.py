@@ -1,5 +1,6 @@
 """Vehicle models: the generic rigid body, ellipsoid builders and the built-in catalogue."""
 
+from .actuated import ActuatedVehicleParams, RemusActuators, b_hat_of, remus100_actuated
 from .catalogue import builtin_vehicles, get_vehicle, paper_airship, paper_ellipsoid, remus100
 from .ellipsoid import (
     damping_from_time_constants,
@@ -17,7 +18,11 @@ from .rigid_body import (
 )
 
 __all__ = [
+    "ActuatedVehicleParams",
     "CrossFlowDrag",
+    "RemusActuators",
+    "b_hat_of",
+    "remus100_actuated",
     "VehicleParams",
     "builtin_vehicles",
     "damping_from_time_constants",

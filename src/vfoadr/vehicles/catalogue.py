@@ -81,7 +81,7 @@ def paper_airship() -> VehicleParams:
     )
 
 
-def remus100() -> VehicleParams:
+def remus100(yaw_time_constant: float = 5.0) -> VehicleParams:
     """REMUS 100 AUV after Fossen (2021, §8.4.2) and Allen et al. (2000), ideal force actuation.
 
     Prolate-spheroid hull L = 1.6 m, D = 0.19 m in sea water (ρ = 1026 kg/m³), neutrally buoyant,
@@ -91,8 +91,15 @@ def remus100() -> VehicleParams:
     (Allen et al. 2000), and strip-theory cross-flow drag (C_d,2D = 1.2). Actuation is ideal:
     Γ = diag{1, 0, 0, 0, 1, 1} (surge force, pitch and yaw moments).
 
-    Unlike Fossen's script, the speed-dependent fading of the linear damping and the fin lift are
-    not modelled (no fins yet).
+    Unlike Fossen's script, the speed-dependent fading of the linear damping is not modelled.
+    The 5-s yaw time constant is that of an older revision of Fossen's ``remus100.py``; the
+    current one (and ``remus100-actuated``, :func:`vfoadr.vehicles.remus100_actuated`) uses 1 s,
+    D₆₆ = M₆₆ / 1 s.
+
+    Parameters
+    ----------
+    yaw_time_constant : float
+        T_yaw of the linear yaw damping D₆₆ = M₆₆ / T_yaw at rest (s).
 
     Returns
     -------
@@ -117,7 +124,7 @@ def remus100() -> VehicleParams:
     w5 = math.sqrt(base.W * zg / M[4, 4])
     D_l = damping_from_time_constants(
         M,
-        (20.0, 20.0, 20.0, None, None, 5.0),
+        (20.0, 20.0, 20.0, None, None, yaw_time_constant),
         damping_ratios=(None, None, None, 0.3, 0.8, None),
         natural_frequencies=(None, None, None, w4, w5, None),
     )
@@ -131,10 +138,17 @@ def remus100() -> VehicleParams:
     )
 
 
+def _remus100_actuated() -> VehicleParams:
+    from .actuated import remus100_actuated
+
+    return remus100_actuated()
+
+
 _CATALOGUE: dict[str, Callable[[], VehicleParams]] = {
     "paper-ellipsoid": paper_ellipsoid,
     "paper-airship": paper_airship,
     "remus100": remus100,
+    "remus100-actuated": _remus100_actuated,
 }
 
 

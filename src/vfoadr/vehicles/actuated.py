@@ -1,0 +1,198 @@
+"""REMUS 100 with a propeller, a rudder and stern planes (SPEC §10; Fossen's ``remus100.py``).
+
+The numbers are those of Fossen's PythonVehicleSimulator ``vehicles/remus100.py`` (file revision
+7e1db8e, 2025-01-15; repository head c717e07, 2025-05-13), which MSS ``CRAFT/AUV/models/
+remus100.m`` shares except for a 20° fin limit and no actuator lags. The equations are the plant
+:mod:`vfoadr.core.remus_actuated`; this module holds the frozen parameters and the built-in.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import ParameterError
+from .rigid_body import VehicleParams
+
+__all__ = ["ActuatedVehicleParams", "RemusActuators", "b_hat_of", "remus100_actuated"]
+
+Array = NDArray[np.float64]
+
+#: Fin area of one fin (m²); rudder and stern planes are two fins each.
+S_FIN = 0.00665
+
+
+@dataclass(frozen=True)
+class RemusActuators:
+    """Propeller and fins of REMUS 100 (defaults: Fossen's ``remus100.py``).
+
+    Parameters
+    ----------
+    rho : float
+        Water density (kg/m³).
+    diameter : float
+        Propeller diameter D (m), 5.5 in.
+    thrust_deduction : float
+        t in (1 − t) X_prop.
+    wake : float
+        V_a / U (1 − w = 0.944, Allen et al. 2000).
+    K_T0, K_Q0, K_Tmax, K_Qmax : float
+        Thrust and torque coefficients at J = 0 and J = J_max (Wageningen B, 3 blades, 0.718).
+    J_max : float
+        Advance ratio at 2.5 m/s and 1525 rpm, 0.944 · 2.5 / (0.14 · 1525 / 60).
+    n_max : float
+        Propeller speed limit (rpm).
+    T_n : float
+        Time constant of the propeller speed (s).
+    roll_torque_factor : float
+        K_prop enters roll scaled by this factor (Fossen: 1/10, "to match exp. results").
+    A_r, A_s : float
+        Rudder and stern-plane areas (m²), two fins of 0.00665 m² each.
+    CL_r, CL_s : float
+        Lift coefficients (per rad).
+    x_r, x_s : float
+        x positions of rudder and stern planes in {B} (m), −L/2.
+    delta_max : float
+        Deflection limit of both fin pairs (rad); 15° (MSS ``remus100.m``: 20°).
+    T_delta : float
+        Time constant of the fin angles (s).
+    """
+
+    rho: float = 1026.0
+    diameter: float = 0.14
+    thrust_deduction: float = 0.1
+    wake: float = 0.944
+    K_T0: float = 0.4566
+    K_Q0: float = 0.0700
+    K_Tmax: float = 0.1798
+    K_Qmax: float = 0.0312
+    J_max: float = 0.6632
+    n_max: float = 1525.0
+    T_n: float = 1.0
+    roll_torque_factor: float = 0.1
+    A_r: float = 2 * S_FIN
+    A_s: float = 2 * S_FIN
+    CL_r: float = 0.5
+    CL_s: float = 0.7
+    x_r: float = -0.8
+    x_s: float = -0.8
+    delta_max: float = math.radians(15.0)
+    T_delta: float = 0.1
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"actuators.{f.name}", f"must be a finite number, got {v!r}")
+            object.__setattr__(self, f.name, float(v))
+        positive = ("rho", "diameter", "wake", "K_T0", "K_Q0", "J_max", "n_max", "T_n")
+        positive += ("A_r", "A_s", "CL_r", "CL_s", "T_delta")
+        for name in positive:
+            if not getattr(self, name) > 0.0:
+                raise ParameterError(f"actuators.{name}", f"must be > 0, got {getattr(self, name)}")
+        if not 0.0 <= self.thrust_deduction < 1.0:
+            raise ParameterError(
+                "actuators.thrust_deduction", f"must be in [0, 1), got {self.thrust_deduction}"
+            )
+        if not 0.0 < self.delta_max < 0.5 * math.pi:
+            raise ParameterError(
+                "actuators.delta_max", f"must be in (0, π/2) rad, got {self.delta_max!r}"
+            )
+        for name in ("x_r", "x_s"):
+            if not getattr(self, name) < 0.0:
+                raise ParameterError(
+                    f"actuators.{name}", f"the fins sit aft of the origin (< 0 m), got {name}"
+                )
+
+
+@dataclass(frozen=True)
+class ActuatedVehicleParams(VehicleParams):
+    """A rigid body with real actuators: its plant is :attr:`plant_module`, not the ideal τ.
+
+    ``gamma`` is the actuated axes the controller assumes; the plant turns the controller's
+    generalised forces into actuator set-points (allocation) and applies the force the actuators
+    really produce.
+
+    Parameters
+    ----------
+    actuators : RemusActuators
+        Propeller and fins.
+    munk_moments : bool
+        Keep the added-mass Coriolis terms that Fossen's ``remus100.py`` zeroes (the Munk
+        moments in pitch and yaw and their force partners, C_A[4,0], [0,4], [4,2], [2,4], [5,0],
+        [0,5], [5,1], [1,5]). False (default, as Fossen): without fin lift from the angle of
+        attack they make the bare hull violently unstable in yaw (an open-loop eigenvalue of
+        about +2.9 1/s at 2.4 m/s), more than the fins can hold.
+    (others)
+        As :class:`~vfoadr.vehicles.rigid_body.VehicleParams`.
+    """
+
+    actuators: RemusActuators = field(default_factory=RemusActuators)
+    munk_moments: bool = False
+    #: The core plant module that simulates this vehicle.
+    plant_module: ClassVar[str] = "vfoadr.core.remus_actuated"
+
+    def with_(self, **changes: object) -> ActuatedVehicleParams:
+        """A copy with some fields replaced (validated again), actuators included.
+
+        Parameters
+        ----------
+        **changes
+            Field names and new values (``actuators`` among them).
+
+        Returns
+        -------
+        ActuatedVehicleParams
+        """
+        act = changes.pop("actuators", self.actuators)
+        munk = changes.pop("munk_moments", self.munk_moments)
+        base = VehicleParams.with_(self, **changes)
+        kept = {f.name: getattr(base, f.name) for f in dataclasses.fields(base) if f.init}
+        return ActuatedVehicleParams(**kept, actuators=act, munk_moments=munk)  # type: ignore[arg-type]
+
+
+def remus100_actuated(delta_max: float = math.radians(15.0)) -> ActuatedVehicleParams:
+    """REMUS 100 with propeller, rudder and stern planes (``remus100-actuated``).
+
+    The hull of :func:`~vfoadr.vehicles.remus100` with the yaw damping of Fossen's current
+    ``remus100.py`` (T_yaw = 1 s: D₆₆ = M₆₆ ≈ 7.454 at rest), driven by
+    :class:`RemusActuators`. The controller sees Γ = diag{1, 0, 0, 0, 1, 1}: roll has no actuator.
+
+    Parameters
+    ----------
+    delta_max : float
+        Fin deflection limit (rad); 15° as Fossen's ``remus100.py``, MSS uses 20°.
+
+    Returns
+    -------
+    ActuatedVehicleParams
+    """
+    from .catalogue import remus100
+
+    hull = remus100(yaw_time_constant=1.0)
+    kept = {f.name: getattr(hull, f.name) for f in dataclasses.fields(hull) if f.init}
+    kept["name"] = "remus100-actuated"
+    kept["description"] = (
+        "REMUS 100 with propeller (rpm lag 1 s), rudder and stern planes (lag 0.1 s, "
+        f"±{math.degrees(delta_max):g}°) after Fossen's remus100.py; roll unactuated."
+    )
+    return ActuatedVehicleParams(**kept, actuators=RemusActuators(delta_max=delta_max))  # type: ignore[arg-type]
+
+
+def b_hat_of(vehicle: VehicleParams) -> Array:
+    """B̂ = diag(M)⁻¹ of a vehicle: the controller's estimate of M⁻¹ from the vehicle's inertia.
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+
+    Returns
+    -------
+    ndarray, shape (6,)
+    """
+    return 1.0 / np.diag(vehicle.M)
