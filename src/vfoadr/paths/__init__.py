@@ -3,7 +3,8 @@
 A path gives, at any point, s_j, the gradients ∇s_j and the Hessians H_j, all exact.
 :class:`ExpressionPath` parses expression strings safely and differentiates them with sympy;
 :class:`CallablePath` wraps user functions. :func:`helix`, :func:`line` and :func:`circle` are
-built in (:func:`get_path` builds them by name), and :func:`check_path` / :func:`check_point` test
+built in (:func:`get_path` builds them by name), :func:`waypoint_path` rounds a waypoint route
+into two surfaces, and :func:`check_path` / :func:`check_point` test
 the paper's Assumptions 5-7 and Remark 3.
 """
 
@@ -12,6 +13,7 @@ from vfoadr.paths._builtins import builtin_paths, circle, get_path, helix, line
 from vfoadr.paths._callable import CallablePath
 from vfoadr.paths._check import PathCheck, check_path, check_point
 from vfoadr.paths._expression import ExpressionPath
+from vfoadr.paths._waypoints import waypoint_path
 
 
 def __getattr__(name: str) -> object:
@@ -37,4 +39,5 @@ __all__ = [
     "get_path",
     "helix",
     "line",
+    "waypoint_path",
 ]

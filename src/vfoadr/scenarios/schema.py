@@ -153,19 +153,37 @@ class VehicleSpec(_Model):
     inertia_scale: PosNum = Field(1.0, description="scales the rotational block of M_RB")
     added_mass_scale: NonNegNum = Field(1.0, description="scales M_A")
     damping_scale: NonNegNum = Field(1.0, description="scales D_l, D_q and the cross-flow drag")
+    # --- actuated vehicles (remus100-actuated) ---
+    delta_max: PosNum | None = Field(
+        None, description="fin deflection limit of an actuated vehicle (rad), e.g. 'pi/9' (MSS)"
+    )
+
+
+class WaypointSpec(_Model):
+    """``[path.waypoints]``: a route through waypoints, kinks rounded (SPEC §10.4)."""
+
+    x: list[Num] = Field(min_length=2, description="x of the waypoints (m), in order of travel")
+    y: list[Num] = Field(min_length=2, description="y of the waypoints (m)")
+    z: list[Num] = Field(min_length=2, description="z of the waypoints (m, down)")
+    radius: PosNum = Field(20.0, description="rounding length of each kink (m)")
 
 
 class PathSpec(_Model):
-    """``[path]``: a built-in path with parameters, or two expression strings in x, y, z."""
+    """``[path]``: a built-in path with parameters, two expression strings in x, y, z, or waypoints."""
 
     builtin: str | None = Field("helix", description="helix, line or circle")
     s1: str | None = Field(None, description="first level surface, e.g. '-x + sin(k*z)'")
     s2: str | None = Field(None, description="second level surface")
     params: dict[str, Num] = Field(default_factory=dict, description="named parameters")
     sigma: Literal[1, -1] = Field(1, description="direction of motion along the curve")
+    waypoints: WaypointSpec | None = Field(
+        None, description="a route through waypoints (sigma follows their order)"
+    )
 
     @model_validator(mode="after")
     def _one_kind(self) -> PathSpec:
+        if self.waypoints is not None and self.model_fields_set & {"builtin", "s1", "s2"}:
+            raise ValueError("give waypoints alone (not with builtin or s1, s2)")
         if (self.s1 is None) != (self.s2 is None):
             raise ValueError("give both s1 and s2 (or neither, with builtin)")
         if self.s1 is None and self.builtin is None:
@@ -312,7 +330,7 @@ else:
 class CurrentSpec(_Model):
     """``[disturbances.current]``: an ocean current in {G}."""
 
-    type: Literal["constant", "gauss-markov"] = "constant"
+    type: Literal["constant", "gauss-markov", "schedule"] = "constant"
     velocity: list[Num] | None = Field(None, min_length=3, max_length=3, description="m/s in {G}")
     speed: NonNegNum | None = Field(None, description="m/s (with direction)")
     direction: Num = Field(0.0, description="horizontal direction β_c (rad)")
@@ -322,9 +340,19 @@ class CurrentSpec(_Model):
     direction_sigma: NonNegNum = 0.0
     dt: PosNum = 0.1
     seed: int = 0
+    # --- type "schedule": first-order steps of speed and direction (MSS SIMremus100) ---
+    vertical_speed: Num = Field(0.0, description="schedule: vertical current w_c in {G} (m/s)")
+    speed_step: tuple[NonNegNum, Num, PosNum] | None = Field(
+        None, description="schedule: [t_switch (s), final speed (m/s), rate ω (1/s)]"
+    )
+    direction_step: tuple[NonNegNum, Num, PosNum] | None = Field(
+        None, description="schedule: [t_switch (s), final direction (rad), rate ω (1/s)]"
+    )
 
     @model_validator(mode="after")
     def _given(self) -> CurrentSpec:
+        if self.type == "schedule" and self.velocity is not None:
+            raise ValueError("a schedule current takes speed and direction, not velocity")
         if self.velocity is not None and self.speed is not None:
             raise ValueError("give either velocity or speed (with direction), not both")
         if self.type == "gauss-markov" and self.velocity is not None:
@@ -514,9 +542,16 @@ class Scenario(_Model):
                 )
             except ParameterError as exc:
                 raise ScenarioError(f"vehicle: scaled parameters invalid: {exc}") from None
+        if vs.delta_max is not None:
+            v = _actuated_limits(v, vs.delta_max)
         ps = self.path
         try:
-            if ps.s1 is not None:
+            if ps.waypoints is not None:
+                from ..paths import waypoint_path
+
+                wp = ps.waypoints
+                path = waypoint_path(wp.x, wp.y, wp.z, radius=wp.radius)
+            elif ps.s1 is not None:
                 path = ExpressionPath(ps.s1, ps.s2 or "", ps.params, name="custom", sigma=ps.sigma)
             else:
                 path = get_path(str(ps.builtin), **ps.params, sigma=ps.sigma)
@@ -549,6 +584,20 @@ class Scenario(_Model):
         )
 
 
+def _actuated_limits(v: Any, delta_max: float) -> Any:
+    # vehicle.delta_max: the fin limit of an actuated vehicle
+    act = getattr(v, "actuators", None)
+    if act is None:
+        raise ScenarioError(
+            f"vehicle.delta_max: {v.name!r} has no fins (only actuated vehicles, such as "
+            "remus100-actuated, take a deflection limit)"
+        )
+    try:
+        return v.with_(actuators=dataclasses.replace(act, delta_max=delta_max))
+    except ParameterError as exc:
+        raise ScenarioError(f"vehicle.delta_max: {exc.problem}") from None
+
+
 def _environment(d: DisturbanceSpec, duration: float) -> Any:
     from ..environment import (
         ConstantCurrent,
@@ -558,10 +607,20 @@ def _environment(d: DisturbanceSpec, duration: float) -> Any:
         current_from_speed_direction,
     )
 
-    current: ConstantCurrent | GaussMarkovCurrent | None = None
+    current: Any = None
     if d.current is not None:
         cs = d.current
-        if cs.type == "constant":
+        if cs.type == "schedule":
+            from ..scheduled_current import FirstOrderStep, ScheduledCurrent
+
+            current = ScheduledCurrent(
+                cs.speed or 0.0,
+                cs.direction,
+                cs.vertical_speed,
+                None if cs.speed_step is None else FirstOrderStep(*cs.speed_step),
+                None if cs.direction_step is None else FirstOrderStep(*cs.direction_step),
+            )
+        elif cs.type == "constant":
             vel = (
                 np.array(cs.velocity, dtype=float)
                 if cs.velocity is not None
