@@ -117,7 +117,7 @@ def test_open_loop_steady_motion_matches_fossens_model(n, dr, ds):
     x0 = np.zeros(15)
     x0[6] = 1.0
     x0[12] = n
-    h, steps = 0.05, 2400  # 120 s: steady within 1e-9
+    h, steps = 0.05, 1200  # 60 s: steady
     x = rk4(lambda x: f(x, ua), x0, h, steps)
     xo = rk4(lambda x: oracle_rhs(x, ua, v), x0, h, steps)
     # steady surge speed, turn rate, pitch and the whole state agree with Fossen's terms

@@ -231,7 +231,8 @@ def write_outputs(
     replaced only if vfoadr wrote it (it holds :data:`MARKER`).
 
     Files: ``results.nc`` (NetCDF), ``metrics.json``, ``metrics.csv``, ``scenario.json``,
-    ``vfoadr-run.json``, optional ``results.csv`` and the Fig. 3 PNGs.
+    ``vfoadr-run.json``, optional ``results.csv`` and the Fig. 3 PNGs (plus ``actuators.png``
+    and ``crab_angles.png`` for a vehicle with real actuators).
 
     Parameters
     ----------
@@ -288,6 +289,7 @@ def write_outputs(
 
             ref = run.built.path.trace(run.built.eta0[:3], _curve_length(run), step=0.01)
             save_figures(run.result, tmp, reference=ref, workers=figure_workers)
+            _actuator_figures(run, tmp)
         (tmp / MARKER).write_text(json.dumps(status, indent=2) + "\n", "utf-8")
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
@@ -305,6 +307,15 @@ def write_outputs(
             on_file(f)
     run.files = files
     return files
+
+
+def _actuator_figures(run: ScenarioRun, folder: Path) -> None:
+    # a vehicle with real actuators: its actuator signals and crab angles, with its limits
+    from ..plots_actuated import has_actuators, save_actuator_figures
+
+    act = getattr(run.built.vehicle, "actuators", None)
+    if act is not None and has_actuators(run.result):
+        save_actuator_figures(run.result, folder, n_max=act.n_max, delta_max=act.delta_max)
 
 
 def _curve_length(run: ScenarioRun) -> float:
