@@ -47,12 +47,18 @@ def test_a_plant_with_actuator_states_runs_in_the_unchanged_loop():
     b = load_scenario("paper-helix").build()
     args = (b.vehicle, b.path, b.params, b.eta0, b.nu0, 2.0, None, W)
     ideal = run_batch([Case(*args)], log=True).results[0]
-    lagged = run_batch([Case(*args, components=LAGGED)], log=True).results[0]
+    lagged = run_batch([Case(*args, components=LAGGED)], log=True, decimation=1).results[0]
     assert lagged.status == "completed"
     assert np.all(np.isfinite(lagged["eta"]))
     # the 0.2 s actuator lag changes the motion, but not the first sample's command
     np.testing.assert_array_equal(lagged["tau"][0], ideal["tau"][0])
     assert np.abs(lagged["eta"][-1] - ideal["eta"][-1]).max() > 1e-4
+    # its own logged signal (the lag states at t_k) follows the commands with T = 0.2 s
+    f, tau = lagged["f_lag"], lagged["tau"]
+    np.testing.assert_array_equal(f[0], 0.0)
+    assert "f_lag" not in ideal
+    decay = np.exp(-(lagged.t[1] - lagged.t[0]) / 0.2)  # the command is held over each step
+    np.testing.assert_allclose(f[1:], tau[:-1] + (f[:-1] - tau[:-1]) * decay, rtol=1e-9, atol=1e-9)
 
 
 def test_components_are_checked_before_anything_runs():

@@ -6,8 +6,10 @@ waypoints sorted by t (t₀ < t₁ < ... < t_N), slopes mᵢ on segment i and Δ
 
     a(t) = a₀ + m₀ (t − t₀) + Σᵢ₌₁ᴺ⁻¹ Δmᵢ/2 · [(t − t₀) + √((t − tᵢ)² + r²) − √((t₀ − tᵢ)² + r²)]
 
-is the interpolant with each kink rounded by the smoothed ramp ½(u + √(u² + r²)) (exact as
-r → 0; at r > 0 it misses waypoint i by |Δmᵢ| r / 2 and continues the end segments as lines).
+is the interpolant with each kink rounded by the smoothed ramp ½(u + √(u² + r²)), anchored at
+the first waypoint (exact as r → 0; at r > 0 it passes the first waypoint exactly, misses
+waypoint i by about |Δmᵢ| r / 2 towards the inside of the turn, a little less near the first,
+and continues the end segments as lines).
 The surfaces are s₁ = −p_a + a(t), s₂ = −p_b + b(t) (the paper's helix has this form) with
 (t, a, b) a cyclic order of (x, y, z), so ∇s₁ × ∇s₂ = (1, a′, b′) in those coordinates: never
 zero, pointing towards increasing t; ``sigma`` is chosen so that the motion follows the

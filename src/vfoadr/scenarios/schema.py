@@ -177,13 +177,13 @@ class PathSpec(_Model):
     params: dict[str, Num] = Field(default_factory=dict, description="named parameters")
     sigma: Literal[1, -1] = Field(1, description="direction of motion along the curve")
     waypoints: WaypointSpec | None = Field(
-        None, description="a route through waypoints (sigma follows their order)"
+        None, description="a route through waypoints (builtin and sigma are then unused)"
     )
 
     @model_validator(mode="after")
     def _one_kind(self) -> PathSpec:
-        if self.waypoints is not None and self.model_fields_set & {"builtin", "s1", "s2"}:
-            raise ValueError("give waypoints alone (not with builtin or s1, s2)")
+        if self.waypoints is not None and self.s1 is not None:
+            raise ValueError("give waypoints or s1 and s2, not both")
         if (self.s1 is None) != (self.s2 is None):
             raise ValueError("give both s1 and s2 (or neither, with builtin)")
         if self.s1 is None and self.builtin is None:
