@@ -114,14 +114,24 @@ def plot_actuators(
     for i, ax in enumerate(axes):
         lim = limits[i]
         # the request may be far outside the limit: show it clipped to twice the limit
-        _plot_line(ax, t, np.clip(req[:, i] * scale[i], -2 * lim, 2 * lim), color="0.6",
-                   linewidth=0.8, label="asked")
-        _plot_line(ax, t, sp[:, i] * scale[i], color="tab:orange", linewidth=0.9,
-                   label="set-point")
+        _plot_line(
+            ax,
+            t,
+            np.clip(req[:, i] * scale[i], -2 * lim, 2 * lim),
+            color="0.6",
+            linewidth=0.8,
+            label="asked",
+        )
+        _plot_line(ax, t, sp[:, i] * scale[i], color="tab:orange", linewidth=0.9, label="set-point")
         _plot_line(ax, t, act[:, i] * scale[i], color="tab:blue", linewidth=1.3, label="actual")
         for sign in (1.0, -1.0):
-            ax.axhline(sign * lim, color="tab:red", linestyle="--", linewidth=0.8,
-                       label="limit" if sign > 0 else None)
+            ax.axhline(
+                sign * lim,
+                color="tab:red",
+                linestyle="--",
+                linewidth=0.8,
+                label="limit" if sign > 0 else None,
+            )
         ax.set_ylabel(labels[i])
         _title(ax, titles[i])
     _finish_time_axes(axes, t)
@@ -148,14 +158,14 @@ def plot_crab_angles(result: SimulationResult) -> Figure:
     a_c, b_c = crab_angles(result["eta"], result["nu"])
     fig = _new_figure(9.0, 5.0)
     axes = _grid(fig, 2)
-    _plot_line(axes[0], t, crab[:, 0], color="tab:blue", linewidth=1.2,
-               label=r"$\alpha$ (water)")
-    _plot_line(axes[0], t, np.degrees(a_c), color="tab:orange", linewidth=1.0,
-               label=r"$\alpha_c$ (ground)")
-    _plot_line(axes[1], t, crab[:, 1], color="tab:blue", linewidth=1.2,
-               label=r"$\beta$ (water)")
-    _plot_line(axes[1], t, np.degrees(b_c), color="tab:orange", linewidth=1.0,
-               label=r"$\beta_c$ (ground)")
+    _plot_line(axes[0], t, crab[:, 0], color="tab:blue", linewidth=1.2, label=r"$\alpha$ (water)")
+    _plot_line(
+        axes[0], t, np.degrees(a_c), color="tab:orange", linewidth=1.0, label=r"$\alpha_c$ (ground)"
+    )
+    _plot_line(axes[1], t, crab[:, 1], color="tab:blue", linewidth=1.2, label=r"$\beta$ (water)")
+    _plot_line(
+        axes[1], t, np.degrees(b_c), color="tab:orange", linewidth=1.0, label=r"$\beta_c$ (ground)"
+    )
     axes[0].set_ylabel("vertical [deg]")
     axes[1].set_ylabel("horizontal [deg]")
     _title(axes[0], "Angle of attack and vertical crab angle")

@@ -18,7 +18,7 @@ def _on_path(path, axis, t):
     # (each surface is linear in one of them with unit coefficient, see the module docstring)
     p = np.zeros(3)
     p[axis] = t
-    s, grad, _ = path.evaluate(p)
+    s, _, _ = path.evaluate(p)
     q = p.copy()
     a, b = (axis + 1) % 3, (axis + 2) % 3
     q[a] = s[0]  # s1 = -p_a + a(t) at p_a = 0

@@ -37,11 +37,15 @@ def fossen_tau(nu, nu_r, n_rpm, delta_r, delta_s, delta_max=15 * DEG, n_max=1525
     Ja_max = 0.6632
     KT_0, KQ_0, KT_max, KQ_max = 0.4566, 0.0700, 0.1798, 0.0312
     if n_rps > 0:
-        X_prop = RHO * D_PROP**4 * (
-            KT_0 * abs(n_rps) * n_rps + (KT_max - KT_0) / Ja_max * (Va / D_PROP) * abs(n_rps)
+        X_prop = (
+            RHO
+            * D_PROP**4
+            * (KT_0 * abs(n_rps) * n_rps + (KT_max - KT_0) / Ja_max * (Va / D_PROP) * abs(n_rps))
         )
-        K_prop = RHO * D_PROP**5 * (
-            KQ_0 * abs(n_rps) * n_rps + (KQ_max - KQ_0) / Ja_max * (Va / D_PROP) * abs(n_rps)
+        K_prop = (
+            RHO
+            * D_PROP**5
+            * (KQ_0 * abs(n_rps) * n_rps + (KQ_max - KQ_0) / Ja_max * (Va / D_PROP) * abs(n_rps))
         )
     else:
         X_prop = RHO * D_PROP**4 * KT_0 * abs(n_rps) * n_rps
@@ -124,8 +128,9 @@ def test_open_loop_steady_motion_matches_fossens_model(n, dr, ds):
     assert x[6] == pytest.approx(xo[6], rel=1e-9)
     assert x[11] == pytest.approx(xo[11], rel=1e-8, abs=1e-12)
     assert x[10] == pytest.approx(xo[10], abs=1e-10)
-    np.testing.assert_allclose(x[[3, 4, 6, 7, 8, 9, 10, 11]], xo[[3, 4, 6, 7, 8, 9, 10, 11]],
-                               rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(
+        x[[3, 4, 6, 7, 8, 9, 10, 11]], xo[[3, 4, 6, 7, 8, 9, 10, 11]], rtol=1e-8, atol=1e-10
+    )
     # and it is steady: the derivative of ν has vanished
     assert np.abs(f(x, ua)[6:12]).max() < 1e-6
     if dr:
@@ -198,8 +203,15 @@ def test_allocation_saturates_and_drops_what_it_cannot_produce_and_logs_it():
     u[0], u[3], u[4], u[5] = 500.0, 0.3, -20.0, 20.0  # far beyond 1.5 m/s authority; roll
     ra.command(P, grid, 0.0, x, u, ua, lg)
     names = [s[0] for s in ra.SIGNALS]
-    assert names == ["actuators", "setpoints", "requested", "tau_act", "crab", "alloc",
-                     "tau_dropped"]
+    assert names == [
+        "actuators",
+        "setpoints",
+        "requested",
+        "tau_act",
+        "crab",
+        "alloc",
+        "tau_dropped",
+    ]
     assert ua[0] == 1525.0 and ua[1] == pytest.approx(15 * DEG) and ua[2] == pytest.approx(15 * DEG)
     assert lg[6] > 1525.0 and lg[7] > 15 * DEG and lg[8] > 15 * DEG  # requested beyond limits
     np.testing.assert_array_equal(lg[17:21], [1.0, 1.0, 1.0, 1.0])

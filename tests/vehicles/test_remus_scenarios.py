@@ -63,8 +63,9 @@ def test_remus_waypoints_builds_mss_route_and_current_and_runs_a_short_horizon()
     # MSS's current schedule: 0.5 m/s from 150°, 0.1 m/s down; 0.65 m/s from 160° long after
     v0, _ = b.env.current(0.0)
     v1, _ = b.env.current(1400.0)
-    np.testing.assert_allclose(v0, [0.5 * math.cos(math.radians(150)),
-                                    0.5 * math.sin(math.radians(150)), 0.1], atol=1e-12)
+    np.testing.assert_allclose(
+        v0, [0.5 * math.cos(math.radians(150)), 0.5 * math.sin(math.radians(150)), 0.1], atol=1e-12
+    )
     assert np.linalg.norm(v1[:2]) == pytest.approx(0.65, abs=2e-3)
     assert math.degrees(math.atan2(v1[1], v1[0])) == pytest.approx(160.0, abs=1e-3)
     d = sc.model_dump()
@@ -82,8 +83,9 @@ def test_python_and_compiled_loops_agree_on_the_actuated_plant():
     fast, slow = (run_batch([case], log=True, decimation=1, engine=e) for e in ("auto", "python"))
     assert fast.engines == ["fast"] and slow.engines == ["python"]
     for name in ("eta", "nu", "actuators", "setpoints", "tau_act", "alloc"):
-        np.testing.assert_allclose(slow.results[0][name], fast.results[0][name],
-                                   rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(
+            slow.results[0][name], fast.results[0][name], rtol=1e-10, atol=1e-10
+        )
     # the plant's own signals are in the log, after the controller's
     assert fast.results[0].specs["actuators"].units == ("rpm", "rad", "rad")
 
@@ -96,16 +98,28 @@ def test_vehicle_delta_max_is_an_option_of_actuated_vehicles_only():
     v = scenario_from_dict(d).build().vehicle
     assert v.actuators.delta_max == pytest.approx(math.radians(20.0))
     d["vehicle"]["name"] = "remus100"
-    with pytest.raises(ScenarioError, match="vehicle.delta_max: 'remus100' has no fins"):
+    with pytest.raises(ScenarioError, match=r"vehicle\.delta_max: 'remus100' has no fins"):
         scenario_from_dict(d).build()
 
 
 def test_cli_run_writes_the_actuator_figures(tmp_path):
     from vfoadr.cli import main
 
-    rc = main(["run", "remus-helix", "-o", str(tmp_path / "o"), "-q",
-               "--set", "simulation.t_final=20", "--set", "metrics.windows=[[10,20]]",
-               "--set", "metrics.sup=[10,20]"])
+    rc = main(
+        [
+            "run",
+            "remus-helix",
+            "-o",
+            str(tmp_path / "o"),
+            "-q",
+            "--set",
+            "simulation.t_final=20",
+            "--set",
+            "metrics.windows=[[10,20]]",
+            "--set",
+            "metrics.sup=[10,20]",
+        ]
+    )
     assert rc == 0
     for name in ("actuators.png", "crab_angles.png"):
         assert (tmp_path / "o" / name).stat().st_size > 1000

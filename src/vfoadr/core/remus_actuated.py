@@ -174,9 +174,13 @@ def actuator_forces(P, U, ur, vr, wr, n_rpm, delta_r, delta_s):  # type: ignore[
     if n > 0.0:
         a, b = _thrust_coefficients(P, U)
         x_prop = a * n * abs(n) + b * abs(n)
-        k_prop = P[R.RHO] * d**5 * (
-            P[R.KQ0] * n * abs(n)
-            + (P[R.KQM] - P[R.KQ0]) / P[R.J_MAX] * (P[R.WAKE] * U / d) * abs(n)
+        k_prop = (
+            P[R.RHO]
+            * d**5
+            * (
+                P[R.KQ0] * n * abs(n)
+                + (P[R.KQM] - P[R.KQ0]) / P[R.J_MAX] * (P[R.WAKE] * U / d) * abs(n)
+            )
         )
     else:
         x_prop = P[R.RHO] * d**4 * P[R.KT0] * n * abs(n)
@@ -256,7 +260,7 @@ def allocate(P, U, ur, vr, wr, X_c, M_c, N_c):  # type: ignore[no-untyped-def]
 @kernel
 def init(P, grid, x):  # type: ignore[no-untyped-def]
     """Fins at zero; the propeller at the rpm that holds the initial surge speed (trim)."""
-    ur, vr, wr, U = _relative(P, grid, 0.0, x, 0)
+    ur, _, _, U = _relative(P, grid, 0.0, x, 0)
     drag = P[R.D_L] * ur + P[R.D_Q] * abs(ur) * ur
     n = _rpm_for(P, U, drag / (1.0 - P[R.T_DED])) if drag > 0.0 else 0.0
     x[12] = _clip(n, P[R.N_MAX])

@@ -169,7 +169,7 @@ class WaypointSpec(_Model):
 
 
 class PathSpec(_Model):
-    """``[path]``: a built-in path with parameters, two expression strings in x, y, z, or waypoints."""
+    """``[path]``: a built-in path with parameters, two expression strings, or waypoints."""
 
     builtin: str | None = Field("helix", description="helix, line or circle")
     s1: str | None = Field(None, description="first level surface, e.g. '-x + sin(k*z)'")

@@ -21,9 +21,8 @@ __all__ = [
     "ActuatedVehicleParams",
     "CrossFlowDrag",
     "RemusActuators",
-    "b_hat_of",
-    "remus100_actuated",
     "VehicleParams",
+    "b_hat_of",
     "builtin_vehicles",
     "damping_from_time_constants",
     "ellipsoid_added_mass",
@@ -35,6 +34,7 @@ __all__ = [
     "paper_airship",
     "paper_ellipsoid",
     "remus100",
+    "remus100_actuated",
     "rigid_body_mass_matrix",
     "solid_ellipsoid_inertia",
 ]

@@ -90,8 +90,8 @@ class RemusActuators:
             if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
                 raise ParameterError(f"actuators.{f.name}", f"must be a finite number, got {v!r}")
             object.__setattr__(self, f.name, float(v))
-        positive = ("rho", "diameter", "wake", "K_T0", "K_Q0", "J_max", "n_max", "T_n")
-        positive += ("A_r", "A_s", "CL_r", "CL_s", "T_delta")
+        positive: tuple[str, ...] = ("rho", "diameter", "wake", "K_T0", "K_Q0", "J_max", "n_max")
+        positive += ("T_n", "A_r", "A_s", "CL_r", "CL_s", "T_delta")
         for name in positive:
             if not getattr(self, name) > 0.0:
                 raise ParameterError(f"actuators.{name}", f"must be > 0, got {getattr(self, name)}")
