@@ -345,7 +345,10 @@ def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     print("scenarios: " + ", ".join(builtin_scenarios()), file=out)
     print("studies:   " + ", ".join(builtin_studies()), file=out)
     print("vehicles:  " + ", ".join(builtin_vehicles()), file=out)
-    print("paths:     " + ", ".join(builtin_paths()), file=out)
+    print(
+        "paths:     " + ", ".join(builtin_paths()) + "; waypoint routes ([path.waypoints])",
+        file=out,
+    )
     return 0
 
 
