@@ -75,7 +75,8 @@ class Case:
     components : Components
         Plant, controller and sensor modules of the core (default: the Fossen rigid body,
         VFO-ADR, white noise and bias); ``vehicle``, ``params`` and ``measurement`` are what
-        their ``pack`` functions take.
+        their ``pack`` functions take. A vehicle with a ``plant_module`` (``remus100-actuated``)
+        replaces the default plant with its own (:func:`components_of`).
     """
 
     vehicle: Any

@@ -287,7 +287,9 @@ def write_outputs(
         if (spec.figures if figures is None else figures) and len(run.result.t) > 1:
             from ..plots import save_figures
 
-            ref = run.built.path.trace(run.built.eta0[:3], _curve_length(run), step=0.01)
+            length = _curve_length(run)
+            # 1 cm steps, but at most about 5000 of them (a kilometre-long route)
+            ref = run.built.path.trace(run.built.eta0[:3], length, step=max(0.01, length / 5000))
             save_figures(run.result, tmp, reference=ref, workers=figure_workers)
             _actuator_figures(run, tmp)
         (tmp / MARKER).write_text(json.dumps(status, indent=2) + "\n", "utf-8")
