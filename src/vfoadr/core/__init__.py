@@ -7,7 +7,8 @@ light import such as the scenario schema does not pull in numba.
 
 Contracts (each listed in its module's docstring):
 
-- a **plant** module (:mod:`vfoadr.core.rigid_body`): ``NX``, ``NU``, ``ROW``, ``rhs``, ``pack``;
+- a **plant** module (:mod:`vfoadr.core.rigid_body`; :mod:`vfoadr.core.remus_actuated`): ``NX``,
+  ``NU``, ``NA``, ``LOGGED``, ``SIGNALS``, ``ROW``, ``init``, ``command``, ``rhs``, ``pack``;
 - a **controller** module (:mod:`vfoadr.core.vfo_adr`): ``ROW``, ``STATE``, ``OUT``, ``LOGGED``,
   ``SIGNALS``, ``init``, ``step``, ``pack``;
 - a **sensor** module (:mod:`vfoadr.core.sensor`): ``ROW``, ``STATE``, ``init``, ``measure``,
