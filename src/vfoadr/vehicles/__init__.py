@@ -1,5 +1,6 @@
 """Vehicle models: the generic rigid body, ellipsoid builders and the built-in catalogue."""
 
+from .actuated import ActuatedVehicleParams, RemusActuators, b_hat_of, remus100_actuated
 from .catalogue import builtin_vehicles, get_vehicle, paper_airship, paper_ellipsoid, remus100
 from .ellipsoid import (
     damping_from_time_constants,
@@ -17,8 +18,11 @@ from .rigid_body import (
 )
 
 __all__ = [
+    "ActuatedVehicleParams",
     "CrossFlowDrag",
+    "RemusActuators",
     "VehicleParams",
+    "b_hat_of",
     "builtin_vehicles",
     "damping_from_time_constants",
     "ellipsoid_added_mass",
@@ -30,6 +34,7 @@ __all__ = [
     "paper_airship",
     "paper_ellipsoid",
     "remus100",
+    "remus100_actuated",
     "rigid_body_mass_matrix",
     "solid_ellipsoid_inertia",
 ]
