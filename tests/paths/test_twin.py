@@ -231,3 +231,19 @@ def test_invalid_twins_are_refused() -> None:
         tw.project([0.0, 0.0, 0.0], window=1.0)
     with pytest.raises(ValueError, match="read-only"):
         tw.points[0, 0] = 5.0
+
+
+def test_waypoint_twin_of_a_long_route_has_exact_corner_knots():
+    # legs whose cumulative sums round (MSS's SIMremus100 route): corners share one arc length
+    wp = np.column_stack(
+        [
+            [0.0, -20.0, -100.0, 0.0, 200.0, 200.0, 400.0],
+            [0.0, 200.0, 600.0, 950.0, 1300.0, 1800.0, 2200.0],
+            [0.0, 10.0, 100.0, 100.0, 50.0, 50.0, 50.0],
+        ]
+    )
+    twin = ParametricTwin.from_waypoints(wp)
+    assert np.all(np.diff(twin.s) >= 0.0)
+    np.testing.assert_array_equal(twin.s[1:-1:2], twin.s[2::2])
+    legs = np.linalg.norm(np.diff(wp, axis=0), axis=1)
+    assert twin.length == pytest.approx(legs.sum(), rel=1e-15)

@@ -9,8 +9,8 @@ for every controller; only the controller differs.
 ``vfo-adr``            the paper's cascade as the scenario configures it
 ``vfo``                the same without drift compensation (δ_p = δ_o = 0 throughout)
 ``vfo-measured-nu``    the same fed ε from the measured body velocities instead of the ESO's ε̂
-                       (ideal velocity sensing; ``measured_nu = 1``), with a 50 ms low-pass on
-                       the ε that feeds δ_p, δ_o (see :data:`MEASURED_NU_T_EPS`)
+                       (ideal velocity sensing; ``measured_nu = 1``), with a low-pass of at least
+                       max(50 ms, 2/ω_o) on the ε that feeds δ_p, δ_o (:data:`MEASURED_NU_T_EPS`)
 =====================  ===========================================================================
 
 ``alos``               3-D ALOS guidance on the path's parametric twin with the LOS observer and
@@ -48,12 +48,14 @@ __all__ = [
     "parse_controllers",
 ]
 
-#: Low-pass time constant (s) on the measured ε fed to the drift compensation of
-#: ``vfo-measured-nu``. A measured ε = J(ν_c⁻ − ν) carries the previous command itself; fed back
-#: through δ_o = 1 with one sample of delay it is a marginally stable discrete integrator that
-#: chatters once δ ramps in (measured on the paper scenario: ‖Γτ‖ 11.3 over (90, 100] without a
-#: filter, 0.116 with 50 ms). The ESO's ε̂ has its own lag; this gives the measured one a
-#: comparable one, the scaling filter's T_f of the paper scenario.
+#: Shortest low-pass time constant (s) on the measured ε fed to the drift compensation of
+#: ``vfo-measured-nu``; it is at least 2/ω_o (the slowest ESO bandwidth) too, unless the scenario
+#: sets T_eps. A measured ε = J(ν_c⁻ − ν) carries the previous command itself; fed back through
+#: δ = 1 with one sample of delay it is a marginally stable discrete integrator that chatters or
+#: diverges once δ ramps in (measured: on the paper scenario ‖Γτ‖ over (90, 100] is 11.3 without a
+#: filter, 0.116 with 50 ms; on remus-helix, ω_o = 2, the run leaves the path with 0.5 s and
+#: follows it within 0.015 m with 1 s). The ESO's ε̂ lags by about 1/ω_o; this gives the measured
+#: one a comparable lag.
 MEASURED_NU_T_EPS = 0.05
 
 #: Longest look-ahead of the guidance baselines, in seconds of travel at the desired speed: the
@@ -107,8 +109,11 @@ def _vfo(built: Any, twin: Any, overrides: dict[str, Any] | None = None) -> tupl
 def _vfo_measured_nu(
     built: Any, twin: Any, overrides: dict[str, Any] | None = None
 ) -> tuple[Components, Any]:
+    import numpy as np
+
     comp, p = _vfo_adr(built, twin, overrides)
-    t_eps = p.T_eps if p.T_eps > 0 else max(MEASURED_NU_T_EPS, p.h)
+    slowest = float(np.min(np.atleast_1d(p.omega_o)))
+    t_eps = p.T_eps if p.T_eps > 0 else max(MEASURED_NU_T_EPS, 2.0 / slowest, p.h)
     return comp, p.with_(measured_nu=1.0, T_eps=t_eps)
 
 
@@ -169,6 +174,15 @@ def _alos(built: Any, twin: Any, overrides: dict[str, Any] | None = None) -> tup
 
     o, ap = _split(overrides)
     g = guidance_tuning(built, twin)
+    wp = getattr(getattr(built.scenario, "path", None), "waypoints", None)
+    if wp is not None:
+        # a waypoint route is followed as its polyline, as MSS's ALOS does (the distance of the
+        # comparison is still measured to the scenario's rounded path)
+        import numpy as np
+
+        from ..paths.twin import ParametricTwin
+
+        twin = ParametricTwin.from_waypoints(np.column_stack([wp.x, wp.y, wp.z]))
     kw: dict[str, Any] = {
         "h": built.params.h,
         "u_d": g["u_d"],

@@ -303,12 +303,14 @@ def _metrics(result: Any, twin: Any, window: tuple[float, float], threshold: flo
     from ..simulation.path_metrics import common_metrics
 
     t = np.asarray(result.t)
+    # a plant with real actuators logs which set-points saturated (first three allocation flags)
+    sat = np.asarray(result["alloc"])[:, :3] if "alloc" in result else None
     if t.size and t[-1] > window[0] and np.any((t > window[0]) & (t <= window[1])):
-        return common_metrics(result, twin, window=window, threshold=threshold)
+        return common_metrics(result, twin, window=window, threshold=threshold, saturated=sat)
     # a run that stopped before the window: no window statistics, the rest as far as it got
     if t.size < 2:
         return dict.fromkeys(_WINDOWED, math.nan) | {"convergence_time": math.nan}
-    m = common_metrics(result, twin, window=None, threshold=threshold)
+    m = common_metrics(result, twin, window=None, threshold=threshold, saturated=sat)
     return m | dict.fromkeys(_WINDOWED, math.nan) | {"convergence_time": math.nan}
 
 

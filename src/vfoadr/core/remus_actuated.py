@@ -90,6 +90,8 @@ ROW = Layout(
         ("T_DELTA", 1),
         # 1: cancel the added-mass Coriolis terms that Fossen's remus100.py zeroes (Munk)
         ("MUNK_OFF", 1),
+        # open-loop propeller schedule (MSS SIMremus100): start rpm, end rpm, rate (rpm/s; 0: off)
+        ("RPM_SCHED", 3),
     ],
 )
 R = ROW.at
@@ -263,6 +265,8 @@ def init(P, grid, x):  # type: ignore[no-untyped-def]
     ur, _, _, U = _relative(P, grid, 0.0, x, 0)
     drag = P[R.D_L] * ur + P[R.D_Q] * abs(ur) * ur
     n = _rpm_for(P, U, drag / (1.0 - P[R.T_DED])) if drag > 0.0 else 0.0
+    if P[R.RPM_SCHED + 2] > 0.0:
+        n = P[R.RPM_SCHED]  # a scheduled propeller starts where its schedule does
     x[12] = _clip(n, P[R.N_MAX])
     x[13] = 0.0
     x[14] = 0.0
@@ -273,6 +277,12 @@ def command(P, grid, t, x, u, ua, lg):  # type: ignore[no-untyped-def]
     """Allocation at t_k: set-points ``ua`` = [n_c, δ_r,c, δ_s,c] from u, and the logged entries."""
     ur, vr, wr, U = _relative(P, grid, t, x, 0)
     n_c, dr_c, ds_c, n_q, dr_q, ds_q = allocate(P, U, ur, vr, wr, u[0], u[4], u[5])
+    scheduled = P[R.RPM_SCHED + 2] > 0.0
+    if scheduled:
+        # the propeller follows its ramp; the surge request is dropped (and reported)
+        n0, n1, rate = P[R.RPM_SCHED], P[R.RPM_SCHED + 1], P[R.RPM_SCHED + 2]
+        n_c = min(n1, n0 + rate * t) if n1 >= n0 else max(n1, n0 - rate * t)
+        n_q = n_c
     ua[0] = n_c
     ua[1] = dr_c
     ua[2] = ds_c
@@ -298,6 +308,8 @@ def command(P, grid, t, x, u, ua, lg):  # type: ignore[no-untyped-def]
     lg[18] = 1.0 if dr_q != dr_c else 0.0
     lg[19] = 1.0 if ds_q != ds_c else 0.0
     lg[20] = 1.0 if (u[1] != 0.0 or u[2] != 0.0 or u[3] != 0.0) else 0.0
+    if scheduled and u[0] != 0.0:
+        lg[20] = 1.0
     lg[21] = u[1]
     lg[22] = u[2]
     lg[23] = u[3]
@@ -378,4 +390,5 @@ def pack(
     P[R.DELTA_MAX] = act.delta_max
     P[R.T_DELTA] = act.T_delta
     P[R.MUNK_OFF] = 0.0 if getattr(vehicle, "munk_moments", True) else 1.0
+    ROW.put(P, "RPM_SCHED", (act.rpm_start, act.rpm_end, act.rpm_rate))
     return P, grid

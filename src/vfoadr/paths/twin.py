@@ -187,7 +187,8 @@ class ParametricTwin:
         lengths = np.linalg.norm(legs, axis=1)
         directions = legs / lengths[:, None]
         s_end = np.cumsum(lengths)
-        s_start = s_end - lengths
+        # a corner's two knots share one arc length exactly (s_end - length may round below it)
+        s_start = np.r_[0.0, s_end[:-1]]
         s = np.column_stack([s_start, s_end]).reshape(-1)
         knots = np.column_stack([way[:-1], way[1:]]).reshape(-1, 3)
         tangents = np.repeat(directions, 2, axis=0)

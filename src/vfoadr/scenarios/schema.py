@@ -157,6 +157,13 @@ class VehicleSpec(_Model):
     delta_max: PosNum | None = Field(
         None, description="fin deflection limit of an actuated vehicle (rad), e.g. 'pi/9' (MSS)"
     )
+    propeller_schedule: list[NonNegNum] | None = Field(
+        None,
+        min_length=3,
+        max_length=3,
+        description="open-loop propeller [start rpm, end rpm, rate rpm/s] of an actuated vehicle "
+        "(MSS SIMremus100: [1000, 1300, 2]); the controller's surge force is then dropped",
+    )
 
 
 class WaypointSpec(_Model):
@@ -544,6 +551,8 @@ class Scenario(_Model):
                 raise ScenarioError(f"vehicle: scaled parameters invalid: {exc}") from None
         if vs.delta_max is not None:
             v = _actuated_limits(v, vs.delta_max)
+        if vs.propeller_schedule is not None:
+            v = _actuated_schedule(v, vs.propeller_schedule)
         ps = self.path
         try:
             if ps.waypoints is not None:
@@ -582,6 +591,23 @@ class Scenario(_Model):
             decimation=self.simulation.decimation,
             notes=notes,
         )
+
+
+def _actuated_schedule(v: Any, sched: list[float]) -> Any:
+    # vehicle.propeller_schedule: an open-loop rpm ramp of an actuated vehicle
+    act = getattr(v, "actuators", None)
+    if act is None:
+        raise ScenarioError(
+            f"vehicle.propeller_schedule: {v.name!r} has no propeller (only actuated vehicles, "
+            "such as remus100-actuated, take a schedule)"
+        )
+    n0, n1, rate = (float(x) for x in sched)
+    if rate <= 0.0:
+        raise ScenarioError(f"vehicle.propeller_schedule: the rate must be > 0 rpm/s, got {rate:g}")
+    try:
+        return v.with_(actuators=dataclasses.replace(act, rpm_start=n0, rpm_end=n1, rpm_rate=rate))
+    except ParameterError as exc:
+        raise ScenarioError(f"vehicle.propeller_schedule: {exc.problem}") from None
 
 
 def _actuated_limits(v: Any, delta_max: float) -> Any:

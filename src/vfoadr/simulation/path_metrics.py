@@ -138,6 +138,7 @@ def common_metrics(
     threshold: float = 0.1,
     track_window: float | None = None,
     saturation_signal: str = "saturated",
+    saturated: Any = None,
 ) -> dict[str, Any]:
     """The controller-independent metrics of a run, as one flat row.
 
@@ -157,6 +158,8 @@ def common_metrics(
         Base half-width of the projection window (m), see :meth:`ParametricTwin.track`.
     saturation_signal : str, optional
         Name of the per-sample saturation flag signal.
+    saturated : array_like, shape (N,) or (N, k), optional
+        Per-sample saturation flags given directly (nonzero = saturated), in place of a signal.
 
     Returns
     -------
@@ -219,9 +222,10 @@ def common_metrics(
         tau_sq = float(np.sum(0.5 * (sq[prev] + sq[idx]) * dt_back))  # trapezoid rule
     else:
         tau_mean = tau_sq = math.nan
-    logged = saturation_signal in result
+    logged = saturated is not None or saturation_signal in result
     if logged:
-        flags = np.asarray(result[saturation_signal], dtype=float).reshape(t.size, -1)
+        src = saturated if saturated is not None else result[saturation_signal]
+        flags = np.asarray(src, dtype=float).reshape(t.size, -1)
         saturated = np.any(flags != 0.0, axis=1)
         sat_time = float(np.sum(dt_back[saturated[idx]]))
         sat_fraction = sat_time / span if span > 0.0 else math.nan

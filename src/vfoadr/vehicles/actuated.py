@@ -61,6 +61,12 @@ class RemusActuators:
         Deflection limit of both fin pairs (rad); 15° (MSS ``remus100.m``: 20°).
     T_delta : float
         Time constant of the fin angles (s).
+    rpm_start, rpm_end, rpm_rate : float
+        An open-loop propeller schedule (MSS ``SIMremus100.m``: 1000 → 1300 rpm at 2 rpm/s): the
+        propeller speed set-point ramps from ``rpm_start`` to ``rpm_end`` at ``rpm_rate`` (rpm/s)
+        and the controller's surge force is dropped (reported as a dropped request); the
+        propeller starts at ``rpm_start``. ``rpm_rate = 0`` (default): the allocation sets the
+        rpm from the surge force.
     """
 
     rho: float = 1026.0
@@ -83,6 +89,9 @@ class RemusActuators:
     x_s: float = -0.8
     delta_max: float = math.radians(15.0)
     T_delta: float = 0.1
+    rpm_start: float = 0.0
+    rpm_end: float = 0.0
+    rpm_rate: float = 0.0
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -103,6 +112,15 @@ class RemusActuators:
             raise ParameterError(
                 "actuators.delta_max", f"must be in (0, π/2) rad, got {self.delta_max!r}"
             )
+        if self.rpm_rate < 0.0:
+            raise ParameterError("actuators.rpm_rate", f"must be >= 0 rpm/s, got {self.rpm_rate}")
+        if self.rpm_rate > 0.0:
+            for name in ("rpm_start", "rpm_end"):
+                v = getattr(self, name)
+                if not 0.0 <= v <= self.n_max:
+                    raise ParameterError(
+                        f"actuators.{name}", f"must be in [0, n_max = {self.n_max:g}] rpm, got {v}"
+                    )
         for name in ("x_r", "x_s"):
             if not getattr(self, name) < 0.0:
                 raise ParameterError(
