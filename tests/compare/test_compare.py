@@ -131,3 +131,42 @@ def test_every_controller_follows_a_line_and_a_circle(scenario):
     # the start is off the path: every controller had something to correct
     _, d = cmp.twin.track(cmp.runs[0].result["eta"][:1, :3])
     assert d[0] > 0.5
+
+
+_PLAIN = """
+import sys
+import numpy as np
+from vfoadr.compare import compare
+from vfoadr.scenarios import load_scenario
+b = load_scenario("circle-synthetic", {"simulation.t_final": 3.0}).build()
+cmp = compare(b)
+np.savez(sys.argv[1], **{f"{r.name}.{s}": r.result[s] for r in cmp.runs for s in r.result.signals})
+"""
+
+
+def test_plain_python_comparison_agrees_with_compiled(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / "plain.npz"
+    env = dict(os.environ, VFOADR_JIT="0")
+    proc = subprocess.run(
+        [sys.executable, "-c", _PLAIN, str(out)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stderr
+    plain = np.load(out)
+    b = load_scenario("circle-synthetic", {"simulation.t_final": 3.0}).build()
+    cmp = compare(b)
+    assert {r.result.attrs["engine"] for r in cmp.runs} == {"fast"}
+    for r in cmp.runs:
+        for s in r.result.signals:
+            got = plain[f"{r.name}.{s}"]
+            scale = np.abs(r.result[s]).max() + 1.0
+            np.testing.assert_allclose(
+                got, r.result[s], rtol=0, atol=1e-9 * scale, err_msg=f"{r.name}.{s}"
+            )

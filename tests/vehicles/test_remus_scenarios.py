@@ -7,6 +7,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from vfoadr.engine import Case, run_batch
+from vfoadr.errors import ScenarioError
 from vfoadr.scenarios import load_scenario, run_scenario
 from vfoadr.scenarios.loader import scenario_from_dict
 from vfoadr.simulation.metrics import Windows
@@ -137,3 +138,55 @@ def test_crab_angles_of_simple_motions():
     eta[0, 4] = 0.3
     a, b = crab_angles(eta[:1], nu[:1])
     assert a[0] == pytest.approx(0.0, abs=1e-15) and b[0] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_propeller_schedule_ramps_open_loop_and_drops_the_surge_force():
+    sc = load_scenario(
+        "remus-waypoints",
+        {
+            "simulation.t_final": 60.0,
+            "simulation.decimation": 1,
+            "metrics.windows": [[20.0, 40.0], [40.0, 60.0]],
+            "metrics.sup": [40.0, 60.0],
+            "vehicle.propeller_schedule": [1000.0, 1300.0, 2.0],
+        },
+    )
+    r = run_scenario(sc)
+    t = r.result.t
+    n_c = r.result["setpoints"][:, 0]
+    np.testing.assert_allclose(n_c, np.minimum(1300.0, 1000.0 + 2.0 * t), rtol=0, atol=1e-9)
+    assert r.result["actuators"][0, 0] == 1000.0  # starts where the schedule does
+    # a first-order lag T_n = 1 s behind a ramp held over each step h = 0.05 s: after the
+    # start-up n trails the set-point by rate · (T_n + h/2) = 2.05 rpm
+    late = t > 20.0
+    np.testing.assert_allclose(r.result["actuators"][late, 0], n_c[late] - 2.05, atol=0.01)
+    surge = r.result["tau"][:, 0] != 0.0
+    assert surge.any() and np.all(r.result["alloc"][surge, 3] == 1.0)  # reported as dropped
+    for bad, what in (
+        ([1000.0, 1300.0, 0.0], "rate must be > 0"),
+        ([1000.0, 2000.0, 2.0], "n_max"),
+    ):
+        with pytest.raises(ScenarioError, match=what):
+            load_scenario("remus-waypoints", {"vehicle.propeller_schedule": bad}).build()
+    with pytest.raises(ScenarioError, match="has no propeller"):
+        load_scenario(
+            "remus-helix", {"vehicle.name": "remus100", "vehicle.propeller_schedule": [1, 2, 3]}
+        ).build()
+
+
+@pytest.mark.slow
+def test_mss_demo_alos_follows_the_waypoints_with_the_propeller_ramp():
+    from vfoadr.compare import compare, load_comparison
+
+    spec, scen = load_comparison("remus-waypoints-mss")
+    b = load_scenario(scen, spec.set).build()
+    cmp = compare(b, spec.controllers, threshold=spec.threshold, tuning=spec.tuning)
+    (run,) = cmp.runs
+    assert run.error is None
+    # the last leg, (1300, 1400] s: within 0.2 m of the route (the polyline there is straight)
+    assert run.metrics["distance_max"] < 0.2, run.metrics
+    # it reached the last leg: along-track speed about the ramped propeller's 2 m/s
+    assert 1.8 < run.metrics["along_track_speed"] < 2.2
+    n = run.result["actuators"][:, 0]
+    assert n[0] == 1000.0 and abs(n[-1] - 1300.0) < 1e-6
+    assert np.all(run.result["tau"][:, 0] == 0.0)  # no surge loop: the propeller is open loop

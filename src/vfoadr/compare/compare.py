@@ -112,7 +112,7 @@ class Comparison:
         head = [f"{lab} ({u})" if u else lab for lab, u, _ in COLUMNS.values()]
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in self.runs:
-            lines.append("| " + " | ".join(_cell(r.metrics.get(k)) for k in COLUMNS) + " |")
+            lines.append("| " + " | ".join(_cell(r.metrics.get(k), k) for k in COLUMNS) + " |")
         return "\n".join(lines) + "\n"
 
     def text(self) -> str:
@@ -123,7 +123,7 @@ class Comparison:
         str
         """
         head = [lab for lab, _, _ in COLUMNS.values()]
-        rows = [[_cell(r.metrics.get(k)) for k in COLUMNS] for r in self.runs]
+        rows = [[_cell(r.metrics.get(k), k) for k in COLUMNS] for r in self.runs]
         widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(head)]
         out = ["  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True))]
         out.append("-" * len(out[0]))
@@ -131,14 +131,15 @@ class Comparison:
         return "\n".join(out) + "\n"
 
 
-def _cell(v: Any) -> str:
+def _cell(v: Any, key: str = "") -> str:
     if v is None:
         return "—"
     if isinstance(v, str):
         return v
     v = float(v)
     if math.isnan(v):
-        return "nan"
+        # not converged by the end; no saturation signal logged (an ideal-τ plant)
+        return {"convergence_time": "never", "saturated_time": "—"}.get(key, "nan")
     if math.isinf(v):
         return "never" if v > 0 else "-inf"
     return f"{v:.4f}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"

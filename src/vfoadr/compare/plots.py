@@ -71,7 +71,11 @@ def plot_paths(cmp: Comparison) -> Figure:
     """
     fig = _figure(7.5, 6.0)
     ax: Any = fig.add_subplot(projection="3d")
-    ref = cmp.twin.points
+    # the reference as far as the runs went along it (the twin is traced with a margin)
+    reach = max(float(np.max(distance_series_s(cmp, run))) for run in cmp.runs)
+    span = float(cmp.twin.s[-1] - cmp.twin.s[0])
+    keep = cmp.twin.s <= min(cmp.twin.s[-1], reach + 0.05 * span)
+    ref = cmp.twin.points[keep] if np.count_nonzero(keep) > 1 else cmp.twin.points
     ax.plot(ref[:, 0], ref[:, 1], -ref[:, 2], color="0.3", lw=1.0, ls="--", label="path")
     for i, run in enumerate(cmp.runs):
         p = np.asarray(run.result.signals["eta"])[:, :3]
@@ -103,6 +107,22 @@ def distance_series(cmp: Comparison, run: Any) -> tuple[np.ndarray, np.ndarray]:
     p = np.asarray(run.result.signals["eta"])[:, :3]
     _, d = cmp.twin.track(p)
     return np.asarray(run.result.t), d
+
+
+def distance_series_s(cmp: Comparison, run: Any) -> np.ndarray:
+    """Arc length of the foot point on the reference curve of each logged sample of a run.
+
+    Parameters
+    ----------
+    cmp : Comparison
+    run : ControllerRun
+
+    Returns
+    -------
+    ndarray
+    """
+    s, _ = cmp.twin.track(np.asarray(run.result.signals["eta"])[:, :3])
+    return np.asarray(s)
 
 
 def plot_distance(cmp: Comparison) -> Figure:
