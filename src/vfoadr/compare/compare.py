@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..engine import Case, run_case
+from ..engine import run_case
 from ..errors import ParameterError, SimulationError
 from ..progress import ProgressMeter
 from .baselines import get_baseline, parse_controllers
@@ -237,18 +237,7 @@ def compare(
     made = [(b, *_make(b, built, twin, tuning)) for b in baselines]  # every parameter first
     cmp = Comparison(built, twin, window, float(threshold))
     for b, components, params in made:
-        case = Case(
-            built.vehicle,
-            built.path,
-            params,
-            built.eta0,
-            built.nu0,
-            built.t_final,
-            built.env,
-            built.windows,
-            built.measurement_model(),
-            components,
-        )
+        case = built.case(params, components)
         error: SimulationError | None = None
         result: Any
         try:
@@ -466,20 +455,7 @@ def compare_study(
         cases = []
         for b in built:
             comp, params = _make(base, b, twin_of(b), tuning)
-            cases.append(
-                Case(
-                    b.vehicle,
-                    b.path,
-                    params,
-                    b.eta0,
-                    b.nu0,
-                    b.t_final,
-                    b.env,
-                    b.windows,
-                    b.measurement_model(),
-                    comp,
-                )
-            )
+            cases.append(b.case(params, comp))
         if progress is not None:
             progress.start(len(cases))
         # the study's sampling of series (0.1 s by default) keeps B runs' logs small

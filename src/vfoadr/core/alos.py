@@ -44,7 +44,7 @@ from .autopilots import AutopilotParams
 from .curve_table import KNOT, table_eval, table_locate
 from .declare import check_fields, group, pack_fields, param, row_fields
 from .layout import Layout
-from .outputs import extend
+from .outputs import common_signals, extend
 
 __all__ = [
     "DEPENDS",
@@ -156,27 +156,14 @@ STATE = Layout(
 OUT = extend("AlosOut", [("ALOS", 9)])
 LOGGED = OUT.size
 SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...] = (
-    (
-        "tau",
-        ("X", "Y", "Z", "K", "M", "N"),
-        ("N",) * 3 + ("N m",) * 3,
-        "applied generalised force Γ ⊙ [X, 0, 0, K, M, N] of the autopilots",
+    *common_signals(
+        tau="applied generalised force Γ ⊙ [X, 0, 0, K, M, N] of the autopilots",
+        nu_c="references tracked: [u_d, 0, 0, 0, q_d, r_d]",
+        e_p="position error [s₁(p), s₂(p)] of the case's path",
+        e_o="orientation error to the curve tangent [−φ, π_v − θ, wrap(π_h − ψ)]",
+        e_aux=(("e_theta_d", "e_psi_d"), "errors to the references θ_d, ψ_d"),
+        flags=(("frozen", "scale"), "0, 1"),
     ),
-    (
-        "nu_c",
-        ("u_c", "v_c", "w_c", "p_c", "q_c", "r_c"),
-        ("m/s",) * 3 + ("rad/s",) * 3,
-        "references tracked: [u_d, 0, 0, 0, q_d, r_d]",
-    ),
-    ("e_p", ("s1", "s2"), ("-", "-"), "position error [s₁(p), s₂(p)] of the case's path"),
-    (
-        "e_o",
-        ("e_phi", "e_theta", "e_psi"),
-        ("rad",) * 3,
-        "orientation error to the curve tangent [−φ, π_v − θ, wrap(π_h − ψ)]",
-    ),
-    ("e_aux", ("e_theta_d", "e_psi_d"), ("rad", "rad"), "errors to the references θ_d, ψ_d"),
-    ("flags", ("frozen", "scale"), ("-", "-"), "0, 1"),
     (
         "alos",
         ("s_star", "dist", "x_e", "y_e", "z_e", "beta_hat", "alpha_hat", "psi_ref", "theta_ref"),

@@ -37,7 +37,7 @@ from ._jit import kernel
 from .autopilots import AutopilotParams
 from .declare import check_fields, group, pack_fields, param, row_fields
 from .layout import Layout
-from .outputs import extend
+from .outputs import common_signals, extend
 from .rigid_body import rotation
 
 __all__ = [
@@ -100,27 +100,14 @@ STATE = Layout("GvfState", [("AP", ap.STATE.size), ("PSI_D", 1), ("STARTED", 1)]
 OUT = extend("GvfOut", [("REF", 4)])
 LOGGED = OUT.size
 SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...] = (
-    (
-        "tau",
-        ("X", "Y", "Z", "K", "M", "N"),
-        ("N",) * 3 + ("N m",) * 3,
-        "applied generalised force Γ ⊙ [X, 0, 0, K, M, N] of the autopilots",
+    *common_signals(
+        tau="applied generalised force Γ ⊙ [X, 0, 0, K, M, N] of the autopilots",
+        nu_c="references tracked: [u_d, 0, 0, 0, θ̇_d, ψ̇_d]",
+        e_p="position error [s₁(p), s₂(p)]",
+        e_o="orientation error to the path tangent [−φ, θ_t − θ, wrap(ψ_t − ψ)]",
+        e_aux=(("e_theta_d", "e_psi_d"), "errors to the field: θ_d − θ, ψ_d − ψ"),
+        flags=(("held", "scale"), "ψ_d held (vertical field), 1"),
     ),
-    (
-        "nu_c",
-        ("u_c", "v_c", "w_c", "p_c", "q_c", "r_c"),
-        ("m/s",) * 3 + ("rad/s",) * 3,
-        "references tracked: [u_d, 0, 0, 0, θ̇_d, ψ̇_d]",
-    ),
-    ("e_p", ("s1", "s2"), ("-", "-"), "position error [s₁(p), s₂(p)]"),
-    (
-        "e_o",
-        ("e_phi", "e_theta", "e_psi"),
-        ("rad",) * 3,
-        "orientation error to the path tangent [−φ, θ_t − θ, wrap(ψ_t − ψ)]",
-    ),
-    ("e_aux", ("e_theta_d", "e_psi_d"), ("rad", "rad"), "errors to the field: θ_d − θ, ψ_d − ψ"),
-    ("flags", ("held", "scale"), ("-", "-"), "ψ_d held (vertical field), 1"),
     (
         "gvf",
         ("psi_d", "theta_d", "psi_d_dot", "theta_d_dot"),

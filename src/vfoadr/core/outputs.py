@@ -24,7 +24,7 @@ from collections.abc import Sequence
 
 from .layout import Layout
 
-__all__ = ["COMMON", "extend"]
+__all__ = ["COMMON", "common_signals", "extend"]
 
 COMMON_FIELDS: tuple[tuple[str, int], ...] = (
     ("U", 6),
@@ -50,3 +50,43 @@ def extend(name: str, fields: Sequence[tuple[str, int]]) -> Layout:
     Layout
     """
     return Layout(name, list(COMMON_FIELDS) + list(fields))
+
+
+#: Components and units of the common head's signals (``SIGNALS`` of a controller, in order).
+_COMMON_SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...] = (
+    ("tau", ("X", "Y", "Z", "K", "M", "N"), ("N",) * 3 + ("N m",) * 3),
+    ("nu_c", ("u_c", "v_c", "w_c", "p_c", "q_c", "r_c"), ("m/s",) * 3 + ("rad/s",) * 3),
+    ("e_p", ("s1", "s2"), ("-", "-")),
+    ("e_o", ("e_phi", "e_theta", "e_psi"), ("rad",) * 3),
+)
+
+
+def common_signals(
+    tau: str,
+    nu_c: str,
+    e_p: str,
+    e_o: str,
+    e_aux: tuple[tuple[str, str], str],
+    flags: tuple[tuple[str, str], str],
+) -> tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...]:
+    """The ``SIGNALS`` entries of the :data:`COMMON` head, with a controller's own descriptions.
+
+    Parameters
+    ----------
+    tau, nu_c, e_p, e_o : str
+        What the controller puts there.
+    e_aux, flags : ((str, str), str)
+        Component names and description of the controller's own auxiliary errors (rad) and
+        flags.
+
+    Returns
+    -------
+    tuple
+        (name, components, units, description) of each common signal, in order.
+    """
+    out = [
+        (n, c, u, d) for (n, c, u), d in zip(_COMMON_SIGNALS, (tau, nu_c, e_p, e_o), strict=True)
+    ]
+    out.append(("e_aux", e_aux[0], ("rad", "rad"), e_aux[1]))
+    out.append(("flags", flags[0], ("-", "-"), flags[1]))
+    return tuple(out)

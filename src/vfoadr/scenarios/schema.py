@@ -699,6 +699,35 @@ class BuiltScenario:
     decimation: int
     notes: tuple[str, ...] = ()
 
+    def case(self, params: Any = None, components: Any = None) -> Any:
+        """The scenario as one :class:`vfoadr.engine.Case` of the core loop.
+
+        Parameters
+        ----------
+        params : parameter object, optional
+            The controller's parameters (default: the scenario's VFO-ADR gains).
+        components : Components, optional
+            Plant, controller and sensor modules (default: VFO-ADR, the vehicle's plant).
+
+        Returns
+        -------
+        Case
+        """
+        from ..engine import Case, Components
+
+        return Case(
+            self.vehicle,
+            self.path,
+            self.params if params is None else params,
+            self.eta0,
+            self.nu0,
+            self.t_final,
+            self.env,
+            self.windows,
+            self.measurement_model(),
+            Components() if components is None else components,
+        )
+
     def measurement_model(self) -> Any:
         """The measurement model bound to the step, or ``None`` for exact measurements."""
         if self.measurement is None:

@@ -125,7 +125,7 @@ def run_chunk(
     list of dict
         One row per task, in task order; ``"_series"`` (and ``"_result"``) hold arrays.
     """
-    from ..engine import Case, run_batch
+    from ..engine import run_batch
     from ..scenarios.loader import scenario_from_dict
 
     rows: list[dict[str, Any] | None] = [None] * len(tasks)
@@ -139,20 +139,7 @@ def run_chunk(
             rows[j]["_series"] = None  # type: ignore[index]
     if built:
         dec = max(1, min(round(series_every / b.params.h) for _, b in built))
-        cases = [
-            Case(
-                b.vehicle,
-                b.path,
-                b.params,
-                b.eta0,
-                b.nu0,
-                b.t_final,
-                b.env,
-                b.windows,
-                b.measurement_model(),
-            )
-            for _, b in built
-        ]
+        cases = [b.case() for _, b in built]
         br = run_batch(cases, log=True, decimation=dec)
         for k, (j, _b) in enumerate(built):
             st = br.status[k]
