@@ -25,6 +25,8 @@ SERIES_OVERHEAD = 1200
 #: NetCDF trajectory: bytes per logged sample and per file (measured on the paper scenario).
 TRAJECTORY_BYTES_PER_SAMPLE = 385
 TRAJECTORY_OVERHEAD = 4300
+#: MCAP trajectory (ROS 2 messages: pose, tf, wrench, every signal): bytes per logged sample.
+MCAP_BYTES_PER_SAMPLE = 710
 #: ``study.json``, the summaries and the three figures.
 FIXED_BYTES = 4_000 + 6_000 + 200_000
 #: The metric columns of a row with typical values (17 significant digits).
@@ -48,7 +50,7 @@ class StudyEstimate:
     series_bytes : int
         The saved e_p(t) and position series (``runs/run_*.npz``).
     trajectory_bytes : int
-        The NetCDF trajectories (0 unless the study saves them).
+        The NetCDF and MCAP trajectories (0 unless the study saves them).
     reduction_bytes : int
         ``runs.csv``, ``runs.parquet``, ``study.json``, the summaries, the figures.
     invalid : int
@@ -155,6 +157,8 @@ def estimate_study(plan: StudyPlan) -> StudyEstimate:
         series += SERIES_OVERHEAD + SERIES_BYTES_PER_SAMPLE * samples
         if header.trajectories:
             trajectories += TRAJECTORY_OVERHEAD + TRAJECTORY_BYTES_PER_SAMPLE * samples
+        if header.mcap:
+            trajectories += TRAJECTORY_OVERHEAD + MCAP_BYTES_PER_SAMPLE * samples
     reduction = FIXED_BYTES + 2 * records
     return StudyEstimate(
         runs=len(plan.runs),

@@ -93,6 +93,11 @@ class StudyHeader(_Model):
     chunk: int = Field(8, ge=1, description="runs per task (one compiled batch)")
     series_every: float = Field(0.1, gt=0, description="sampling of the saved e_p(t) series (s)")
     trajectories: bool = Field(False, description="also save decimated trajectories (NetCDF)")
+    mcap: bool = Field(
+        False,
+        description="also save each run's decimated trajectory as MCAP (ROS 2 message encoding, "
+        "opens in Foxglove and ros2 bag; needs pip install 'vfoadr[robot]')",
+    )
 
 
 class StudySpec(_Model):

@@ -10,7 +10,8 @@ Layout::
                             marker that the run is done)
     damaged/                records that failed their check, moved aside (never deleted), and
                             ``log.txt``: one line per file moved, saying why
-    trajectories/run_000012.nc   optional decimated trajectories
+    trajectories/run_000012.nc   optional decimated trajectories (NetCDF)
+    trajectories/run_000012.mcap optional decimated trajectories (MCAP, for Foxglove, ros2 bag)
     runs.parquet, runs.csv, summary.json, summary.txt, fig_*.png   the reduction
 
 Every file is written to a temporary name (``.NAME.….tmp``) and renamed into place, so a killed
@@ -404,8 +405,17 @@ class StudyStore:
         """Indices of the runs that have a record (not checked: see :meth:`heal`)."""
         return {i for i, _ in self._records()}
 
-    def write_run(self, row: dict[str, Any]) -> None:
-        """Persist one finished run (series first, then the row that marks it done)."""
+    def write_run(self, row: dict[str, Any], *, netcdf: bool = True, mcap: bool = False) -> None:
+        """Persist one finished run (series first, then the row that marks it done).
+
+        Parameters
+        ----------
+        row : dict
+            The run's row; ``"_series"`` and ``"_result"`` (its decimated trajectory) are
+            written beside the record.
+        netcdf, mcap : bool
+            Write the trajectory as ``trajectories/<run>.nc`` and / or ``<run>.mcap``.
+        """
         stem = self._stem(int(row["index"]))
         series = row.pop("_series", None)
         result = row.pop("_result", None)
@@ -413,10 +423,18 @@ class StudyStore:
             buf = io.BytesIO()
             np.savez(buf, **series)
             _atomic_bytes(stem.with_suffix(".npz"), buf.getvalue())
-        if result is not None:
+        if result is not None and (netcdf or mcap):
             traj = self.root / "trajectories"
             traj.mkdir(exist_ok=True)
-            result.to_netcdf(traj / f"{stem.name}.nc")
+            if netcdf:
+                result.to_netcdf(traj / f"{stem.name}.nc")
+            if mcap:
+                from ..robot.mcap_log import write_result_mcap
+                from ..simulation.results import atomic_write
+
+                target = traj / f"{stem.name}.mcap"
+                with atomic_write(target) as tmp:
+                    write_result_mcap(result, tmp)
         _atomic_bytes(stem.with_suffix(".json"), dumps_json(row).encode())
 
     def read_rows(self) -> tuple[list[dict[str, Any]], list[str]]:

@@ -146,6 +146,10 @@ def run_study(
     -------
     StudyOutcome
     """
+    if plan.spec.study.mcap:
+        from ..robot.mcap_log import require_mcap
+
+        require_mcap()  # before anything is written: the robot extra is there
     store = StudyStore(outdir)
     store.initialise(plan)
     with store.lock():
@@ -183,7 +187,7 @@ def _run_locked(
             plan.base,
             [(r.index, r.seed, r.inputs, r.overrides) for r in c],
             h.series_every,
-            h.trajectories,
+            h.trajectories or h.mcap,
         )
         for c in chunks
     ]
@@ -194,7 +198,7 @@ def _run_locked(
     try:
         for rows in executor.map(run_chunk, jobs):
             for row in rows:
-                store.write_run(row)
+                store.write_run(row, netcdf=h.trajectories, mcap=h.mcap)
                 finished += 1
                 if on_row is not None:
                     on_row(row)
