@@ -134,7 +134,7 @@ def test_bad_timeout_refused(scenario):
 class Allocator:
     names = ("a", "b")
 
-    def allocate(self, tau):
+    def allocate(self, tau, nu):
         return np.array([tau[0], tau[5]])
 
 
@@ -144,3 +144,31 @@ def test_actuator_hook_carries_set_points(scenario):
     s = _samples(b, 2)
     c = node.on_sample(s[0])
     assert np.array_equal(c.actuators, [c.tau[0], c.tau[5]])
+
+
+def test_actuated_vehicle_gets_the_plants_allocation():
+    # in calm water the plant allocates at the body velocity: the node, fed the simulated
+    # samples, must give the set-points the simulation logged
+    from vfoadr.robot.node import PlantAllocator
+
+    sc = load_scenario(
+        "remus-helix",
+        {
+            "simulation.t_final": 20.0,
+            "simulation.decimation": 1,
+            "metrics.windows": [[5, 10], [10, 20]],
+            "metrics.sup": [10, 20],
+            "disturbances.current.speed": 0.0,
+        },
+    )
+    b = sc.build()
+    r = run_scenario(sc, built=b)
+    node = ControllerNode.from_built(b, clock=Clock())
+    assert isinstance(node.actuators, PlantAllocator)
+    assert node.actuators.names == ("n_rpm", "delta_r", "delta_s")
+    for k in range(0, 1000):
+        stamp = round(float(r.result.t[k]) * 1e9)
+        c = node.on_sample(Sample(stamp, r.result["eta"][k], r.result["nu"][k]))
+        np.testing.assert_array_equal(c.tau, r.result["tau"][k])
+        np.testing.assert_allclose(c.actuators, r.result["setpoints"][k], rtol=1e-12, atol=1e-12)
+    assert np.ptp(r.result["setpoints"][:1000, 1]) > 0.01  # the rudder moved: not a trivial check

@@ -245,7 +245,12 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     try:
         with _Interrupt(stop):
             stats = run_controller(
-                node, settings, stop, duration=args.duration, on_command=on_command
+                node,
+                settings,
+                stop,
+                duration=args.duration,
+                on_command=on_command,
+                actuator_names=node.actuators.names if node.actuators is not None else (),
             )
         ok = True
     finally:

@@ -17,12 +17,16 @@ what a real-time loop needs around it:
 The controller assumes samples ``h`` apart (its ESO and filters integrate with the scenario's
 ``h``); intervals more than 50 % off ``h`` are counted in :attr:`ControllerNode.stats`.
 
-Actuator set-points (hook)
---------------------------
+Actuator set-points
+-------------------
 A vehicle driven by actuators rather than by generalised forces needs an allocation τ → set-points.
-No actuated vehicle exists in vfoadr yet; :class:`ActuatorAllocator` is the hook for it: give one
-to :class:`ControllerNode` and every command carries ``actuators`` (its set-points), which the
-DDS transport publishes as ``std_msgs/Float64MultiArray`` on the actuator topic.
+:class:`ActuatorAllocator` is the contract: give one to :class:`ControllerNode` and every command
+carries ``actuators`` (its set-points), which the DDS transport publishes as
+``std_msgs/Float64MultiArray`` on the actuator topic. :meth:`ControllerNode.from_built` gives an
+actuated vehicle (``remus100-actuated``) its own, :class:`PlantAllocator`: the plant's allocation
+(:func:`vfoadr.core.remus_actuated.allocate`, the one the simulation runs) at the measured body
+velocity of the sample (the velocity through the water is taken as the measured one: the node
+knows no current).
 """
 
 from __future__ import annotations
@@ -39,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError, SimulationError
 
-__all__ = ["ActuatorAllocator", "Command", "ControllerNode", "Sample"]
+__all__ = ["ActuatorAllocator", "Command", "ControllerNode", "PlantAllocator", "Sample"]
 
 Array = NDArray[np.float64]
 LOG = logging.getLogger("vfoadr.robot")
@@ -101,13 +105,42 @@ class Command:
 
 
 class ActuatorAllocator(Protocol):
-    """The hook for actuated vehicles: generalised forces to actuator set-points."""
+    """The contract for actuated vehicles: generalised forces to actuator set-points."""
 
     names: tuple[str, ...]
 
-    def allocate(self, tau: Array) -> Array:
-        """Set-points (len(names),) realising the generalised forces τ (6,) (FRD)."""
+    def allocate(self, tau: Array, nu: Array | None) -> Array:
+        """Set-points (len(names),) realising the generalised forces τ (6,) (FRD) at the
+        measured body velocity ν (6,) (FRD; None when the input carries none)."""
         ...
+
+
+class PlantAllocator:
+    """The allocation of an actuated vehicle's plant module, for the node.
+
+    Parameters
+    ----------
+    vehicle : ActuatedVehicleParams
+        A vehicle with ``plant_module`` (``vfoadr.core.remus_actuated``) and actuators.
+    speed : float
+        Surge speed (m/s) assumed while no measured velocity has arrived.
+    """
+
+    names = ("n_rpm", "delta_r", "delta_s")
+
+    def __init__(self, vehicle: Any, speed: float) -> None:
+        import importlib
+
+        self.plant = importlib.import_module(vehicle.plant_module)
+        self.P, _ = self.plant.pack(vehicle)
+        self.speed = float(speed)
+
+    def allocate(self, tau: Array, nu: Array | None) -> Array:
+        """[n (rpm), δ_r (rad), δ_s (rad)], saturated as the plant saturates them."""
+        u, v, w = (self.speed, 0.0, 0.0) if nu is None else (float(x) for x in nu[:3])
+        U = math.sqrt(u * u + v * v + w * w)
+        got = self.plant.allocate(self.P, U, u, v, w, float(tau[0]), float(tau[4]), float(tau[5]))
+        return np.array(got[:3], dtype=float)
 
 
 @dataclass
@@ -178,6 +211,7 @@ class ControllerNode:
         self._ctrl: Any = None
         self._stamp0: int | None = None
         self._last_stamp: int | None = None
+        self._nu: Array | None = None  # the last good measured body velocity (for allocation)
         self._last_rx: float | None = None
         self._last: Command | None = None
         self._timed_out = False
@@ -196,6 +230,8 @@ class ControllerNode:
         -------
         ControllerNode
         """
+        if "actuators" not in kwargs and getattr(built.vehicle, "plant_module", None):
+            kwargs["actuators"] = PlantAllocator(built.vehicle, built.params.u_d)
         return cls(built.params, built.path, built.vehicle.gamma, **kwargs)
 
     def prepare(self) -> None:
@@ -223,8 +259,12 @@ class ControllerNode:
 
     def _answer(self, stamp_ns: int, status: str, tau: Array) -> Command:
         t = (stamp_ns - (self._stamp0 or 0)) / 1e9
-        act = None if self.actuators is None else np.asarray(self.actuators.allocate(tau), float)
+        act = None if self.actuators is None else self._allocate(tau)
         return Command(stamp_ns, tau, status, t, None, act)
+
+    def _allocate(self, tau: Array) -> Array:
+        assert self.actuators is not None
+        return np.asarray(self.actuators.allocate(tau, self._nu), dtype=float)
 
     def on_sample(self, sample: Sample) -> Command | None:
         """Take one measurement; the command to publish, or None (nothing to answer).
@@ -285,6 +325,8 @@ class ControllerNode:
             self._stamp0 = stamp
             self._ctrl = VfoAdrController(self.params, self.path, self.gamma, eta)
         self._last_stamp, self._last_rx = stamp, now
+        if sample.nu is not None:
+            self._nu = np.asarray(sample.nu, dtype=float).reshape(6)
         t = (stamp - (self._stamp0 or 0)) / 1e9
         try:
             tau = self._ctrl.update(eta, t)
@@ -296,7 +338,7 @@ class ControllerNode:
         from ..core.vfo_adr import LOGGED
 
         logged = np.array(self._ctrl._out[:LOGGED]) if status == "ok" else None
-        act = None if self.actuators is None else np.asarray(self.actuators.allocate(tau), float)
+        act = None if self.actuators is None else self._allocate(tau)
         st.steps += 1
         self._last = Command(stamp, tau, status, t, logged, act)
         return self._last
