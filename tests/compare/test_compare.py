@@ -170,3 +170,28 @@ def test_plain_python_comparison_agrees_with_compiled(tmp_path):
             np.testing.assert_allclose(
                 got, r.result[s], rtol=0, atol=1e-9 * scale, err_msg=f"{r.name}.{s}"
             )
+
+
+@pytest.mark.slow
+def test_cli_paper_compare_prints_the_table_and_writes_the_figures(tmp_path, capsys):
+    from vfoadr.compare.plots import COMPARE_FIGURES
+
+    out = tmp_path / "pc"
+    assert main(["compare", "paper-compare", "-o", str(out)]) == 0
+    text = capsys.readouterr().out.splitlines()
+    assert text[0].split()[:3] == ["controller", "status", "mean"]
+    rows = {line.split()[0]: line.split() for line in text[2:] if line.strip()}
+    assert list(rows) == list(baseline_names())
+    assert all(r[1] == "ok" for r in rows.values())
+    for name in ("compare.csv", "compare.md", "vfoadr-run.json", *COMPARE_FIGURES):
+        assert (out / name).stat().st_size > 0, name
+    assert (out / "compare_distance.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    import pandas as pd
+
+    tab = pd.read_csv(out / "compare.csv")
+    assert list(tab["controller"]) == list(baseline_names())
+    # the printed and the written numbers are the same
+    assert float(rows["vfo-adr"][2]) == pytest.approx(tab["distance_mean"][0], abs=6e-5)
+    # again into the same folder: replaced (it is vfoadr's), nothing else touched
+    assert main(["compare", "paper-compare", "-o", str(out), "--controllers", "vfo", "-q"]) == 0
+    assert list(pd.read_csv(out / "compare.csv")["controller"]) == ["vfo"]
