@@ -195,3 +195,68 @@ def test_cli_paper_compare_prints_the_table_and_writes_the_figures(tmp_path, cap
     # again into the same folder: replaced (it is vfoadr's), nothing else touched
     assert main(["compare", "paper-compare", "-o", str(out), "--controllers", "vfo", "-q"]) == 0
     assert list(pd.read_csv(out / "compare.csv")["controller"]) == ["vfo"]
+
+
+STUDY = """
+[study]
+name = "tiny"
+base = "line-synthetic"
+runs = 4
+seed = 11
+chunk = 4
+
+[overrides]
+"simulation.t_final" = 10.0
+"simulation.decimation" = 10
+
+[[vary]]
+param = "vehicle.mass_scale"
+dist = "uniform"
+low = 0.7
+high = 1.3
+
+[[vary]]
+param = "initial.eta.1"
+dist = "normal"
+mean = 0.0
+std = 0.3
+"""
+
+
+def test_compare_study_runs_the_same_draws_for_every_controller(tmp_path):
+    import pandas as pd
+
+    from vfoadr.compare import compare_study
+    from vfoadr.compare.compare import write_comparison
+    from vfoadr.scenarios.loader import scenario_from_dict
+    from vfoadr.studies import load_study, plan_study
+
+    f = tmp_path / "s.toml"
+    f.write_text(STUDY)
+    spec = load_study(f)
+    sc = compare_study(spec, "vfo-adr,gvf")
+    rows = sc.rows
+    assert list(rows.columns[:3]) == ["run", "controller", "status"]
+    for name in ("vfo-adr", "gvf"):
+        assert sorted(rows[rows["controller"] == name]["run"]) == [0, 1, 2, 3]
+    # a row is the comparison of that draw's scenario, run on its own
+    plan = plan_study(spec)
+    r2 = plan.runs[2]
+    b = scenario_from_dict(plan.base, r2.overrides, source="run 2").build()
+    one = compare(b, ["gvf"]).runs[0].metrics
+    got = rows[(rows["controller"] == "gvf") & (rows["run"] == 2)].iloc[0]
+    # the study logs every 0.1 s (series_every), the single run every 10th sample: same runs,
+    # window statistics of different samplings
+    assert got["tau_mean"] == pytest.approx(one["tau_mean"], rel=2e-2)
+    assert got["distance_mean"] == pytest.approx(one["distance_mean"], rel=5e-2, abs=1e-4)
+    s = sc.summary().set_index("controller")
+    for name in ("vfo-adr", "gvf"):
+        d = rows[rows["controller"] == name]["distance_mean"]
+        assert s.loc[name, "dist_mean_median"] == pytest.approx(d.median())
+        assert s.loc[name, "runs"] == 4 and s.loc[name, "stopped"] == 0
+    assert "| vfo-adr | 4 | 0 |" in sc.markdown()
+    cmp = compare(scenario_from_dict(plan.base, {}, source="base").build(), "vfo-adr,gvf")
+    files = write_comparison(cmp, tmp_path / "o", study=sc)
+    assert {p.name for p in files} >= {"compare_study.csv", "compare_study.md", "compare_study.png"}
+    back = pd.read_csv(tmp_path / "o" / "compare_study.csv")
+    assert len(back) == 8

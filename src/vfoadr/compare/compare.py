@@ -542,4 +542,9 @@ def write_comparison(
                 encoding="utf-8",
             )
             names += ["compare_study.csv", "compare_study.md"]
+            if figures:
+                from .plots import plot_study
+
+                plot_study(study).savefig(tmp / "compare_study.png", dpi=110)
+                names.append("compare_study.png")
     return [out / n for n in names]

@@ -5,6 +5,7 @@
 :func:`plot_distance`          distance to the path against time (log scale)
 :func:`plot_commands`          the commanded velocities u_c, q_c, r_c
 :func:`plot_controls`          the applied generalised forces on the actuated axes
+:func:`plot_study`             distributions over a study's runs (``compare_study.png``)
 :func:`save_comparison_figures`  all four as PNG files (:data:`COMPARE_FIGURES`)
 =============================  ==================================================================
 
@@ -33,6 +34,7 @@ __all__ = [
     "plot_controls",
     "plot_distance",
     "plot_paths",
+    "plot_study",
     "save_comparison_figures",
 ]
 
@@ -201,6 +203,38 @@ def plot_controls(cmp: Comparison) -> Figure:
     names = ["X [N]", "Y [N]", "Z [N]", "K [N m]", "M [N m]", "N [N m]"]
     fig = _series_panels(cmp, "tau", comps, [names[j] for j in comps])
     fig.suptitle(f"{cmp.built.scenario.name}: applied Γτ", fontsize=10)
+    return fig
+
+
+def plot_study(study: Any) -> Figure:
+    """Distributions over a study's runs: the window's mean distance and mean ‖Γτ‖ per controller.
+
+    Parameters
+    ----------
+    study : StudyComparison
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .baselines import get_baseline
+
+    fig = _figure(8.0, 4.0)
+    axes = [fig.add_subplot(1, 2, j + 1) for j in range(2)]
+    ok = study.rows[study.rows["status"] == "ok"]
+    labels = [get_baseline(n).label for n in study.controllers]
+    for ax, col, name in zip(
+        axes, ("distance_mean", "tau_mean"), ("mean distance [m]", "mean ‖Γτ‖"), strict=True
+    ):
+        data = [np.asarray(ok[ok["controller"] == n][col], dtype=float) for n in study.controllers]
+        data = [d[np.isfinite(d) & (d > 0)] for d in data]
+        ax.boxplot([d if d.size else np.array([np.nan]) for d in data], whis=(5, 95))
+        ax.set_xticks(range(1, len(labels) + 1), labels, rotation=30, fontsize=7)
+        ax.set_yscale("log")
+        ax.set_ylabel(name)
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(f"{study.name}: over the runs (whiskers 5-95 %)", fontsize=10)
+    fig.subplots_adjust(bottom=0.22, wspace=0.35)
     return fig
 
 
