@@ -289,11 +289,12 @@ def _raise_if_stopped(out: Array, t: float) -> None:
 
 
 def _measured(params: ControllerParams, eta: ArrayLike, nu: ArrayLike | None) -> Array:
-    # the loop's measured vector: η at [0, 6), ν at [6, 12)
-    y = np.zeros(12)
+    # the loop's measured vector: η at [0, 6), ν at [6, 12), flags: a new sample, age 0
+    y = np.zeros(16)
+    y[12] = y[14] = 1.0
     y[:6] = np.asarray(eta, dtype=float).reshape(6)
     if nu is not None:
-        y[6:] = np.asarray(nu, dtype=float).reshape(6)
+        y[6:12] = np.asarray(nu, dtype=float).reshape(6)
     elif params.measured_nu:
         raise ParameterError("nu_meas", "is needed when measured_nu = 1")
     return y
@@ -391,7 +392,8 @@ class VfoAdrController:
         self._update = loop.module.controller_update
         self._P = _core.pack(params, float(path.sigma), self.gamma)
         self._cs = np.array(initial_state(eta0).array)
-        self._eta = np.zeros(12)
+        self._eta = np.zeros(16)
+        self._eta[12] = self._eta[14] = 1.0  # every update is a new sample, taken now
         self._pe = np.zeros(26)
         self._out = np.zeros(_core.OUT.size)
 
@@ -436,7 +438,7 @@ class VfoAdrController:
         e = self._eta
         e[:6] = eta
         if nu is not None:
-            e[6:] = nu
+            e[6:12] = nu
         elif self.params.measured_nu:
             raise ParameterError("nu", "is needed at every update when measured_nu = 1")
         if self._update(self._P, t, e, self._pe, self._cs, self._out) != STATUS_OK:

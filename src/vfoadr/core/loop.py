@@ -79,6 +79,8 @@ RUN_SIZE = 14
 #: Log row: plant η and ν, the logged head of the controller output, the plant's logged
 #: entries (none for the rigid body), t.
 N_LOG = 12 + CTRL_LOGGED + PLANT_LOGGED + 1
+#: Length of the measured vector: η (6), ν (6), η fresh, η age (s), ν fresh, spare.
+N_MEASURED = 16
 #: Work space of the RK4 step: four stage derivatives and the stage state.
 N_RK = 5 * PLANT_NX
 # sizes as plain integers, which numba freezes into the machine code
@@ -139,8 +141,8 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
     ss = np.zeros(N_SENSOR_STATE)
     cs = np.zeros(N_CTRL_STATE)
     out = np.zeros(N_CTRL_OUT)
-    # measured η at [0, 6); the body velocities at [6, 12) for controllers that use them
-    eta = np.empty(12)
+    # the measured vector (sensor contract): η at [0, 6), ν at [6, 12), then the flags
+    eta = np.empty(N_MEASURED)
     pe = np.empty(26)
     K = np.empty(N_RK)
     ua = np.zeros(PLANT_NA)
@@ -156,6 +158,10 @@ def run_one(Pp, Pc, Ps, Pm, Pr, grid, decimation, log, m):  # type: ignore[no-un
         t = k * h
         for i in range(6):
             eta[6 + i] = x[6 + i]  # true ν unless the sensor measures it
+        eta[12] = 1.0  # a new η sample, taken now, unless the sensor says otherwise
+        eta[13] = 0.0
+        eta[14] = 1.0
+        eta[15] = 0.0
         sensor_measure(Ps, k, t, x, ss, eta)
         if k == 0:
             controller_init(Pc, eta, cs)
