@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from .._cache import cache_dir, writable_cache_dir
-from ._components import DEFAULT, Components
+from ._components import DEFAULT, Components, loaded_fingerprint
 
 __all__ = ["CompiledLoop", "cache_dir", "compile_path", "path_source", "python_loop"]
 
@@ -115,7 +115,7 @@ def _core_digest() -> str:
     digest = hashlib.sha256()
     mods = (_jit, declare, layout, metrics, outputs, rigid_body, sensor, status, vfo_adr)
     for mod in (*mods, vfo_adr_params):
-        digest.update(inspect.getsource(mod).encode())
+        digest.update(inspect.getsource(mod).encode() + loaded_fingerprint(mod).encode())
     _DIGEST.append(digest.hexdigest())
     return _DIGEST[0]
 

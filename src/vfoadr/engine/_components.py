@@ -85,7 +85,37 @@ class Components:
         mods = [self.module(r) for r in ("plant", "controller", "sensor")]
         for mod in list(mods):
             mods.extend(importlib.import_module(d) for d in getattr(mod, "DEPENDS", ()))
-        return "".join(inspect.getsource(m) for m in mods)
+        return "".join(inspect.getsource(m) + loaded_fingerprint(m) for m in mods)
+
+
+def loaded_fingerprint(mod: ModuleType) -> str:
+    """A hash of what a module holds in memory: its functions' code and its layouts.
+
+    The file's text alone is not enough for a cache key: a process that imported a module before
+    the file was edited would compile its old code under the new text's key, and every later
+    process would load that machine code. With the loaded code in the key, such a process writes
+    under a key no fresh process asks for.
+
+    Parameters
+    ----------
+    mod : module
+
+    Returns
+    -------
+    str
+    """
+    import hashlib
+    import marshal
+
+    digest = hashlib.sha256()
+    for name, obj in sorted(vars(mod).items()):
+        func = getattr(obj, "py_func", obj)  # a numba dispatcher keeps its Python function
+        code = getattr(func, "__code__", None)
+        if code is not None and getattr(func, "__module__", None) == mod.__name__:
+            digest.update(name.encode() + marshal.dumps(code))
+        elif hasattr(obj, "describe") and hasattr(obj, "fields"):  # a Layout
+            digest.update(name.encode() + repr(obj.describe()).encode())
+    return digest.hexdigest()
 
 
 DEFAULT = Components()
