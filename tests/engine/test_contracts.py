@@ -10,6 +10,7 @@ import pytest
 
 from contracts.pd_controller import PdParams
 from vfoadr.control import ControllerParams
+from vfoadr.core._jit import JIT
 from vfoadr.engine import Case, Components, run_batch
 from vfoadr.errors import ParameterError
 from vfoadr.paths import line
@@ -28,7 +29,8 @@ def test_a_second_controller_runs_in_the_unchanged_loop():
     case = Case(v, line(), p, eta0, t_final=1.0, windows=W, components=PD)
     fast, slow = (run_batch([case], log=True, decimation=1, engine=e) for e in ("auto", "python"))
     r = fast.results[0]
-    assert fast.engines == ["fast"] and slow.engines == ["python"]
+    # compiled unless the whole core runs as plain Python (VFOADR_JIT=0)
+    assert fast.engines == ["fast" if JIT else "python"] and slow.engines == ["python"]
     assert "rate" in r and "eps_hat" not in r  # the controller's own log
     # the logged command is the PD law of the logged η, sample by sample
     eta = r["eta"]
