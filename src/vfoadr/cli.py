@@ -412,6 +412,9 @@ def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     print("scenarios: " + ", ".join(builtin_scenarios()), file=out)
     print("studies:   " + ", ".join(builtin_studies()), file=out)
     print("vehicles:  " + ", ".join(builtin_vehicles()), file=out)
+    from .sensors import builtin_suites
+
+    print("sensors:   " + ", ".join(builtin_suites()) + " ([sensors] suite = ...)", file=out)
     print(
         "paths:     " + ", ".join(builtin_paths()) + "; waypoint routes ([path.waypoints])",
         file=out,

@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..core import metrics as core_metrics
 from ..core import rigid_body, sensor, vfo_adr
+from ..core.sensor_suite_params import SensorSuite
 from ..core.status import STATUS_NAMES, STATUS_OK, STATUS_SINGULAR, stop_message
 from ..environment import (
     ConstantCurrent,
@@ -70,8 +71,11 @@ class Case:
         or a user function sampled at every step).
     windows : Windows, optional
         Averaging windows (1 to 4) and a sup window (default the paper's).
-    measurement : MeasurementNoise or callable, optional
-        Noise, bias and wrapped yaw on the measured η, or ``measurement(t, eta) -> eta_m``.
+    measurement : MeasurementNoise, SensorSuite or callable, optional
+        Noise, bias and wrapped yaw on the measured η, or ``measurement(t, eta) -> eta_m``, or
+        a :class:`~vfoadr.core.sensor_suite_params.SensorSuite` (rates, latency, drift and
+        dropouts per channel; :func:`vfoadr.sensors.suite` gives the built-in ones), which
+        selects the sensor :mod:`vfoadr.core.sensor_suite`.
     components : Components
         Plant, controller and sensor modules of the core (default: the Fossen rigid body,
         VFO-ADR, white noise and bias); ``vehicle``, ``params`` and ``measurement`` are what
@@ -128,12 +132,18 @@ class BatchResult:
     engines: list[str] = field(default_factory=list)
 
 
+#: The sensor module a :class:`~vfoadr.core.sensor_suite_params.SensorSuite` measurement implies.
+SUITE_SENSOR = "vfoadr.core.sensor_suite"
+
+
 def components_of(case: Case) -> Components:
     """The components a case runs with: its own, with the plant its vehicle implies.
 
     A vehicle with a ``plant_module`` attribute (an actuated vehicle, such as
     ``remus100-actuated``) names the plant module it needs; it replaces the default plant (a
-    plant named explicitly in ``case.components`` is kept).
+    plant named explicitly in ``case.components`` is kept). A
+    :class:`~vfoadr.core.sensor_suite_params.SensorSuite` measurement likewise replaces the
+    default sensor with :mod:`vfoadr.core.sensor_suite`.
 
     Parameters
     ----------
@@ -146,7 +156,10 @@ def components_of(case: Case) -> Components:
     comp = case.components
     implied = getattr(case.vehicle, "plant_module", None)
     if implied is not None and comp.plant == DEFAULT.plant:
-        return dataclasses.replace(comp, plant=str(implied))
+        comp = dataclasses.replace(comp, plant=str(implied))
+    # a SensorSuite measurement implies the multi-channel sensor (another sensor named is kept)
+    if isinstance(case.measurement, SensorSuite) and comp.sensor == DEFAULT.sensor:
+        comp = dataclasses.replace(comp, sensor=SUITE_SENSOR)
     return comp
 
 
@@ -155,7 +168,7 @@ def _user_measurement(measurement: Any, components: Components) -> Any:
     # parameter object through its own pack)
     if components.sensor != DEFAULT.sensor or measurement is None:
         return None
-    return None if isinstance(measurement, MeasurementNoise) else measurement
+    return None if isinstance(measurement, MeasurementNoise | SensorSuite) else measurement
 
 
 def unsupported_reason(
@@ -205,7 +218,9 @@ def _pack(c: Case) -> _Packed:
     # a controller's parameters carry h; t_off (when it has one) starts the freeze count
     t_off = windows.t_off if windows.t_off is not None else getattr(c.params, "t_off", 0.0)
     meas = c.measurement
-    if isinstance(meas, MeasurementNoise) and not math.isclose(meas.h, h, rel_tol=1e-12):
+    if isinstance(meas, MeasurementNoise | SensorSuite) and not math.isclose(
+        meas.h, h, rel_tol=1e-12
+    ):
         raise ParameterError(
             "measurement.h", f"must equal the controller's step h = {h:g} s, got {meas.h:g}"
         )

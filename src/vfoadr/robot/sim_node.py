@@ -44,9 +44,12 @@ class SimVehicle:
         self.x = np.zeros(rigid_body.NX)
         self.x[:6] = built.eta0
         self.x[6:12] = built.nu0
-        self._Ps = sensor.pack(built.measurement_model())
-        self._ss = np.zeros(sensor.STATE.size)
-        sensor.init(self._Ps, self.x, self._ss)
+        # the scenario's sensor module (the default one, or the [sensors] suite's)
+        comp = getattr(built, "components", None)
+        self._sensor = sensor if comp is None else comp.module("sensor")
+        self._Ps = self._sensor.pack(built.measurement_model())
+        self._ss = np.zeros(self._sensor.STATE.size)
+        self._sensor.init(self._Ps, self.x, self._ss)
         self.k = 0
         self.error: str | None = None
         self._rows: list[Array] = []
@@ -62,10 +65,13 @@ class SimVehicle:
         return round((self.k if k is None else k) * self.h * 1e9)
 
     def measure(self) -> Sample:
-        """Sample k: the measured η (scenario's sensor), the true ν, stamped k h."""
-        eta = np.zeros(6)
-        sensor.measure(self._Ps, self.k, self.k * self.h, self.x, self._ss, eta)
-        return Sample(self.stamp_ns(), eta, self.x[6:12].copy())
+        """Sample k: the measured η (scenario's sensor), ν (true unless measured), stamped k h."""
+        # the loop's measured vector (sensor contract): η, ν (true unless measured), flags
+        eta = np.zeros(16)
+        eta[6:12] = self.x[6:12]
+        eta[12] = eta[14] = 1.0
+        self._sensor.measure(self._Ps, self.k, self.k * self.h, self.x, self._ss, eta)
+        return Sample(self.stamp_ns(), eta[:6].copy(), eta[6:12].copy())
 
     def apply(self, tau: ArrayLike) -> None:
         """Log sample k with the command answering it, then advance the plant to t_{k+1}.

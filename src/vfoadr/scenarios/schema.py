@@ -28,6 +28,7 @@ from pydantic import (
 )
 
 from ..core.declare import Param, check_value, spec_of
+from ..core.sensor_suite_params import CHANNELS, SensorChannel
 from ..core.vfo_adr_params import ControllerParams
 from ..errors import ParameterError, PathError, ScenarioError
 
@@ -43,6 +44,8 @@ __all__ = [
     "ScalingSpec",
     "Scenario",
     "ScheduleSpec",
+    "SensorChannelSpec",
+    "SensorsSpec",
     "SimulationSpec",
     "VehicleSpec",
 ]
@@ -386,6 +389,84 @@ class DisturbanceSpec(_Model):
     noise: NoiseSpec | None = None
 
 
+# --- [sensors]: the multi-channel sensor (vfoadr.sensors, SPEC "Sensor models") ---
+
+if TYPE_CHECKING:
+    SensorChannelSpec = _Model
+else:
+    SensorChannelSpec = create_model(
+        "SensorChannelSpec",
+        __base__=params_model(SensorChannel, "SensorChannelSpec"),
+        __doc__="``[sensors.<channel>]``: changes to one channel of the suite (steps of h).",
+        enabled=(bool, Field(True, description="false: the channel is exact (off)")),
+    )
+
+
+class SensorsSpec(_Model):
+    """``[sensors]``: a sensor suite (rates, latency, noise, drift, dropouts per channel).
+
+    A channel table changes only the keys it gives, on top of the suite's channel (or of an exact
+    channel with no noise when the suite has none).
+    """
+
+    suite: str = Field("ideal", description="ideal | mocap | auv-nav (`vfoadr list`)")
+    seed: int = Field(0, ge=0, lt=2**53, description="noise stream")
+    scale: NonNegNum = Field(1.0, description="factor on every noise std and drift intensity")
+    wrap_yaw: bool = Field(False, description="report yaw wrapped to [-π, π)")
+    position: SensorChannelSpec | None = None
+    attitude: SensorChannelSpec | None = None
+    depth: SensorChannelSpec | None = None
+    dvl: SensorChannelSpec | None = None
+    gyro: SensorChannelSpec | None = None
+
+    @model_validator(mode="after")
+    def _known(self) -> SensorsSpec:
+        from ..sensors import builtin_suites
+
+        if self.suite not in builtin_suites():
+            raise ValueError(
+                f"suite: unknown suite {self.suite!r}; choose from {', '.join(builtin_suites())}"
+            )
+        return self
+
+    def is_default(self) -> bool:
+        """Whether it asks for exact measurement (``ideal``, no channel: the default sensor)."""
+        return self.suite == "ideal" and all(
+            getattr(self, c) is None or not getattr(self, c).enabled for c in CHANNELS
+        )
+
+    def build(self, h: float) -> Any:
+        """The :class:`~vfoadr.core.sensor_suite_params.SensorSuite` for the step h.
+
+        Raises
+        ------
+        ScenarioError
+            Naming the field (``sensors.position.delay: ...``).
+        """
+        from ..sensors import suite
+
+        try:
+            base = suite(self.suite, h, seed=self.seed, scale=self.scale, wrap_yaw=self.wrap_yaw)
+        except ParameterError as exc:
+            raise ScenarioError(f"{exc.name}: {exc.problem}") from None
+        changes: dict[str, Any] = {}
+        for c in CHANNELS:
+            spec = getattr(self, c)
+            if spec is None:
+                continue
+            if not spec.enabled:
+                changes[c] = None
+                continue
+            ch = getattr(base, c) or SensorChannel()
+            kw = {f.name: getattr(ch, f.name) for f in dataclasses.fields(SensorChannel)}
+            kw.update({k: getattr(spec, k) for k in spec.model_fields_set if k != "enabled"})
+            try:
+                changes[c] = SensorChannel(**kw)
+            except ParameterError as exc:
+                raise ScenarioError(f"sensors.{c}.{exc.name}: {exc.problem}") from None
+        return base.with_(**changes)
+
+
 class SimulationSpec(_Model):
     """``[simulation]``: horizon and step."""
 
@@ -499,6 +580,7 @@ class Scenario(_Model):
     initial: InitialSpec
     controller: ControllerSpec = Field(default_factory=ControllerSpec)
     disturbances: DisturbanceSpec = Field(default_factory=DisturbanceSpec)
+    sensors: SensorsSpec | None = None
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
     metrics: MetricsSpec = Field(default_factory=MetricsSpec)
     output: OutputSpec = Field(default_factory=OutputSpec)
@@ -576,6 +658,14 @@ class Scenario(_Model):
         except ParameterError as exc:
             raise ScenarioError(f"controller.{exc.name}: {exc.problem}") from None
         (averages, sup), notes = self.metrics.resolve(self.simulation.t_final)
+        sensors = None
+        if self.sensors is not None and not self.sensors.is_default():
+            if _measurement(self.disturbances.noise) is not None:
+                raise ScenarioError(
+                    "sensors: give either [sensors] or [disturbances.noise], not both (the "
+                    "suite's channels take std and bias: sensors.position.std, ...)"
+                )
+            sensors = self.sensors.build(self.simulation.h)
         windows = Windows(averages=averages, sup=sup, t_off=params.t_off)
         return BuiltScenario(
             scenario=self,
@@ -590,6 +680,7 @@ class Scenario(_Model):
             windows=windows,
             decimation=self.simulation.decimation,
             notes=notes,
+            sensors=sensors,
         )
 
 
@@ -698,6 +789,17 @@ class BuiltScenario:
     windows: Any
     decimation: int
     notes: tuple[str, ...] = ()
+    #: The ``[sensors]`` suite bound to h (None: the default sensor, ``measurement`` applies).
+    sensors: Any = None
+
+    @property
+    def components(self) -> Any:
+        """The default components, with the multi-channel sensor when ``[sensors]`` selects it."""
+        from ..engine import Components
+
+        if self.sensors is None:
+            return Components()
+        return Components(sensor="vfoadr.core.sensor_suite")
 
     def case(self, params: Any = None, components: Any = None) -> Any:
         """The scenario as one :class:`vfoadr.engine.Case` of the core loop.
@@ -707,13 +809,18 @@ class BuiltScenario:
         params : parameter object, optional
             The controller's parameters (default: the scenario's VFO-ADR gains).
         components : Components, optional
-            Plant, controller and sensor modules (default: VFO-ADR, the vehicle's plant).
+            Plant, controller and sensor modules (default: VFO-ADR, the vehicle's plant, the
+            scenario's sensor); components that keep the default sensor get the scenario's.
 
         Returns
         -------
         Case
         """
         from ..engine import Case, Components
+
+        comp = self.components if components is None else components
+        if comp.sensor == Components().sensor:
+            comp = dataclasses.replace(comp, sensor=self.components.sensor)
 
         return Case(
             self.vehicle,
@@ -725,11 +832,14 @@ class BuiltScenario:
             self.env,
             self.windows,
             self.measurement_model(),
-            Components() if components is None else components,
+            comp,
         )
 
     def measurement_model(self) -> Any:
-        """The measurement model bound to the step, or ``None`` for exact measurements."""
+        """The measurement model bound to the step (the ``[sensors]`` suite when given), or
+        ``None`` for exact measurements."""
+        if self.sensors is not None:
+            return self.sensors
         if self.measurement is None:
             return None
         from ..measurement import MeasurementNoise
