@@ -391,14 +391,28 @@ class DisturbanceSpec(_Model):
 
 # --- [sensors]: the multi-channel sensor (vfoadr.sensors, SPEC "Sensor models") ---
 
+
+def _channel_fields() -> dict[str, Any]:
+    # every key optional with default None: "the suite's value" (survives a dump and reload)
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(SensorChannel):
+        p = spec_of(f)
+        if p is not None:
+            desc = p.doc + (f" ({p.unit})" if p.unit else "") + "; default: the suite's"
+            typ = _param_type(f.name, dataclasses.replace(p, optional=True))
+            out[f.name] = (typ, Field(None, description=desc))
+    return out
+
+
 if TYPE_CHECKING:
     SensorChannelSpec = _Model
 else:
     SensorChannelSpec = create_model(
         "SensorChannelSpec",
-        __base__=params_model(SensorChannel, "SensorChannelSpec"),
+        __base__=_Model,
         __doc__="``[sensors.<channel>]``: changes to one channel of the suite (steps of h).",
         enabled=(bool, Field(True, description="false: the channel is exact (off)")),
+        **_channel_fields(),
     )
 
 
@@ -459,7 +473,7 @@ class SensorsSpec(_Model):
                 continue
             ch = getattr(base, c) or SensorChannel()
             kw = {f.name: getattr(ch, f.name) for f in dataclasses.fields(SensorChannel)}
-            kw.update({k: getattr(spec, k) for k in spec.model_fields_set if k != "enabled"})
+            kw.update({k: v for k in kw if (v := getattr(spec, k)) is not None})
             try:
                 changes[c] = SensorChannel(**kw)
             except ParameterError as exc:
