@@ -1,4 +1,4 @@
-"""Built-in sensor suites: what an indoor airship or a small AUV measures (SPEC §13).
+"""Built-in sensor suites: what an indoor airship or a small AUV measures (SPEC "Sensor models").
 
 A suite is a :class:`~vfoadr.core.sensor_suite_params.SensorSuite` for the multi-channel sensor
 :mod:`vfoadr.core.sensor_suite`. Its channels are written here in physical units (rate in Hz,

@@ -1,4 +1,4 @@
-"""Multi-channel sensor: rates, latency, white noise, bias, random-walk drift, dropouts (SPEC §13).
+"""Multi-channel sensor: rates, latency, noise, bias, drift, dropouts (SPEC "Sensor models").
 
 A sensor module of the core's contract (:mod:`vfoadr.core.sensor`), selected with
 ``Components(sensor="vfoadr.core.sensor_suite")`` and parameterised by a

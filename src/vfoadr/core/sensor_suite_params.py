@@ -1,4 +1,4 @@
-"""Parameters of the multi-channel sensor (:mod:`vfoadr.core.sensor_suite`, SPEC "Sensor models").
+"""Parameters of the multi-channel sensor :mod:`vfoadr.core.sensor_suite` (SPEC "Sensor models").
 
 A :class:`SensorSuite` is a set of channels, each a :class:`SensorChannel`: what one sensor
 measures of the true state, how often (every N controller steps), how late (D steps), with which
