@@ -132,6 +132,18 @@ def test_a_scenario_file_selects_a_suite_and_changes_one_channel(tmp_path):
         np.testing.assert_array_equal(getattr(dvl, f), getattr(exact, f))
 
 
+def test_ideal_with_wrapped_yaw_runs_the_suite_and_wraps():
+    b = built(**{"sensors.wrap_yaw": True, "initial.eta": [0.5, 0.5, 0.0, 0.0, 0.0, 4.0]})
+    assert b.sensors is not None and b.sensors.wrap_yaw and b.sensors.channels() == {}
+    from vfoadr.core import sensor_suite as sm
+
+    eta = np.zeros(16)
+    x = np.zeros(12)
+    x[5] = 4.0
+    sm.measure(sm.pack(b.sensors), 0, 0.0, x, np.zeros(sm.STATE.size), eta)
+    assert eta[5] == pytest.approx(4.0 - 2 * np.pi)
+
+
 def test_components_that_keep_the_default_sensor_get_the_scenarios():
     b = built(**{"sensors.suite": "mocap"})
     c = b.case(components=Components(controller="vfoadr.core.vfo_adr"))

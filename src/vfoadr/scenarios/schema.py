@@ -445,8 +445,10 @@ class SensorsSpec(_Model):
 
     def is_default(self) -> bool:
         """Whether it asks for exact measurement (``ideal``, no channel: the default sensor)."""
-        return self.suite == "ideal" and all(
-            getattr(self, c) is None or not getattr(self, c).enabled for c in CHANNELS
+        return (
+            self.suite == "ideal"
+            and not self.wrap_yaw
+            and all(getattr(self, c) is None or not getattr(self, c).enabled for c in CHANNELS)
         )
 
     def build(self, h: float) -> Any:
