@@ -325,3 +325,19 @@ def test_optional_trajectories_are_written_as_netcdf(tmp_path):
     res = SimulationResult.from_netcdf(files[0])
     assert res.t[-1] == pytest.approx(10.0) and res["eta"].shape[1] == 6
     assert res.attrs["engine"] == "fast"
+
+
+def test_each_run_of_a_study_with_sensors_gets_its_own_sensor_seed():
+    spec = study_from_dict(
+        {
+            "study": {"name": "s", "base": "paper-helix", "runs": 4, "seed": 5},
+            "overrides": {"sensors.suite": "mocap", "simulation.t_final": 2.0},
+            "vary": [{"param": "vehicle.mass_scale", "dist": "uniform", "low": 0.9, "high": 1.1}],
+        }
+    )
+    plan = plan_study(spec)
+    seeds = [r.overrides["sensors.seed"] for r in plan.runs]
+    assert seeds == [r.seed for r in plan.runs] and len(set(seeds)) == 4
+    # and without sensors the key is not added
+    plain = plan_study(study_from_dict({"study": {"name": "p", "base": "paper-helix", "runs": 2}}))
+    assert all("sensors.seed" not in r.overrides for r in plain.runs)

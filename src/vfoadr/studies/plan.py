@@ -241,6 +241,7 @@ def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan
         design = qmc.scale(unit, lows, highs)
     has_noise = _get(eff, "disturbances.noise") is not None
     gm_current = _get(eff, "disturbances.current.type") == "gauss-markov"
+    has_sensors = _get(eff, "sensors") is not None
     runs = []
     for i in range(n):
         rng = np.random.default_rng(children[i])
@@ -262,6 +263,8 @@ def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan
             overrides["disturbances.noise.seed"] = seed
         if gm_current:
             overrides["disturbances.current.seed"] = seed
+        if has_sensors:
+            overrides["sensors.seed"] = seed  # each run its own sensor noise stream
         runs.append(RunPlan(i, seed, inputs, overrides))
     drawn = tuple(runs)
     return StudyPlan(spec, base, drawn, _fingerprint(spec, base), draws_fingerprint(drawn))
