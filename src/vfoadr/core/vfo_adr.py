@@ -48,6 +48,10 @@ __all__ = ["LOGGED", "OUT", "ROW", "SIGNALS", "STATE", "init", "pack", "step"]
 
 Array = NDArray[np.float64]
 
+#: Length of the ring buffers of the delayed-measurement handling: a sample's age is rounded to
+#: whole steps and capped at NB − 1 steps (31 ms at h = 1 ms).
+NB = 32
+
 STATE = Layout(
     "VfoAdrState",
     [
@@ -66,6 +70,16 @@ STATE = Layout(
         ("EPS_F", 6),
         # ν_c of the previous sample (for ε from measured ν)
         ("NU_C_PREV", 6),
+        # noise-robust options (SPEC "Noise-robust options"), unused when they are off:
+        # step counter k and steps since the last new η sample (multi-rate ESO)
+        ("MR_K", 1),
+        ("MR_SINCE", 1),
+        # ring buffer of the ESO's past [η_c (6), x̂₁ (6)], slot k mod NB (delayed innovation)
+        ("MR_BUF", 12 * NB),
+        # Kalman filter on η, per axis i at 5i: η̂, b̂ (velocity discrepancy), P₁₁, P₁₂, P₂₂
+        ("KF", 30),
+        # ring buffer of the filter's past η̂ (6), slot k mod NB
+        ("KF_BUF", 6 * NB),
     ],
 )
 OUT = extend(
@@ -149,6 +163,101 @@ def init(P, eta_m, cs):  # type: ignore[no-untyped-def]
     for i in range(6):
         cs[S.X_HAT + 3 * i] = -eta_m[i]
         cs[S.ETA_C + i] = eta_m[i]
+        # Kalman filter (used only with eta_filter = 1): η̂(0) = η(0), b̂ = 0, P = diag(0, 1)
+        # (independent of the parameter row, which the stateful faces do not pass here)
+        cs[S.KF + 5 * i] = eta_m[i]
+        cs[S.KF + 5 * i + 4] = 1.0
+
+
+@kernel
+def _mr_correct(P, eta, cs, i, ui, gap, lag, slot, h):  # type: ignore[no-untyped-def]
+    """Multi-rate ESO, axis i, a step with a new sample: x̂̇ with the sampled, delayed correction.
+
+    The innovation is the sample against the estimate of the time it was taken (``lag`` steps
+    ago, from the ring buffer), the correction n h L e (n = min(gap, MR_NCAP), the steps since
+    the previous sample) is propagated over the lag with the observer's model, Φ_h^lag, and
+    added to this step's update; the buffered estimates after the sample time are shifted by the
+    same correction, so that later delayed samples see it.
+    """
+    x = S.X_HAT + 3 * i
+    g = min(gap, P[R.MR_NCAP + i])
+    l1, l2, l3 = P[R.L1 + i], P[R.L2 + i], P[R.L3 + i]
+    if lag == 0:
+        # same arithmetic as the single-rate ESO (bit for bit when g = 1)
+        e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+        cs[S.XD + 3 * i] = cs[x + 1] + g * l1 * e
+        cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + g * l2 * e
+        cs[S.XD + 3 * i + 2] = g * l3 * e
+        return
+    old = (slot - lag + NB) % NB
+    e = (cs[S.MR_BUF + 12 * old + i] - eta[i]) - cs[S.MR_BUF + 12 * old + 6 + i]
+    # the correction Δ = g h L e at the sample time, carried to now by Φ_h^lag (Euler model)
+    d1, d2, d3 = g * h * l1 * e, g * h * l2 * e, g * h * l3 * e
+    dl = lag * h
+    cs[S.XD + 3 * i] = cs[x + 1] + (d1 + dl * d2 + 0.5 * lag * (lag - 1) * h * h * d3) / h
+    cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + (d2 + dl * d3) / h
+    cs[S.XD + 3 * i + 2] = d3 / h
+    # buffered x̂₁ of the steps after the sample time, as known now
+    for m in range(lag):
+        j = (old + 1 + m) % NB
+        cs[S.MR_BUF + 12 * j + 6 + i] += d1 + m * h * d2 + 0.5 * m * (m - 1) * h * h * d3
+
+
+@kernel
+def _kf_correct(P, eta, pe, cs, fresh, lag, slot, h):  # type: ignore[no-untyped-def]
+    """Kalman filter on η: the sampled, latency-compensated update, then η ← η̂ (in place).
+
+    Per axis, state [η̂, b̂] with η̂̇ = J(η)ν_c + b̂, ḃ = w (white, density kf_q), measurement
+    z = η + v (std kf_r). On a new sample of age ``lag`` steps: innovation z − η̂ of the sample
+    time (ring buffer), gain K = P Hᵀ / (H P Hᵀ + r²) from the present covariance, correction
+    carried to now with Φ_h^lag = [[1, lag h], [0, 1]]. The path values ``pe`` (taken at the
+    measured position) are moved to the estimate to first order: s_j += ∇s_jᵀ Δ, ∇s_j += H_j Δ.
+    """
+    for i in range(6):
+        cs[S.KF_BUF + 6 * slot + i] = cs[S.KF + 5 * i]
+    if fresh:
+        old = (slot - lag + NB) % NB
+        for i in range(6):
+            b = S.KF + 5 * i
+            p11, p12, p22 = cs[b + 2], cs[b + 3], cs[b + 4]
+            e = eta[i] - cs[S.KF_BUF + 6 * old + i]
+            rr = P[R.KF_R + i]
+            sinv = 1.0 / (p11 + rr * rr)
+            k1, k2 = p11 * sinv, p12 * sinv
+            dp, db = k1 * e, k2 * e
+            cs[b] += dp + lag * h * db
+            cs[b + 1] += db
+            cs[b + 2] = (1.0 - k1) * p11
+            cs[b + 3] = (1.0 - k1) * p12
+            cs[b + 4] = p22 - k2 * p12
+            for m in range(lag + 1):
+                j = (old + m) % NB
+                cs[S.KF_BUF + 6 * j + i] += dp + m * h * db
+    x0, x1, x2 = eta[0], eta[1], eta[2]
+    for i in range(6):
+        eta[i] = cs[S.KF + 5 * i]
+    a0, a1, a2 = eta[0] - x0, eta[1] - x1, eta[2] - x2
+    pe[0] += pe[2] * a0 + pe[3] * a1 + pe[4] * a2
+    pe[1] += pe[5] * a0 + pe[6] * a1 + pe[7] * a2
+    for j in range(3):
+        pe[2 + j] += pe[8 + 3 * j] * a0 + pe[9 + 3 * j] * a1 + pe[10 + 3 * j] * a2
+        pe[5 + j] += pe[17 + 3 * j] * a0 + pe[18 + 3 * j] * a1 + pe[19 + 3 * j] * a2
+
+
+@kernel
+def _kf_predict(P, cs, i, dc, h):  # type: ignore[no-untyped-def]
+    """Kalman prediction over one step, axis i: η̂ += Δη_c + h b̂, P ← F P Fᵀ + Q(h).
+
+    F = [[1, h], [0, 1]], Q(h) = q [[h³/3, h²/2], [h²/2, h]] (continuous white-noise
+    acceleration, Bar-Shalom et al. 2001 §6.2.2); Δη_c = h J(η)ν_c is the commanded increment.
+    """
+    b = S.KF + 5 * i
+    q = P[R.KF_Q + i]
+    p11, p12, p22 = cs[b + 2], cs[b + 3], cs[b + 4]
+    cs[b] += dc + h * cs[b + 1]
+    cs[b + 2] = p11 + 2.0 * h * p12 + h * h * p22 + q * h * h * h / 3.0
+    cs[b + 3] = p12 + h * p22 + 0.5 * q * h * h
+    cs[b + 4] = p22 + q * h
 
 
 @kernel
@@ -157,8 +266,35 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     started = cs[S.STARTED] != 0.0
     if started:
         eta[5] = _unwrap_to(eta[5], cs[S.PSI_MEAS])
-    phi, th, psi = eta[3], eta[4], eta[5]
     h = P[R.H]
+
+    # --- noise-robust options (off by default; SPEC "Noise-robust options") ---
+    # sample flags of the sensor contract: a new η sample, its age in whole steps (capped)
+    fresh = eta[12] != 0.0
+    kk = int(cs[S.MR_K])
+    slot = kk % NB
+    lag = 0
+    if fresh and eta[13] > 0.0:
+        lag = min(int(math.floor(eta[13] / h + 0.5)), NB - 1, kk)
+    if P[R.ETA_FILTER] != 0.0:
+        _kf_correct(P, eta, pe, cs, fresh, lag, slot, h)
+        # the filter's estimate is a new measurement of the present at every step
+        fresh = True
+        lag = 0
+    mr = P[R.MULTIRATE] != 0.0
+    gap = 0.0  # controller steps a sampled ESO correction stands for (0: no correction)
+    if mr:
+        since = cs[S.MR_SINCE] + 1.0
+        for i in range(6):
+            cs[S.MR_BUF + 12 * slot + i] = cs[S.ETA_C + i]
+            cs[S.MR_BUF + 12 * slot + 6 + i] = cs[S.X_HAT + 3 * i]
+        if fresh:
+            gap = since
+            since = 0.0
+        cs[S.MR_SINCE] = since
+    cs[S.MR_K] = kk + 1.0
+
+    phi, th, psi = eta[3], eta[4], eta[5]
     cphi, sphi = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(th), math.sin(th)
     cpsi, spsi = math.cos(psi), math.sin(psi)
@@ -235,10 +371,18 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         else:
             ui = (sphi * b4 + cphi * b5) / cth
         x = S.X_HAT + 3 * i
-        e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
-        cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
-        cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
-        cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
+        if not mr:
+            e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+            cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
+            cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
+        elif gap == 0.0:
+            # multi-rate, no new sample: prediction with the model and the known input only
+            cs[S.XD + 3 * i] = cs[x + 1]
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui
+            cs[S.XD + 3 * i + 2] = 0.0
+        else:
+            _mr_correct(P, eta, cs, i, ui, gap, lag, slot, h)
 
     # δ schedule (SPEC §5.2): 0 until t_switch, then 1 − (1 + x) e^(−x)
     if t <= P[R.T_SWITCH]:
@@ -391,12 +535,26 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         cs[S.NU_C_PREV + i] = out[O.NU_C + i]
 
     # updates: η_c ← η_c + h J ν_c; x̂ ← x̂ + h x̂̇
-    cs[S.ETA_C] += h * (r00 * u_s)
-    cs[S.ETA_C + 1] += h * (r10 * u_s)
-    cs[S.ETA_C + 2] += h * (r20 * u_s)
-    cs[S.ETA_C + 3] += h * (p_c + (sphi * q_s + cphi * r_s) * tth)
-    cs[S.ETA_C + 4] += h * (cphi * q_s - sphi * r_s)
-    cs[S.ETA_C + 5] += h * ((sphi * q_s + cphi * r_s) / cth)
+    c0 = h * (r00 * u_s)
+    c1 = h * (r10 * u_s)
+    c2 = h * (r20 * u_s)
+    c3 = h * (p_c + (sphi * q_s + cphi * r_s) * tth)
+    c4 = h * (cphi * q_s - sphi * r_s)
+    c5 = h * ((sphi * q_s + cphi * r_s) / cth)
+    cs[S.ETA_C] += c0
+    cs[S.ETA_C + 1] += c1
+    cs[S.ETA_C + 2] += c2
+    cs[S.ETA_C + 3] += c3
+    cs[S.ETA_C + 4] += c4
+    cs[S.ETA_C + 5] += c5
+    if P[R.ETA_FILTER] != 0.0:
+        # Kalman prediction with the commanded velocity: η̂ ← η̂ + h (J ν_c + b̂)
+        _kf_predict(P, cs, 0, c0, h)
+        _kf_predict(P, cs, 1, c1, h)
+        _kf_predict(P, cs, 2, c2, h)
+        _kf_predict(P, cs, 3, c3, h)
+        _kf_predict(P, cs, 4, c4, h)
+        _kf_predict(P, cs, 5, c5, h)
     for i in range(18):
         cs[S.X_HAT + i] += h * cs[S.XD + i]
     cs[S.PSI_MEAS] = psi

@@ -27,6 +27,7 @@ __all__ = [
     "ControllerParams",
     "DeltaSchedule",
     "eso_gains",
+    "mr_ncap",
     "pack_params",
 ]
 
@@ -35,6 +36,30 @@ Array = NDArray[np.float64]
 #: Explicit Euler of the ESO has its discrete poles at 1 − ω_o h: they are stable for ω_o h < 2
 #: and non-oscillatory for ω_o h < 1; vfoadr rejects ω_o h >= EULER_LIMIT.
 EULER_LIMIT = 1.0
+
+
+def mr_ncap(omega_o: ArrayLike, h: float) -> Array:
+    """Largest number n of controller steps one sampled ESO correction may stand for, per axis.
+
+    A correction applied once per sampling period T_s = n h with the gain n h L is explicit
+    Euler at T_s (poles near 1 − ω_o n h); n is capped so that ω_o n h < :data:`EULER_LIMIT`
+    (a slower sensor then gets a proportionally lower effective bandwidth).
+
+    Parameters
+    ----------
+    omega_o : array_like, shape (6,)
+        Observer bandwidths (rad/s).
+    h : float
+        Controller step (s).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        The caps (>= 1).
+    """
+    w = np.asarray(omega_o, dtype=float)
+    n = np.ceil(EULER_LIMIT / (w * h)) - 1.0
+    return np.maximum(n, 1.0)
 
 
 def eso_gains(omega_o: ArrayLike) -> Array:
@@ -149,6 +174,20 @@ class ControllerParams:
         ``vfo-measured-nu``: ε = J(η)(ν_c⁻ − ν) computed from the measured body velocities ν
         (``eta[6:12]`` of the loop) and the previous command ν_c⁻ replaces ε̂ everywhere it is
         used (the ADR term K J⁻¹ε, the drift compensation and v̂); d̂ stays the ESO's.
+    multirate : float
+        0 (default): the ESO corrects at every step with the η given. 1: the ESO corrects only
+        on steps that bring a new η sample (``eta[12] = 1``), with the gain of the sampling
+        period (capped by :func:`mr_ncap`) and the sample's age ``eta[13]`` compensated; between
+        samples it predicts with its model and the known input (SPEC "Noise-robust options").
+    eta_filter : float
+        1: a per-axis kinematic Kalman filter on the measured η (state η̂ and the velocity
+        discrepancy b = J(η)(ν − ν_c), prediction with the commanded J(η)ν_c, sampled and
+        latency-compensated update); its estimate replaces η as the controller's measurement.
+    kf_r : array_like, shape (6,)
+        Kalman filter: standard deviation of the measurement noise of each axis of η (m, rad).
+    kf_q : array_like, shape (6,)
+        Kalman filter: spectral density of the white noise driving ḃ, per axis
+        (m²/s³, rad²/s³).
     """
 
     h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
@@ -178,6 +217,33 @@ class ControllerParams:
     )
     measured_nu: float = param(
         0.0, choices=(0.0, 1.0), doc="1: use ε from the measured ν instead of the ESO's ε̂"
+    )
+    # --- noise-robust options (SPEC "Noise-robust options"); each off by default ---
+    multirate: float = param(
+        0.0,
+        choices=(0.0, 1.0),
+        doc="1: multi-rate ESO: correct only on new η samples (eta[12]), predict between, "
+        "latency eta[13] compensated",
+    )
+    eta_filter: float = param(
+        0.0,
+        choices=(0.0, 1.0),
+        doc="1: per-axis Kalman filter on the measured η (input J(η)ν_c); its output replaces η",
+    )
+    kf_r: Array = param(
+        (1.5e-4,) * 3 + (5e-4,) * 3,
+        size=6,
+        gt=0,
+        unit="m, rad",
+        doc="Kalman filter: standard deviation of the η measurement noise per axis",
+    )
+    kf_q: Array = param(
+        (1e-2,) * 3 + (1e-1,) * 3,
+        size=6,
+        gt=0,
+        unit="m²/s³, rad²/s³",
+        doc="Kalman filter: spectral density of the white acceleration of the velocity "
+        "discrepancy J(η)(ν − ν_c) per axis",
     )
     eso_gains: Array = field(init=False, repr=False, compare=False)
 
@@ -231,6 +297,9 @@ ROW = Layout(
         ("L1", 6),
         ("L2", 6),
         ("L3", 6),
+        # multi-rate ESO: the most controller steps a sampled correction may stand for, per axis
+        # (keeps ω_o n h < EULER_LIMIT)
+        ("MR_NCAP", 6),
     ],
 )
 
@@ -258,6 +327,7 @@ def pack_params(params: ControllerParams, sigma: float, gamma: ArrayLike) -> Arr
     ROW.put(P, "L1", g[:, 0])
     ROW.put(P, "L2", g[:, 1])
     ROW.put(P, "L3", g[:, 2])
+    ROW.put(P, "MR_NCAP", mr_ncap(params.omega_o, params.h))
     if not math.isfinite(float(np.max(np.abs(P)))):
         raise ParameterError("controller", "the packed row is not finite")
     return P
