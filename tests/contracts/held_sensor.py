@@ -2,7 +2,9 @@
 
 The kind of measurement a motion-capture system or an acoustic fix gives, in its simplest form:
 sample-and-hold at a lower rate and a fixed latency, kept in the sensor's own state (a ring
-buffer of the last D + 1 true configurations).
+buffer of the last D + 1 true configurations), optionally with white noise on each sample. It
+sets the contract's flags: ``eta[12] = 1`` on the steps that take a new sample (0 while held)
+and ``eta[13] = D h``, the age of the sample given.
 """
 
 from __future__ import annotations
@@ -14,16 +16,20 @@ import numpy as np
 from vfoadr.core._jit import kernel
 from vfoadr.core.declare import check_fields, pack_fields, param, row_fields
 from vfoadr.core.layout import Layout
+from vfoadr.core.sensor import normal_at
 
 MAX_DELAY = 16
 
 
 @dataclass(frozen=True)
 class HeldParams:
-    """Sampling every ``every`` controller steps, ``delay`` steps late."""
+    """Sampling every ``every`` controller steps, ``delay`` steps late, white noise ``std``."""
 
     every: float = param(1.0, ge=1, doc="controller steps between samples")
     delay: float = param(0.0, ge=0, doc="latency in controller steps (at most 16)")
+    h: float = param(1e-3, gt=0, unit="s", doc="the controller step (for the age flag)")
+    std: tuple[float, ...] = param((0.0,) * 6, size=6, ge=0, doc="white noise of a sample")
+    seed: float = param(0.0, ge=0, doc="noise stream")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -51,12 +57,18 @@ def measure(P, k, t, x, ss, eta):  # type: ignore[no-untyped-def]
     slot = k % n
     for i in range(6):
         ss[S.BUF + 6 * slot + i] = x[i]
-    if k % int(P[R.EVERY]) == 0:
+    new = k % int(P[R.EVERY]) == 0
+    if new:
         old = (k + 1) % n  # written d steps ago (the initial state before that)
         for i in range(6):
             ss[S.HELD + i] = ss[S.BUF + 6 * old + i]
+            if P[R.STD + i] > 0.0:
+                ss[S.HELD + i] += P[R.STD + i] * normal_at(int(P[R.SEED]), k, i)
     for i in range(6):
         eta[i] = ss[S.HELD + i]
+    eta[12] = 1.0 if new else 0.0
+    # the age of a new sample (the first d samples are the initial state, younger than d h)
+    eta[13] = min(d, k) * P[R.H]
 
 
 def pack(params: HeldParams | None) -> np.ndarray:

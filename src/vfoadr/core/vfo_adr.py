@@ -74,6 +74,9 @@ STATE = Layout(
         # step counter k and steps since the last new η sample (multi-rate ESO)
         ("MR_K", 1),
         ("MR_SINCE", 1),
+        # the per-step correction c = G e of the last sample (3 per axis) and the steps it has left
+        ("MR_C", 18),
+        ("MR_LEFT", 1),
         # ring buffer of the ESO's past [η_c (6), x̂₁ (6)], slot k mod NB (delayed innovation)
         ("MR_BUF", 12 * NB),
         # Kalman filter on η, per axis i at 5i: η̂, b̂ (velocity discrepancy), P₁₁, P₁₂, P₂₂
@@ -170,37 +173,67 @@ def init(P, eta_m, cs):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def _mr_correct(P, eta, cs, i, ui, gap, lag, slot, h):  # type: ignore[no-untyped-def]
-    """Multi-rate ESO, axis i, a step with a new sample: x̂̇ with the sampled, delayed correction.
+def _mr_correct(P, eta, cs, i, gap, lag, slot, h):  # type: ignore[no-untyped-def]
+    """Multi-rate ESO, axis i, a step with a new sample: the spread, delayed correction.
 
-    The innovation is the sample against the estimate of the time it was taken (``lag`` steps
-    ago, from the ring buffer), the correction n h L e (n = min(gap, MR_NCAP), the steps since
-    the previous sample) is propagated over the lag with the observer's model, Φ_h^lag, and
-    added to this step's update; the buffered estimates after the sample time are shifted by the
-    same correction, so that later delayed samples see it.
+    Returns the correction to add to this step's update x̂ ← x̂ + h x̂̇ (x̂₁, x̂₂, x̂₃), and stores
+    the per-step correction c = G e for the following steps in ``MR_C``.
+
+    With n = ``gap`` steps since the previous sample taken as the sampling period, the
+    innovation e (the sample against the estimate of the time it was taken, ``lag`` steps ago,
+    from the ring buffer) is held and c = G e is added at each of n steps; over the period the
+    error then maps as Φⁿ − S G C, S = Σ_{j<n} Φʲ, Φ = I + hA the Euler model of the triple
+    integrator. G = S⁻¹ L_p with L_p the Ackermann gain placing the poles of Φⁿ − L_p C at
+    p = (1 − ω_o h)ⁿ, the single-rate ESO's over the same time (for n = 1, G = h L). The steps
+    already missed because of the lag are caught up at once, and the buffered estimates after
+    the sample time are shifted by what they would have received.
     """
     x = S.X_HAT + 3 * i
-    g = min(gap, P[R.MR_NCAP + i])
-    l1, l2, l3 = P[R.L1 + i], P[R.L2 + i], P[R.L3 + i]
+    l1 = P[R.L1 + i]
     if lag == 0:
-        # same arithmetic as the single-rate ESO (bit for bit when g = 1)
         e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
-        cs[S.XD + 3 * i] = cs[x + 1] + g * l1 * e
-        cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + g * l2 * e
-        cs[S.XD + 3 * i + 2] = g * l3 * e
-        return
-    old = (slot - lag + NB) % NB
-    e = (cs[S.MR_BUF + 12 * old + i] - eta[i]) - cs[S.MR_BUF + 12 * old + 6 + i]
-    # the correction Δ = g h L e at the sample time, carried to now by Φ_h^lag (Euler model)
-    d1, d2, d3 = g * h * l1 * e, g * h * l2 * e, g * h * l3 * e
-    dl = lag * h
-    cs[S.XD + 3 * i] = cs[x + 1] + (d1 + dl * d2 + 0.5 * lag * (lag - 1) * h * h * d3) / h
-    cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + (d2 + dl * d3) / h
-    cs[S.XD + 3 * i + 2] = d3 / h
-    # buffered x̂₁ of the steps after the sample time, as known now
-    for m in range(lag):
-        j = (old + 1 + m) % NB
-        cs[S.MR_BUF + 12 * j + 6 + i] += d1 + m * h * d2 + 0.5 * m * (m - 1) * h * h * d3
+    else:
+        old = (slot - lag + NB) % NB
+        e = (cs[S.MR_BUF + 12 * old + i] - eta[i]) - cs[S.MR_BUF + 12 * old + 6 + i]
+    n = gap
+    # L_p of (Φⁿ, C), Φⁿ = [[1, a, c], [0, 1, a], [0, 0, 1]], a = n h, c = n(n − 1) h²/2,
+    # characteristic polynomial (z − p)³, q = 1 − p
+    q = 1.0 - (1.0 - l1 / 3.0 * h) ** n
+    a = n * h
+    c = 0.5 * n * (n - 1.0) * h * h
+    p1 = 3.0 * q
+    p2 = q * q * (3.0 * a * a - c * q) / (a * a * a)
+    p3 = q * q * q / (a * a)
+    # G = S⁻¹ L_p, S = [[n, h s₁, h² s₂], [0, n, h s₁], [0, 0, n]], s₁ = n(n−1)/2,
+    # s₂ = n(n−1)(n−2)/6
+    s1 = 0.5 * n * (n - 1.0)
+    s2 = n * (n - 1.0) * (n - 2.0) / 6.0
+    g3 = p3 / n
+    g2 = (p2 - h * s1 * g3) / n
+    g1 = (p1 - h * s1 * g2 - h * h * s2 * g3) / n
+    c1, c2, c3 = g1 * e, g2 * e, g3 * e
+    cs[S.MR_C + 3 * i] = c1
+    cs[S.MR_C + 3 * i + 1] = c2
+    cs[S.MR_C + 3 * i + 2] = c3
+    # what the state would have received over the lag (acc = Σ Φ^(m−1−j) c, j < min(m, n)),
+    # shifting the buffered x̂₁ of those steps on the way
+    a1 = a2 = a3 = 0.0
+    nn = int(n)
+    for m in range(1, lag + 1):
+        a1, a2 = a1 + h * a2, a2 + h * a3
+        if m <= nn:
+            a1 += c1
+            a2 += c2
+            a3 += c3
+        j = (slot - lag + m + NB) % NB
+        cs[S.MR_BUF + 12 * j + 6 + i] += a1
+    # into this step's update: Φ acc plus this step's own c while the n steps last
+    d1, d2, d3 = a1 + h * a2, a2 + h * a3, a3
+    if lag < nn:
+        d1 += c1
+        d2 += c2
+        d3 += c3
+    return d1, d2, d3
 
 
 @kernel
@@ -236,7 +269,17 @@ def _kf_correct(P, eta, pe, cs, fresh, lag, slot, h):  # type: ignore[no-untyped
     x0, x1, x2 = eta[0], eta[1], eta[2]
     for i in range(6):
         eta[i] = cs[S.KF + 5 * i]
-    a0, a1, a2 = eta[0] - x0, eta[1] - x1, eta[2] - x2
+    _shift_path(pe, eta[0] - x0, eta[1] - x1, eta[2] - x2)
+
+
+@kernel
+def _shift_path(pe, a0, a1, a2):  # type: ignore[no-untyped-def]
+    """Path values at the measured position moved by Δ = (a0, a1, a2) to first order.
+
+    s_j += ∇s_jᵀ Δ, ∇s_j += H_j Δ (Hessians kept): the loop evaluates the path at the measured
+    position before the step; a controller that replaces the measurement by an estimate moves
+    them (the estimate is within the noise, sub-millimetre, of the measurement).
+    """
     pe[0] += pe[2] * a0 + pe[3] * a1 + pe[4] * a2
     pe[1] += pe[5] * a0 + pe[6] * a1 + pe[7] * a2
     for j in range(3):
@@ -293,8 +336,26 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
             since = 0.0
         cs[S.MR_SINCE] = since
     cs[S.MR_K] = kk + 1.0
-
-    phi, th, psi = eta[3], eta[4], eta[5]
+    if P[R.MULTIRATE] == 2.0 and P[R.ETA_FILTER] == 0.0:
+        # the controller's η everywhere but the ESO's innovation is the observer's estimate
+        # η̂ = η_c − x̂₁ (its prediction of the present), not the held sample; the ESO starts
+        # at the consistent x̂₁(0) = η_c(0) − η(0) = 0 instead of the paper's −η(0)
+        if not started:
+            for i in range(6):
+                cs[S.X_HAT + 3 * i] = 0.0
+        x0 = cs[S.ETA_C] - cs[S.X_HAT]
+        x1 = cs[S.ETA_C + 1] - cs[S.X_HAT + 3]
+        x2 = cs[S.ETA_C + 2] - cs[S.X_HAT + 6]
+        _shift_path(pe, x0 - eta[0], x1 - eta[1], x2 - eta[2])
+        phi = cs[S.ETA_C + 3] - cs[S.X_HAT + 9]
+        th = cs[S.ETA_C + 4] - cs[S.X_HAT + 12]
+        psi = cs[S.ETA_C + 5] - cs[S.X_HAT + 15]
+        out[O.ETA], out[O.ETA + 1], out[O.ETA + 2] = x0, x1, x2
+        out[O.ETA + 3], out[O.ETA + 4], out[O.ETA + 5] = phi, th, psi
+    else:
+        phi, th, psi = eta[3], eta[4], eta[5]
+        for i in range(6):
+            out[O.ETA + i] = eta[i]
     cphi, sphi = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(th), math.sin(th)
     cpsi, spsi = math.cos(psi), math.sin(psi)
@@ -304,7 +365,6 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     for i in range(6):
         out[O.EPS_HAT + i] = cs[S.X_HAT + 3 * i + 1]
         out[O.D_HAT + i] = cs[S.X_HAT + 3 * i + 2]
-        out[O.ETA + i] = eta[i]
     if P[R.MEASURED_NU] != 0.0:
         # ideal velocity sensing: ε = η̇_c − η̇ = J(η)(ν_c⁻ − ν) (zero before the first command)
         a0 = cs[S.NU_C_PREV] - eta[6]
@@ -376,13 +436,30 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
             cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
             cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
             cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
-        elif gap == 0.0:
-            # multi-rate, no new sample: prediction with the model and the known input only
-            cs[S.XD + 3 * i] = cs[x + 1]
-            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui
-            cs[S.XD + 3 * i + 2] = 0.0
+        elif gap == 1.0 and lag == 0:
+            # multi-rate with a new sample at every step: the single-rate ESO (bit for bit)
+            e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+            cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
+            cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
         else:
-            _mr_correct(P, eta, cs, i, ui, gap, lag, slot, h)
+            # multi-rate: the model and the known input, plus the held correction while it lasts
+            # (a new sample starts a new one, see _mr_correct)
+            d1 = d2 = d3 = 0.0
+            if gap > 0.0:
+                d1, d2, d3 = _mr_correct(P, eta, cs, i, gap, lag, slot, h)
+            elif cs[S.MR_LEFT] > 0.0:
+                d1 = cs[S.MR_C + 3 * i]
+                d2 = cs[S.MR_C + 3 * i + 1]
+                d3 = cs[S.MR_C + 3 * i + 2]
+            cs[S.XD + 3 * i] = cs[x + 1] + d1 / h
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + d2 / h
+            cs[S.XD + 3 * i + 2] = d3 / h
+    if mr:
+        if gap > 0.0:
+            cs[S.MR_LEFT] = gap - 1.0 - lag
+        elif cs[S.MR_LEFT] > 0.0:
+            cs[S.MR_LEFT] -= 1.0
 
     # δ schedule (SPEC §5.2): 0 until t_switch, then 1 − (1 + x) e^(−x)
     if t <= P[R.T_SWITCH]:
@@ -418,6 +495,13 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     # the filter's, (ε̂ − ε̂_f)/T_eps, instead of the ESO's x̂̇₂)
     f0, f1, f2, f4, f5 = e0, e1, e2, e4, e5
     fd0, fd1, fd2 = cs[S.XD + 1], cs[S.XD + 4], cs[S.XD + 7]
+    if gap > 0.0 and lag > 0:
+        # multi-rate, a late sample: the lag's catch-up is a jump of ε̂, not a rate; the rate
+        # fed to ḣ*_p is the model's plus the held correction's
+        w = 1.0 / h if lag < gap else 0.0
+        fd0 = cs[S.X_HAT + 2] - (r00 * b0 + r01 * b1 + r02 * b2) + w * cs[S.MR_C + 1]
+        fd1 = cs[S.X_HAT + 5] - (r10 * b0 + r11 * b1 + r12 * b2) + w * cs[S.MR_C + 4]
+        fd2 = cs[S.X_HAT + 8] - (r20 * b0 + r21 * b1 + r22 * b2) + w * cs[S.MR_C + 7]
     if P[R.T_EPS] > 0.0:
         f0, f1, f2 = cs[S.EPS_F], cs[S.EPS_F + 1], cs[S.EPS_F + 2]
         f4, f5 = cs[S.EPS_F + 4], cs[S.EPS_F + 5]
@@ -557,7 +641,7 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         _kf_predict(P, cs, 5, c5, h)
     for i in range(18):
         cs[S.X_HAT + i] += h * cs[S.XD + i]
-    cs[S.PSI_MEAS] = psi
+    cs[S.PSI_MEAS] = eta[5]  # the measured yaw, unwrapped (ψ unless multirate = 2)
     cs[S.AUX] = theta_a
     cs[S.AUX + 1] = psi_a
     cs[S.AUX + 2] = theta_a_dot

@@ -27,7 +27,6 @@ __all__ = [
     "ControllerParams",
     "DeltaSchedule",
     "eso_gains",
-    "mr_ncap",
     "pack_params",
 ]
 
@@ -36,30 +35,6 @@ Array = NDArray[np.float64]
 #: Explicit Euler of the ESO has its discrete poles at 1 − ω_o h: they are stable for ω_o h < 2
 #: and non-oscillatory for ω_o h < 1; vfoadr rejects ω_o h >= EULER_LIMIT.
 EULER_LIMIT = 1.0
-
-
-def mr_ncap(omega_o: ArrayLike, h: float) -> Array:
-    """Largest number n of controller steps one sampled ESO correction may stand for, per axis.
-
-    A correction applied once per sampling period T_s = n h with the gain n h L is explicit
-    Euler at T_s (poles near 1 − ω_o n h); n is capped so that ω_o n h < :data:`EULER_LIMIT`
-    (a slower sensor then gets a proportionally lower effective bandwidth).
-
-    Parameters
-    ----------
-    omega_o : array_like, shape (6,)
-        Observer bandwidths (rad/s).
-    h : float
-        Controller step (s).
-
-    Returns
-    -------
-    ndarray, shape (6,)
-        The caps (>= 1).
-    """
-    w = np.asarray(omega_o, dtype=float)
-    n = np.ceil(EULER_LIMIT / (w * h)) - 1.0
-    return np.maximum(n, 1.0)
 
 
 def eso_gains(omega_o: ArrayLike) -> Array:
@@ -176,9 +151,13 @@ class ControllerParams:
         used (the ADR term K J⁻¹ε, the drift compensation and v̂); d̂ stays the ESO's.
     multirate : float
         0 (default): the ESO corrects at every step with the η given. 1: the ESO corrects only
-        on steps that bring a new η sample (``eta[12] = 1``), with the gain of the sampling
-        period (capped by :func:`mr_ncap`) and the sample's age ``eta[13]`` compensated; between
+        on steps that bring a new η sample (``eta[12] = 1``), with a gain placing the poles of
+        the sampled observer at (1 − ω_o h)^n for a gap of n steps (the single-rate ESO's over
+        the same time) and the sample's age ``eta[13]`` compensated; between
         samples it predicts with its model and the known input (SPEC "Noise-robust options").
+        2: as 1, and the η used everywhere else in the step (path values, J(η), attitude errors,
+        roll) is the observer's estimate η̂ = η_c − x̂₁ instead of the held sample; the ESO then
+        starts at x̂₁(0) = 0.
     eta_filter : float
         1: a per-axis kinematic Kalman filter on the measured η (state η̂ and the velocity
         discrepancy b = J(η)(ν − ν_c), prediction with the commanded J(η)ν_c, sampled and
@@ -221,9 +200,9 @@ class ControllerParams:
     # --- noise-robust options (SPEC "Noise-robust options"); each off by default ---
     multirate: float = param(
         0.0,
-        choices=(0.0, 1.0),
+        choices=(0.0, 1.0, 2.0),
         doc="1: multi-rate ESO: correct only on new η samples (eta[12]), predict between, "
-        "latency eta[13] compensated",
+        "latency eta[13] compensated; 2: also use the ESO's η̂ = η_c − x̂₁ for the VFO",
     )
     eta_filter: float = param(
         0.0,
@@ -297,9 +276,6 @@ ROW = Layout(
         ("L1", 6),
         ("L2", 6),
         ("L3", 6),
-        # multi-rate ESO: the most controller steps a sampled correction may stand for, per axis
-        # (keeps ω_o n h < EULER_LIMIT)
-        ("MR_NCAP", 6),
     ],
 )
 
@@ -327,7 +303,6 @@ def pack_params(params: ControllerParams, sigma: float, gamma: ArrayLike) -> Arr
     ROW.put(P, "L1", g[:, 0])
     ROW.put(P, "L2", g[:, 1])
     ROW.put(P, "L3", g[:, 2])
-    ROW.put(P, "MR_NCAP", mr_ncap(params.omega_o, params.h))
     if not math.isfinite(float(np.max(np.abs(P)))):
         raise ParameterError("controller", "the packed row is not finite")
     return P
