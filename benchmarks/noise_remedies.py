@@ -33,10 +33,10 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from mocap_frames import FrameParams  # noqa: E402
+from mocap_frames import FrameParams
 
-from vfoadr.engine import Case, Components, run_batch  # noqa: E402
-from vfoadr.scenarios import load_scenario  # noqa: E402
+from vfoadr.engine import Case, Components, run_batch
+from vfoadr.scenarios import load_scenario
 
 LOW = {"K": (3.0,) * 3 + (8.0,) * 3, "omega_o": (60.0,) * 3 + (15.0,) * 3}
 KF = {"eta_filter": 1.0, "kf_r": (1.5e-4,) * 3 + (5e-4,) * 3}

@@ -90,9 +90,7 @@ def test_a_late_sample_catches_up_what_the_state_missed(n, lag):
     P = _row()
     d, c, cs = _sampled_correction(P, n, lag, e=0.7)
     # the correction of the steps from the sample time to now, carried by Φ into x̂(k + 1)
-    want = sum(
-        np.linalg.matrix_power(PHI, lag - j) @ c for j in range(min(lag + 1, n)) if j < n
-    )
+    want = sum(np.linalg.matrix_power(PHI, lag - j) @ c for j in range(min(lag + 1, n)) if j < n)
     np.testing.assert_allclose(d, want, rtol=1e-12)
     # the buffered x̂₁ of the step just before now got what it would have received
     m = lag - 1
@@ -222,7 +220,7 @@ def test_multirate_eso_on_a_held_delayed_stream_follows_the_paper_scenario():
         tau = np.linalg.norm(r["tau"], axis=1)
         assert np.all(np.abs(eta[:, 4]) < 1.4)  # pitch stays away from the singularity
         out.append((e_p[w].mean(), tau[w].mean(), e_p[w].max()))
-    (ep0, tq0, _), *mr = out
+    (_, tq0, _), *mr = out
     for ep, tq, sup in mr:
         # 125 Hz frames 5 ms late, noise-free: near the ideal sensor's 0.0083 / 0.118
         assert ep < 0.015 and sup < 0.03

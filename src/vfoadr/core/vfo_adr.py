@@ -318,7 +318,7 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     slot = kk % NB
     lag = 0
     if fresh and eta[13] > 0.0:
-        lag = min(int(math.floor(eta[13] / h + 0.5)), NB - 1, kk)
+        lag = min(math.floor(eta[13] / h + 0.5), NB - 1, kk)
     if P[R.ETA_FILTER] != 0.0:
         _kf_correct(P, eta, pe, cs, fresh, lag, slot, h)
         # the filter's estimate is a new measurement of the present at every step
