@@ -5,6 +5,7 @@ Usage (from the repository root)::
     python benchmarks/noise_remedies.py            # the table below, 3 seeds, median
     python benchmarks/noise_remedies.py --seeds 5  # more seeds
     python benchmarks/noise_remedies.py --only none,a,mr
+    python benchmarks/noise_remedies.py --noise 0 --seeds 1   # the frames without noise
 
 The measurement (``benchmarks/mocap_frames.py``): frames of the true η at 120 Hz, held between
 frames, 6 ms late, with 0.15 mm / 0.5 mrad white noise per frame (the issue's feasibility
@@ -14,7 +15,7 @@ check). Each remedy is a set of controller options on top of ``paper-helix`` (Ta
 * ``a``: the Kalman filter on η (``eta_filter = 1``, ``kf_r`` = the frames' noise, ``kf_q`` below);
 * ``b``: the low-pass T_eps = 0.2 s on the ε̂ fed to δ_p, δ_o;
 * ``c``: lower ADR gains and observer bandwidths per axis (K 3/8, ω_o 60/15: position / attitude);
-* ``mr``: the multi-rate ESO (``multirate = 1``);
+* ``mr``: the multi-rate ESO (``multirate = 1``; ``mr2``: ``multirate = 2``);
 * and combinations.
 
 Prints, per remedy, the median over the seeds of the (90, 100] means of ‖e_p‖ (on the true
@@ -53,6 +54,9 @@ REMEDIES: dict[str, dict[str, object]] = {
     "mr+b": {"multirate": 1.0, "T_eps": 0.2},
     "c+b+mr (K 3/5)": {**LOW, "K": (3.0,) * 3 + (5.0,) * 3, "T_eps": 0.2, "multirate": 1.0},
     "c+a+b (K 3/5)": {**LOW, **KF, "K": (3.0,) * 3 + (5.0,) * 3, "T_eps": 0.2},
+    "mr+b (T 0.05)": {"multirate": 1.0, "T_eps": 0.05},
+    "mr2+b (T 0.05)": {"multirate": 2.0, "T_eps": 0.05},
+    "c+mr2+b (K 3/5)": {**LOW, "K": (3.0,) * 3 + (5.0,) * 3, "T_eps": 0.2, "multirate": 2.0},
 }
 
 
@@ -69,6 +73,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--only", default="", help="comma-separated remedy names")
     ap.add_argument("--kf-q", type=float, default=10.0, help="kf_q of every axis for 'a'")
+    ap.add_argument("--noise", type=float, default=1.0, help="scale of the frames' noise (0: none)")
     args = ap.parse_args()
     names = [n for n in REMEDIES if not args.only or n in args.only.split(",")]
     b = load_scenario("paper-helix").build()
@@ -80,13 +85,17 @@ def main() -> None:
             ch["kf_q"] = (args.kf_q,) * 6
         p = b.params.with_(**ch)
         for seed in range(1, args.seeds + 1):
-            m = FrameParams(seed=float(seed), h=p.h)
+            std = tuple(args.noise * x for x in FrameParams().std)
+            m = FrameParams(seed=float(seed), h=p.h, std=std)
             cases.append(Case(b.vehicle, b.path, p, b.eta0, b.nu0, 100.0, None, None, m, comp))
             keys.append(name)
     t0 = time.perf_counter()
     res = run_batch(cases, log=True, decimation=10)
     wall = time.perf_counter() - t0
-    print("paper-helix, airship, 120 Hz frames held, 6 ms latency, 0.15 mm / 0.5 mrad noise")
+    print(
+        "paper-helix, airship, 120 Hz frames held, 6 ms latency, "
+        f"{args.noise:g} x (0.15 mm / 0.5 mrad) noise"
+    )
     print(f"median of {args.seeds} seeds, (90, 100] means on the true state; kf_q = {args.kf_q:g}")
     print(f"{'remedy':<16} {'|e_p|':>8} {'|Gamma tau|':>12} {'stopped':>8}")
     assert res.results is not None

@@ -217,7 +217,7 @@ class ControllerParams:
         doc="Kalman filter: standard deviation of the η measurement noise per axis",
     )
     kf_q: Array = param(
-        (1e-2,) * 3 + (1e-1,) * 3,
+        (10.0,) * 6,
         size=6,
         gt=0,
         unit="m²/s³, rad²/s³",
