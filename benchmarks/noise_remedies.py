@@ -6,6 +6,7 @@ Usage (from the repository root)::
     python benchmarks/noise_remedies.py --seeds 5  # more seeds
     python benchmarks/noise_remedies.py --only none,a,mr
     python benchmarks/noise_remedies.py --noise 0 --seeds 1   # the frames without noise
+    python benchmarks/noise_remedies.py --suite               # the built-in 'mocap' suite
 
 The measurement (``benchmarks/mocap_frames.py``): frames of the true η at 120 Hz, held between
 frames, 6 ms late, with 0.15 mm / 0.5 mrad white noise per frame (the issue's feasibility
@@ -74,10 +75,15 @@ def main() -> None:
     ap.add_argument("--only", default="", help="comma-separated remedy names")
     ap.add_argument("--kf-q", type=float, default=10.0, help="kf_q of every axis for 'a'")
     ap.add_argument("--noise", type=float, default=1.0, help="scale of the frames' noise (0: none)")
+    ap.add_argument(
+        "--suite",
+        action="store_true",
+        help="use the built-in 'mocap' sensor suite (125 Hz, 6 ms) instead of mocap_frames.py",
+    )
     args = ap.parse_args()
     names = [n for n in REMEDIES if not args.only or n in args.only.split(",")]
     b = load_scenario("paper-helix").build()
-    comp = Components(sensor="mocap_frames")
+    comp = Components(sensor="vfoadr.core.sensor_suite" if args.suite else "mocap_frames")
     cases, keys = [], []
     for name in names:
         ch = dict(REMEDIES[name])
@@ -85,17 +91,21 @@ def main() -> None:
             ch["kf_q"] = (args.kf_q,) * 6
         p = b.params.with_(**ch)
         for seed in range(1, args.seeds + 1):
-            std = tuple(args.noise * x for x in FrameParams().std)
-            m = FrameParams(seed=float(seed), h=p.h, std=std)
+            m: object
+            if args.suite:
+                from vfoadr.sensors import suite
+
+                m = suite("mocap", p.h, seed=seed, scale=args.noise)
+            else:
+                std = tuple(args.noise * x for x in FrameParams().std)
+                m = FrameParams(seed=float(seed), h=p.h, std=std)
             cases.append(Case(b.vehicle, b.path, p, b.eta0, b.nu0, 100.0, None, None, m, comp))
             keys.append(name)
     t0 = time.perf_counter()
     res = run_batch(cases, log=True, decimation=10)
     wall = time.perf_counter() - t0
-    print(
-        "paper-helix, airship, 120 Hz frames held, 6 ms latency, "
-        f"{args.noise:g} x (0.15 mm / 0.5 mrad) noise"
-    )
+    what = "the 'mocap' suite" if args.suite else "120 Hz frames held, 6 ms latency"
+    print(f"paper-helix, airship, {what}, {args.noise:g} x (0.15 mm / 0.5 mrad) noise")
     print(f"median of {args.seeds} seeds, (90, 100] means on the true state; kf_q = {args.kf_q:g}")
     print(f"{'remedy':<16} {'|e_p|':>8} {'|Gamma tau|':>12} {'stopped':>8}")
     assert res.results is not None

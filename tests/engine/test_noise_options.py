@@ -246,3 +246,21 @@ def test_per_axis_gains_reach_files_the_command_line_and_studies():
         ControllerParams(omega_o=(60.0, 60.0, 60.0, 15.0, 2000.0, 15.0))
     with pytest.raises(ScenarioError, match="multirate"):
         load_scenario("paper-helix", {"controller.multirate": 3})
+
+
+def test_multirate_eso_with_the_mocap_suite_recovers_the_ideal_sensor():
+    from vfoadr.sensors import suite
+
+    b = load_scenario("paper-helix").build()
+    comp = Components(sensor="vfoadr.core.sensor_suite")
+    m = suite("mocap", b.params.h, scale=0.0)  # its frames (125 Hz, 6 ms late), noise off
+    cases = [
+        Case(b.vehicle, b.path, b.params.with_(**ch), b.eta0, b.nu0, 100.0, None, None, m, comp)
+        for ch in ({}, {"multirate": 1.0, "T_eps": 0.05})
+    ]
+    res = run_batch(cases)
+    assert res.status == ["completed"] * 2
+    raw, mr = (r["window_means"]["(90, 100]"] for r in res.metrics)
+    # the ideal sensor gives 0.0083 / 0.118 (Table 2 of this implementation)
+    assert mr["e_p"] < 0.01 and mr["tau"] < 0.15
+    assert raw["tau"] > 4 * mr["tau"]

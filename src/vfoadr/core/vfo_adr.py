@@ -28,7 +28,10 @@ A new controller is a new module with these names, chosen with
 The step order inside :func:`step` is SPEC §5.2's: ADR law on the previous estimates, the ESO
 right-hand side before its update, the VFO field and its derivative (Appendix A), the auxiliary
 orientation with the Remark-8 freeze, command scaling (§5.1), the roll command, then the Euler
-updates of η_c and x̂.
+updates of η_c and x̂. The noise-robust options (SPEC §16, all off by default) act at the start
+of the step (the Kalman filter's update and the η it hands on, the multi-rate ESO's buffers and
+the η̂ of ``multirate = 2``), in the ESO update (the sampled, latency-compensated correction) and
+after the η_c update (the filter's prediction).
 """
 
 from __future__ import annotations
