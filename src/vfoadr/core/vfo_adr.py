@@ -28,7 +28,10 @@ A new controller is a new module with these names, chosen with
 The step order inside :func:`step` is SPEC §5.2's: ADR law on the previous estimates, the ESO
 right-hand side before its update, the VFO field and its derivative (Appendix A), the auxiliary
 orientation with the Remark-8 freeze, command scaling (§5.1), the roll command, then the Euler
-updates of η_c and x̂.
+updates of η_c and x̂. The noise-robust options (SPEC §16, all off by default) act at the start
+of the step (the Kalman filter's update and the η it hands on, the multi-rate ESO's buffers and
+the η̂ of ``multirate = 2``), in the ESO update (the sampled, latency-compensated correction) and
+after the η_c update (the filter's prediction).
 """
 
 from __future__ import annotations
@@ -48,6 +51,10 @@ __all__ = ["LOGGED", "OUT", "ROW", "SIGNALS", "STATE", "init", "pack", "step"]
 
 Array = NDArray[np.float64]
 
+#: Length of the ring buffers of the delayed-measurement handling: a sample's age is rounded to
+#: whole steps and capped at NB − 1 steps (31 ms at h = 1 ms).
+NB = 32
+
 STATE = Layout(
     "VfoAdrState",
     [
@@ -66,6 +73,19 @@ STATE = Layout(
         ("EPS_F", 6),
         # ν_c of the previous sample (for ε from measured ν)
         ("NU_C_PREV", 6),
+        # noise-robust options (SPEC "Noise-robust options"), unused when they are off:
+        # step counter k and steps since the last new η sample (multi-rate ESO)
+        ("MR_K", 1),
+        ("MR_SINCE", 1),
+        # the per-step correction c = G e of the last sample (3 per axis) and the steps it has left
+        ("MR_C", 18),
+        ("MR_LEFT", 1),
+        # ring buffer of the ESO's past [η_c (6), x̂₁ (6)], slot k mod NB (delayed innovation)
+        ("MR_BUF", 12 * NB),
+        # Kalman filter on η, per axis i at 5i: η̂, b̂ (velocity discrepancy), P₁₁, P₁₂, P₂₂
+        ("KF", 30),
+        # ring buffer of the filter's past η̂ (6), slot k mod NB
+        ("KF_BUF", 6 * NB),
     ],
 )
 OUT = extend(
@@ -149,6 +169,141 @@ def init(P, eta_m, cs):  # type: ignore[no-untyped-def]
     for i in range(6):
         cs[S.X_HAT + 3 * i] = -eta_m[i]
         cs[S.ETA_C + i] = eta_m[i]
+        # Kalman filter (used only with eta_filter = 1): η̂(0) = η(0), b̂ = 0, P = diag(0, 1)
+        # (independent of the parameter row, which the stateful faces do not pass here)
+        cs[S.KF + 5 * i] = eta_m[i]
+        cs[S.KF + 5 * i + 4] = 1.0
+
+
+@kernel
+def _mr_correct(P, eta, cs, i, gap, lag, slot, h):  # type: ignore[no-untyped-def]
+    """Multi-rate ESO, axis i, a step with a new sample: the spread, delayed correction.
+
+    Returns the correction to add to this step's update x̂ ← x̂ + h x̂̇ (x̂₁, x̂₂, x̂₃), and stores
+    the per-step correction c = G e for the following steps in ``MR_C``.
+
+    With n = ``gap`` steps since the previous sample taken as the sampling period, the
+    innovation e (the sample against the estimate of the time it was taken, ``lag`` steps ago,
+    from the ring buffer) is held and c = G e is added at each of n steps; over the period the
+    error then maps as Φⁿ − S G C, S = Σ_{j<n} Φʲ, Φ = I + hA the Euler model of the triple
+    integrator. G = S⁻¹ L_p with L_p the Ackermann gain placing the poles of Φⁿ − L_p C at
+    p = (1 − ω_o h)ⁿ, the single-rate ESO's over the same time (for n = 1, G = h L). The steps
+    already missed because of the lag are caught up at once, and the buffered estimates after
+    the sample time are shifted by what they would have received.
+    """
+    x = S.X_HAT + 3 * i
+    l1 = P[R.L1 + i]
+    if lag == 0:
+        e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+    else:
+        old = (slot - lag + NB) % NB
+        e = (cs[S.MR_BUF + 12 * old + i] - eta[i]) - cs[S.MR_BUF + 12 * old + 6 + i]
+    n = gap
+    # L_p of (Φⁿ, C), Φⁿ = [[1, a, c], [0, 1, a], [0, 0, 1]], a = n h, c = n(n − 1) h²/2,
+    # characteristic polynomial (z − p)³, q = 1 − p
+    q = 1.0 - (1.0 - l1 / 3.0 * h) ** n
+    a = n * h
+    c = 0.5 * n * (n - 1.0) * h * h
+    p1 = 3.0 * q
+    p2 = q * q * (3.0 * a * a - c * q) / (a * a * a)
+    p3 = q * q * q / (a * a)
+    # G = S⁻¹ L_p, S = [[n, h s₁, h² s₂], [0, n, h s₁], [0, 0, n]], s₁ = n(n−1)/2,
+    # s₂ = n(n−1)(n−2)/6
+    s1 = 0.5 * n * (n - 1.0)
+    s2 = n * (n - 1.0) * (n - 2.0) / 6.0
+    g3 = p3 / n
+    g2 = (p2 - h * s1 * g3) / n
+    g1 = (p1 - h * s1 * g2 - h * h * s2 * g3) / n
+    c1, c2, c3 = g1 * e, g2 * e, g3 * e
+    cs[S.MR_C + 3 * i] = c1
+    cs[S.MR_C + 3 * i + 1] = c2
+    cs[S.MR_C + 3 * i + 2] = c3
+    # what the state would have received over the lag (acc = Σ Φ^(m−1−j) c, j < min(m, n)),
+    # shifting the buffered x̂₁ of those steps on the way
+    a1 = a2 = a3 = 0.0
+    nn = int(n)
+    for m in range(1, lag + 1):
+        a1, a2 = a1 + h * a2, a2 + h * a3
+        if m <= nn:
+            a1 += c1
+            a2 += c2
+            a3 += c3
+        j = (slot - lag + m + NB) % NB
+        cs[S.MR_BUF + 12 * j + 6 + i] += a1
+    # into this step's update: Φ acc plus this step's own c while the n steps last
+    d1, d2, d3 = a1 + h * a2, a2 + h * a3, a3
+    if lag < nn:
+        d1 += c1
+        d2 += c2
+        d3 += c3
+    return d1, d2, d3
+
+
+@kernel
+def _kf_correct(P, eta, pe, cs, fresh, lag, slot, h):  # type: ignore[no-untyped-def]
+    """Kalman filter on η: the sampled, latency-compensated update, then η ← η̂ (in place).
+
+    Per axis, state [η̂, b̂] with η̂̇ = J(η)ν_c + b̂, ḃ = w (white, density kf_q), measurement
+    z = η + v (std kf_r). On a new sample of age ``lag`` steps: innovation z − η̂ of the sample
+    time (ring buffer), gain K = P Hᵀ / (H P Hᵀ + r²) from the present covariance, correction
+    carried to now with Φ_h^lag = [[1, lag h], [0, 1]]. The path values ``pe`` (taken at the
+    measured position) are moved to the estimate to first order: s_j += ∇s_jᵀ Δ, ∇s_j += H_j Δ.
+    """
+    for i in range(6):
+        cs[S.KF_BUF + 6 * slot + i] = cs[S.KF + 5 * i]
+    if fresh:
+        old = (slot - lag + NB) % NB
+        for i in range(6):
+            b = S.KF + 5 * i
+            p11, p12, p22 = cs[b + 2], cs[b + 3], cs[b + 4]
+            e = eta[i] - cs[S.KF_BUF + 6 * old + i]
+            rr = P[R.KF_R + i]
+            sinv = 1.0 / (p11 + rr * rr)
+            k1, k2 = p11 * sinv, p12 * sinv
+            dp, db = k1 * e, k2 * e
+            cs[b] += dp + lag * h * db
+            cs[b + 1] += db
+            cs[b + 2] = (1.0 - k1) * p11
+            cs[b + 3] = (1.0 - k1) * p12
+            cs[b + 4] = p22 - k2 * p12
+            for m in range(lag + 1):
+                j = (old + m) % NB
+                cs[S.KF_BUF + 6 * j + i] += dp + m * h * db
+    x0, x1, x2 = eta[0], eta[1], eta[2]
+    for i in range(6):
+        eta[i] = cs[S.KF + 5 * i]
+    _shift_path(pe, eta[0] - x0, eta[1] - x1, eta[2] - x2)
+
+
+@kernel
+def _shift_path(pe, a0, a1, a2):  # type: ignore[no-untyped-def]
+    """Path values at the measured position moved by Δ = (a0, a1, a2) to first order.
+
+    s_j += ∇s_jᵀ Δ, ∇s_j += H_j Δ (Hessians kept): the loop evaluates the path at the measured
+    position before the step; a controller that replaces the measurement by an estimate moves
+    them (the estimate is within the noise, sub-millimetre, of the measurement).
+    """
+    pe[0] += pe[2] * a0 + pe[3] * a1 + pe[4] * a2
+    pe[1] += pe[5] * a0 + pe[6] * a1 + pe[7] * a2
+    for j in range(3):
+        pe[2 + j] += pe[8 + 3 * j] * a0 + pe[9 + 3 * j] * a1 + pe[10 + 3 * j] * a2
+        pe[5 + j] += pe[17 + 3 * j] * a0 + pe[18 + 3 * j] * a1 + pe[19 + 3 * j] * a2
+
+
+@kernel
+def _kf_predict(P, cs, i, dc, h):  # type: ignore[no-untyped-def]
+    """Kalman prediction over one step, axis i: η̂ += Δη_c + h b̂, P ← F P Fᵀ + Q(h).
+
+    F = [[1, h], [0, 1]], Q(h) = q [[h³/3, h²/2], [h²/2, h]] (continuous white-noise
+    acceleration, Bar-Shalom et al. 2001 §6.2.2); Δη_c = h J(η)ν_c is the commanded increment.
+    """
+    b = S.KF + 5 * i
+    q = P[R.KF_Q + i]
+    p11, p12, p22 = cs[b + 2], cs[b + 3], cs[b + 4]
+    cs[b] += dc + h * cs[b + 1]
+    cs[b + 2] = p11 + 2.0 * h * p12 + h * h * p22 + q * h * h * h / 3.0
+    cs[b + 3] = p12 + h * p22 + 0.5 * q * h * h
+    cs[b + 4] = p22 + q * h
 
 
 @kernel
@@ -157,8 +312,53 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     started = cs[S.STARTED] != 0.0
     if started:
         eta[5] = _unwrap_to(eta[5], cs[S.PSI_MEAS])
-    phi, th, psi = eta[3], eta[4], eta[5]
     h = P[R.H]
+
+    # --- noise-robust options (off by default; SPEC "Noise-robust options") ---
+    # sample flags of the sensor contract: a new η sample, its age in whole steps (capped)
+    fresh = eta[12] != 0.0
+    kk = int(cs[S.MR_K])
+    slot = kk % NB
+    lag = 0
+    if fresh and eta[13] > 0.0:
+        lag = min(math.floor(eta[13] / h + 0.5), NB - 1, kk)
+    if P[R.ETA_FILTER] != 0.0:
+        _kf_correct(P, eta, pe, cs, fresh, lag, slot, h)
+        # the filter's estimate is a new measurement of the present at every step
+        fresh = True
+        lag = 0
+    mr = P[R.MULTIRATE] != 0.0
+    gap = 0.0  # controller steps a sampled ESO correction stands for (0: no correction)
+    if mr:
+        since = cs[S.MR_SINCE] + 1.0
+        for i in range(6):
+            cs[S.MR_BUF + 12 * slot + i] = cs[S.ETA_C + i]
+            cs[S.MR_BUF + 12 * slot + 6 + i] = cs[S.X_HAT + 3 * i]
+        if fresh:
+            gap = since
+            since = 0.0
+        cs[S.MR_SINCE] = since
+    cs[S.MR_K] = kk + 1.0
+    if P[R.MULTIRATE] == 2.0 and P[R.ETA_FILTER] == 0.0:
+        # the controller's η everywhere but the ESO's innovation is the observer's estimate
+        # η̂ = η_c − x̂₁ (its prediction of the present), not the held sample; the ESO starts
+        # at the consistent x̂₁(0) = η_c(0) − η(0) = 0 instead of the paper's −η(0)
+        if not started:
+            for i in range(6):
+                cs[S.X_HAT + 3 * i] = 0.0
+        x0 = cs[S.ETA_C] - cs[S.X_HAT]
+        x1 = cs[S.ETA_C + 1] - cs[S.X_HAT + 3]
+        x2 = cs[S.ETA_C + 2] - cs[S.X_HAT + 6]
+        _shift_path(pe, x0 - eta[0], x1 - eta[1], x2 - eta[2])
+        phi = cs[S.ETA_C + 3] - cs[S.X_HAT + 9]
+        th = cs[S.ETA_C + 4] - cs[S.X_HAT + 12]
+        psi = cs[S.ETA_C + 5] - cs[S.X_HAT + 15]
+        out[O.ETA], out[O.ETA + 1], out[O.ETA + 2] = x0, x1, x2
+        out[O.ETA + 3], out[O.ETA + 4], out[O.ETA + 5] = phi, th, psi
+    else:
+        phi, th, psi = eta[3], eta[4], eta[5]
+        for i in range(6):
+            out[O.ETA + i] = eta[i]
     cphi, sphi = math.cos(phi), math.sin(phi)
     cth, sth = math.cos(th), math.sin(th)
     cpsi, spsi = math.cos(psi), math.sin(psi)
@@ -168,7 +368,6 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     for i in range(6):
         out[O.EPS_HAT + i] = cs[S.X_HAT + 3 * i + 1]
         out[O.D_HAT + i] = cs[S.X_HAT + 3 * i + 2]
-        out[O.ETA + i] = eta[i]
     if P[R.MEASURED_NU] != 0.0:
         # ideal velocity sensing: ε = η̇_c − η̇ = J(η)(ν_c⁻ − ν) (zero before the first command)
         a0 = cs[S.NU_C_PREV] - eta[6]
@@ -235,10 +434,35 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         else:
             ui = (sphi * b4 + cphi * b5) / cth
         x = S.X_HAT + 3 * i
-        e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
-        cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
-        cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
-        cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
+        if not mr:
+            e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+            cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
+            cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
+        elif gap == 1.0 and lag == 0:
+            # multi-rate with a new sample at every step: the single-rate ESO (bit for bit)
+            e = (cs[S.ETA_C + i] - eta[i]) - cs[x]
+            cs[S.XD + 3 * i] = cs[x + 1] + P[R.L1 + i] * e
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + P[R.L2 + i] * e
+            cs[S.XD + 3 * i + 2] = P[R.L3 + i] * e
+        else:
+            # multi-rate: the model and the known input, plus the held correction while it lasts
+            # (a new sample starts a new one, see _mr_correct)
+            d1 = d2 = d3 = 0.0
+            if gap > 0.0:
+                d1, d2, d3 = _mr_correct(P, eta, cs, i, gap, lag, slot, h)
+            elif cs[S.MR_LEFT] > 0.0:
+                d1 = cs[S.MR_C + 3 * i]
+                d2 = cs[S.MR_C + 3 * i + 1]
+                d3 = cs[S.MR_C + 3 * i + 2]
+            cs[S.XD + 3 * i] = cs[x + 1] + d1 / h
+            cs[S.XD + 3 * i + 1] = cs[x + 2] - ui + d2 / h
+            cs[S.XD + 3 * i + 2] = d3 / h
+    if mr:
+        if gap > 0.0:
+            cs[S.MR_LEFT] = gap - 1.0 - lag
+        elif cs[S.MR_LEFT] > 0.0:
+            cs[S.MR_LEFT] -= 1.0
 
     # δ schedule (SPEC §5.2): 0 until t_switch, then 1 − (1 + x) e^(−x)
     if t <= P[R.T_SWITCH]:
@@ -274,6 +498,13 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     # the filter's, (ε̂ − ε̂_f)/T_eps, instead of the ESO's x̂̇₂)
     f0, f1, f2, f4, f5 = e0, e1, e2, e4, e5
     fd0, fd1, fd2 = cs[S.XD + 1], cs[S.XD + 4], cs[S.XD + 7]
+    if gap > 0.0 and lag > 0:
+        # multi-rate, a late sample: the lag's catch-up is a jump of ε̂, not a rate; the rate
+        # fed to ḣ*_p is the model's plus the held correction's
+        w = 1.0 / h if lag < gap else 0.0
+        fd0 = cs[S.X_HAT + 2] - (r00 * b0 + r01 * b1 + r02 * b2) + w * cs[S.MR_C + 1]
+        fd1 = cs[S.X_HAT + 5] - (r10 * b0 + r11 * b1 + r12 * b2) + w * cs[S.MR_C + 4]
+        fd2 = cs[S.X_HAT + 8] - (r20 * b0 + r21 * b1 + r22 * b2) + w * cs[S.MR_C + 7]
     if P[R.T_EPS] > 0.0:
         f0, f1, f2 = cs[S.EPS_F], cs[S.EPS_F + 1], cs[S.EPS_F + 2]
         f4, f5 = cs[S.EPS_F + 4], cs[S.EPS_F + 5]
@@ -391,15 +622,29 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
         cs[S.NU_C_PREV + i] = out[O.NU_C + i]
 
     # updates: η_c ← η_c + h J ν_c; x̂ ← x̂ + h x̂̇
-    cs[S.ETA_C] += h * (r00 * u_s)
-    cs[S.ETA_C + 1] += h * (r10 * u_s)
-    cs[S.ETA_C + 2] += h * (r20 * u_s)
-    cs[S.ETA_C + 3] += h * (p_c + (sphi * q_s + cphi * r_s) * tth)
-    cs[S.ETA_C + 4] += h * (cphi * q_s - sphi * r_s)
-    cs[S.ETA_C + 5] += h * ((sphi * q_s + cphi * r_s) / cth)
+    c0 = h * (r00 * u_s)
+    c1 = h * (r10 * u_s)
+    c2 = h * (r20 * u_s)
+    c3 = h * (p_c + (sphi * q_s + cphi * r_s) * tth)
+    c4 = h * (cphi * q_s - sphi * r_s)
+    c5 = h * ((sphi * q_s + cphi * r_s) / cth)
+    cs[S.ETA_C] += c0
+    cs[S.ETA_C + 1] += c1
+    cs[S.ETA_C + 2] += c2
+    cs[S.ETA_C + 3] += c3
+    cs[S.ETA_C + 4] += c4
+    cs[S.ETA_C + 5] += c5
+    if P[R.ETA_FILTER] != 0.0:
+        # Kalman prediction with the commanded velocity: η̂ ← η̂ + h (J ν_c + b̂)
+        _kf_predict(P, cs, 0, c0, h)
+        _kf_predict(P, cs, 1, c1, h)
+        _kf_predict(P, cs, 2, c2, h)
+        _kf_predict(P, cs, 3, c3, h)
+        _kf_predict(P, cs, 4, c4, h)
+        _kf_predict(P, cs, 5, c5, h)
     for i in range(18):
         cs[S.X_HAT + i] += h * cs[S.XD + i]
-    cs[S.PSI_MEAS] = psi
+    cs[S.PSI_MEAS] = eta[5]  # the measured yaw, unwrapped (ψ unless multirate = 2)
     cs[S.AUX] = theta_a
     cs[S.AUX + 1] = psi_a
     cs[S.AUX + 2] = theta_a_dot

@@ -149,6 +149,24 @@ class ControllerParams:
         ``vfo-measured-nu``: ε = J(η)(ν_c⁻ − ν) computed from the measured body velocities ν
         (``eta[6:12]`` of the loop) and the previous command ν_c⁻ replaces ε̂ everywhere it is
         used (the ADR term K J⁻¹ε, the drift compensation and v̂); d̂ stays the ESO's.
+    multirate : float
+        0 (default): the ESO corrects at every step with the η given. 1: the ESO corrects only
+        on steps that bring a new η sample (``eta[12] = 1``), with a gain placing the poles of
+        the sampled observer at (1 − ω_o h)^n for a gap of n steps (the single-rate ESO's over
+        the same time) and the sample's age ``eta[13]`` compensated; between
+        samples it predicts with its model and the known input (SPEC "Noise-robust options").
+        2: as 1, and the η used everywhere else in the step (path values, J(η), attitude errors,
+        roll) is the observer's estimate η̂ = η_c − x̂₁ instead of the held sample; the ESO then
+        starts at x̂₁(0) = 0.
+    eta_filter : float
+        1: a per-axis kinematic Kalman filter on the measured η (state η̂ and the velocity
+        discrepancy b = J(η)(ν − ν_c), prediction with the commanded J(η)ν_c, sampled and
+        latency-compensated update); its estimate replaces η as the controller's measurement.
+    kf_r : array_like, shape (6,)
+        Kalman filter: standard deviation of the measurement noise of each axis of η (m, rad).
+    kf_q : array_like, shape (6,)
+        Kalman filter: spectral density of the white noise driving ḃ, per axis
+        (m²/s³, rad²/s³).
     """
 
     h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
@@ -178,6 +196,33 @@ class ControllerParams:
     )
     measured_nu: float = param(
         0.0, choices=(0.0, 1.0), doc="1: use ε from the measured ν instead of the ESO's ε̂"
+    )
+    # --- noise-robust options (SPEC "Noise-robust options"); each off by default ---
+    multirate: float = param(
+        0.0,
+        choices=(0.0, 1.0, 2.0),
+        doc="1: multi-rate ESO: correct only on new η samples (eta[12]), predict between, "
+        "latency eta[13] compensated; 2: also use the ESO's η̂ = η_c − x̂₁ for the VFO",
+    )
+    eta_filter: float = param(
+        0.0,
+        choices=(0.0, 1.0),
+        doc="1: per-axis Kalman filter on the measured η (input J(η)ν_c); its output replaces η",
+    )
+    kf_r: Array = param(
+        (1.5e-4,) * 3 + (5e-4,) * 3,
+        size=6,
+        gt=0,
+        unit="m, rad",
+        doc="Kalman filter: standard deviation of the η measurement noise per axis",
+    )
+    kf_q: Array = param(
+        (10.0,) * 6,
+        size=6,
+        gt=0,
+        unit="m²/s³, rad²/s³",
+        doc="Kalman filter: spectral density of the white acceleration of the velocity "
+        "discrepancy J(η)(ν − ν_c) per axis",
     )
     eso_gains: Array = field(init=False, repr=False, compare=False)
 
