@@ -1,0 +1,251 @@
+"""What a tuning run writes: the tuned scenario file, a Markdown report and a convergence plot."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .tuner import TuneResult
+
+__all__ = ["to_toml", "tuned_scenario_dict", "write_tune_outputs"]
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)  # a TOML basic string
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{_key(k)} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def _key(k: str) -> str:
+    return k if k.replace("_", "").replace("-", "").isalnum() else json.dumps(k)
+
+
+def to_toml(data: dict[str, Any], header: str = "") -> str:
+    """A nested dict of scenario tables as TOML text (None values are left out: defaults).
+
+    Parameters
+    ----------
+    data : dict
+    header : str
+        Comment lines put first.
+
+    Returns
+    -------
+    str
+    """
+    lines = [f"# {h}" if h else "#" for h in header.splitlines()]
+
+    def table(prefix: str, d: dict[str, Any]) -> None:
+        scalars = {k: v for k, v in d.items() if v is not None and not isinstance(v, dict)}
+        subs = {k: v for k, v in d.items() if isinstance(v, dict)}
+        if prefix and (scalars or not subs):
+            lines.append("")
+            lines.append(f"[{prefix}]")
+        for k, v in scalars.items():
+            lines.append(f"{_key(k)} = {_toml_value(v)}")
+        for k, v in subs.items():
+            if prefix and k == "params" and all(not isinstance(x, dict) for x in v.values()):
+                lines.append(f"{_key(k)} = {_toml_value(v)}")
+                continue
+            table(f"{prefix}.{_key(k)}" if prefix else _key(k), v)
+
+    table("", data)
+    return "\n".join(lines) + "\n"
+
+
+def tuned_scenario_dict(result: TuneResult) -> dict[str, Any]:
+    """The tuned scenario's tables: the scenario with the best values in ``[controller]``.
+
+    Parameters
+    ----------
+    result : TuneResult
+
+    Returns
+    -------
+    dict
+    """
+    from ..studies.plan import json_dump
+
+    if result.best_params is None:
+        raise ValueError("a tuning with a plain objective has no controller parameters")
+    data = json_dump(result.scenario)
+    ctrl = data.setdefault("controller", {})
+    for p in result.space.params:
+        v = result.best_params
+        for part in p.path:
+            v = getattr(v, part)
+        value: Any = [float(x) for x in np.asarray(v)] if p.entries is not None else float(v)
+        node = ctrl
+        for part in p.path[:-1]:
+            node = node.setdefault(part, {})
+        node[p.path[-1]] = value
+    data["name"] = f"{result.scenario.name}-tuned"
+    desc = result.scenario.description
+    data["description"] = f"{desc} (tuned by vfoadr tune)" if desc else "tuned by vfoadr tune"
+    return data
+
+
+def _fmt(v: float) -> str:
+    if not math.isfinite(v):
+        return "—"
+    return f"{v:.4g}"
+
+
+def report_markdown(result: TuneResult) -> str:
+    """The tuning report (Markdown).
+
+    Parameters
+    ----------
+    result : TuneResult
+
+    Returns
+    -------
+    str
+    """
+    b, a = result.before, result.best
+    s = result.settings
+    lines = [
+        f"# Tuning of {result.scenario.name}",
+        "",
+        f"Objective: {s['objective']}.",
+        "",
+        "| | objective J | ‖e_p‖ | ‖Γτ‖ | stopped runs |",
+        "|---|---|---|---|---|",
+        f"| before (the scenario's setting) | {_fmt(b.value)} | {_fmt(b.e_p)} | {_fmt(b.tau)} "
+        f"| {b.stopped}/{b.runs} |",
+        f"| after (tuned) | {_fmt(a.value)} | {_fmt(a.e_p)} | {_fmt(a.tau)} "
+        f"| {a.stopped}/{a.runs} |",
+        "",
+        "## Values",
+        "",
+        "| parameter | before | tuned | search range |",
+        "|---|---|---|---|",
+    ]
+    for p in result.space.params:
+        scale = "log" if p.log else "linear"
+        lines.append(
+            f"| {p.name} | {_fmt(result.before_values[p.name])} | "
+            f"{_fmt(result.best_values[p.name])} | [{p.low:g}, {p.high:g}] {scale} |"
+        )
+    lines += ["", "## Search space", ""] + [f"- {d}" for d in result.space.describe()]
+    lines += ["", "## Optimizer", ""]
+    lines += [f"- {k}: {v}" for k, v in s.items() if k != "objective"]
+    lines += [
+        f"- run_batch calls: {result.batches} (one per generation)",
+        f"- time: {result.seconds:.1f} s",
+        "",
+        "## Convergence",
+        "",
+        "![convergence](convergence.png)",
+        "",
+        "| generation | evaluations | best so far | generation median |",
+        "|---|---|---|---|",
+    ]
+    for h in result.history:
+        lines.append(
+            f"| {int(h['generation'])} | {int(h['evaluations'])} | {_fmt(h['best'])} "
+            f"| {_fmt(h['median'])} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def plot_convergence(result: TuneResult) -> Any:
+    """Objective against generation: best so far and the generation's median (log scale).
+
+    Parameters
+    ----------
+    result : TuneResult
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    g = [h["generation"] for h in result.history]
+    fig = Figure(figsize=(7, 4), layout="constrained")
+    ax = fig.subplots()
+    ax.plot(g, [h["best"] for h in result.history], "o-", ms=3, label="best so far")
+    ax.plot(g, [h["median"] for h in result.history], "s--", ms=3, label="generation median")
+    if math.isfinite(result.before.value):
+        ax.axhline(result.before.value, color="gray", lw=0.8, ls=":", label="before")
+    ax.set_yscale("log")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("objective J")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
+    ax.set_title(f"Tuning {result.scenario.name}: {result.settings['optimizer']}")
+    return fig
+
+
+def write_tune_outputs(result: TuneResult, outdir: str | Path) -> list[Path]:
+    """Write ``<name>-tuned.toml``, ``report.md``, ``convergence.png`` and ``tune.json``.
+
+    The scenario file is the tuned scenario (loadable by ``vfoadr run``); the folder is
+    replaced only if vfoadr wrote it.
+
+    Parameters
+    ----------
+    result : TuneResult
+    outdir : path-like
+
+    Returns
+    -------
+    list of Path
+    """
+    from .._json import finite_or_none
+    from ..scenarios.preflight import MARKER, check_output_dir
+
+    out = Path(outdir)
+    check_output_dir(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    data = tuned_scenario_dict(result)
+    scen = out / f"{data['name']}.toml"
+    header = (
+        f"{data['name']}: written by vfoadr tune\n"
+        f"tuned: {', '.join(result.space.names)}\n"
+        f"objective before {result.before.value:.6g}, after {result.best.value:.6g}"
+    )
+    scen.write_text(to_toml(data, header), "utf-8")
+    files.append(scen)
+    rep = out / "report.md"
+    rep.write_text(report_markdown(result), "utf-8")
+    files.append(rep)
+    png = out / "convergence.png"
+    plot_convergence(result).savefig(png, dpi=110)
+    files.append(png)
+    doc = {
+        "scenario": result.scenario.name,
+        "best_values": result.best_values,
+        "before_values": result.before_values,
+        "best": result.best.as_dict(),
+        "before": result.before.as_dict(),
+        "history": result.history,
+        "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in result.settings.items()},
+        "seconds": result.seconds,
+        "batches": result.batches,
+    }
+    js = out / "tune.json"
+    js.write_text(json.dumps(finite_or_none(doc), indent=2) + "\n", "utf-8")
+    files.append(js)
+    (out / MARKER).write_text(json.dumps({"written_by": "vfoadr tune"}) + "\n", "utf-8")
+    return files
