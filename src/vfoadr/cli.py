@@ -562,6 +562,11 @@ def _parser() -> argparse.ArgumentParser:
     ls = sub.add_parser("list", help="list built-in scenarios, vehicles and paths")
     ls.set_defaults(func=_cmd_list)
 
+    # vfoadr tune (vfoadr.tune.cli)
+    from .tune.cli import add_parser as add_tune_parser
+
+    add_tune_parser(sub)
+
     # the robot face: vfoadr node, sim-node, sil (vfoadr.robot.cli)
     from .robot.cli import add_parsers as add_robot_parsers
 
