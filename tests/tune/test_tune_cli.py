@@ -1,0 +1,54 @@
+"""``vfoadr tune``: bad input is one line and exit 2 before anything runs; a small run works."""
+
+import pytest
+
+from vfoadr.cli import main
+
+SHORT = ["--set", "simulation.t_final=5", "--set", "metrics.windows=[[1.0, 5.0]]"]
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--params", "nope"], "unknown parameter"),
+        (["--params", "k_p=5:1"], "LOW < HIGH"),
+        (["--params", "omega_o_pos=10:2000"], "too large"),
+        (["--params", "k_p=1:x"], "numbers"),
+        (["--sensors", "mocap"], "sensors"),
+        (["--sensors", "../x"], "--sensors"),
+        (["--popsize", "2"], "--popsize"),
+        (["--maxiter", "0"], "--maxiter"),
+        (["--budget", "10"], "--budget"),
+        (["--draws", "3"], "needs --study"),
+        (["--study", "nope"], "no such study"),
+        (["--study", "paper-robustness", "--draws", "500"], "has 200 runs"),
+        (["--set", "controller.k_p=-1"], "controller.k_p"),
+        (["--effort-weight", "-1"], "effort_weight"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(args, needle, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    rc = main(["tune", "paper-helix", *SHORT, *args])
+    err = capsys.readouterr().err
+    assert rc == 2
+    lines = [ln for ln in err.splitlines() if ln.startswith("vfoadr: error")]
+    assert len(lines) == 1 and needle in lines[0], err
+    assert "Traceback" not in err
+    assert not (tmp_path / "vfoadr-out").exists()  # nothing written
+
+
+def test_an_output_folder_not_written_by_vfoadr_is_refused(tmp_path, capsys):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("keep")
+    rc = main(["tune", "paper-helix", *SHORT, "--params", "k_p", "-o", str(tmp_path / "mine")])
+    assert rc == 2 and "refusing to overwrite" in capsys.readouterr().err
+
+
+def test_a_small_tuning_writes_its_files(tmp_path, capsys):
+    out = tmp_path / "t"
+    argv = ["tune", "paper-helix", *SHORT, "--params", "k_p", "--popsize", "5", "--maxiter", "1"]
+    assert main([*argv, "-o", str(out)]) == 0
+    cap = capsys.readouterr()
+    assert "before" in cap.out and "after" in cap.out and "k_p" in cap.out
+    assert "generation   1/1" in cap.err
+    assert (out / "paper-helix-tuned.toml").is_file() and (out / "convergence.png").is_file()
