@@ -54,8 +54,8 @@ GROUPS: dict[str, tuple[str, tuple[int, ...]]] = {
 DEFAULT_RANGES: dict[str, tuple[float, float, bool]] = {
     "omega_o_pos": (10.0, 300.0, True),
     "omega_o_att": (5.0, 300.0, True),
-    "K_pos": (0.5, 30.0, True),
-    "K_att": (1.0, 60.0, True),
+    "K_pos": (0.1, 30.0, True),
+    "K_att": (0.3, 60.0, True),
     "k_p": (0.2, 10.0, True),
     "delta_p": (0.0, 1.5, False),
     "delta_o": (0.0, 1.5, False),
