@@ -44,8 +44,10 @@ def main() -> None:
         )
         folders[label] = out / name
     rows = save_noise_envelope(folders, out / "noise_envelope.png")
-    print(f"{'gains':14s}{'σ_pos [m]':>10s}{'runs':>5s}{'stop':>5s}"
-          f"{'‖e_p‖ p50':>11s}{'p95':>9s}{'‖Γτ‖ p50':>10s}{'p95':>9s}")
+    print(
+        f"{'gains':14s}{'σ_pos [m]':>10s}{'runs':>5s}{'stop':>5s}"
+        f"{'‖e_p‖ p50':>11s}{'p95':>9s}{'‖Γτ‖ p50':>10s}{'p95':>9s}"
+    )
     for r in rows:
         print(
             f"{r['gains']:14s}{r['sigma']:10.1e}{int(r['runs']):5d}{int(r['stopped']):5d}"

@@ -1,6 +1,7 @@
 """The tuner: finds a known optimum, is reproducible, runs one batch a generation, and its
 scenario file reproduces what it reports."""
 
+import itertools
 import math
 
 import numpy as np
@@ -35,13 +36,15 @@ def test_plain_objective_reaches_the_known_minimum():
     assert r.best.value < 1e-3 < r.before.value  # before: k_p = 2, T_eps = 0
     assert r.batches == 0  # a plain objective runs no simulation
     bests = [h["best"] for h in r.history]
-    assert all(b2 <= b1 for b1, b2 in zip(bests, bests[1:], strict=False))
+    assert all(b2 <= b1 for b1, b2 in itertools.pairwise(bests))
 
 
 def test_same_seed_same_result_other_seed_differs():
     kw = dict(params="k_p,T_eps", objective=_bowl, popsize=8, maxiter=5)
-    a, b, c = tune("paper-helix", seed=7, **kw), tune("paper-helix", seed=7, **kw), tune(
-        "paper-helix", seed=8, **kw
+    a, b, c = (
+        tune("paper-helix", seed=7, **kw),
+        tune("paper-helix", seed=7, **kw),
+        tune("paper-helix", seed=8, **kw),
     )
     assert a.history == b.history and a.best_values == b.best_values
     assert a.history != c.history
@@ -129,8 +132,9 @@ def test_written_scenario_runs_and_reproduces_the_best(real_tuning, tmp_path):
 def test_the_search_space_sets_exactly_its_entries():
     base = load_scenario("paper-helix").build().params
     space = make_space(base, "omega_o_pos=20:200,omega_o_att=5:100,K.4=1:50,delta_p,T_eps")
-    p = space.apply(base, {"omega_o_pos": 50.0, "omega_o_att": 12.0, "K.4": 7.0,
-                           "delta_p": 0.3, "T_eps": 0.001})
+    p = space.apply(
+        base, {"omega_o_pos": 50.0, "omega_o_att": 12.0, "K.4": 7.0, "delta_p": 0.3, "T_eps": 0.001}
+    )
     assert list(p.omega_o) == [50.0] * 3 + [12.0] * 3
     assert list(p.K) == [6.0, 6.0, 6.0, 15.0, 7.0, 15.0]
     assert p.schedule.delta_p == 0.3 and p.schedule.delta_o == base.schedule.delta_o
@@ -162,7 +166,9 @@ def test_bad_search_spaces_are_refused(params, needle):
 
 def test_objective_counts_stops_and_takes_the_statistic():
     def m(e, t):
-        return {"window_means": {"(1, 2]": {"e_p": 0.0, "tau": 0.0}, "(9, 10]": {"e_p": e, "tau": t}}}
+        return {
+            "window_means": {"(1, 2]": {"e_p": 0.0, "tau": 0.0}, "(9, 10]": {"e_p": e, "tau": t}}
+        }
 
     e = np.linspace(0.01, 0.2, 20)
     metrics = [m(x, 10 * x) for x in e] + [m(math.nan, math.nan)]

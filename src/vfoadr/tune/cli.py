@@ -59,8 +59,10 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     pop = args.popsize if args.popsize is not None else max(8, 4 * n)
     if args.budget is not None and args.budget < 2 * pop:
         raise ParameterError("--budget", f"must be >= 2 × popsize = {2 * pop}, got {args.budget}")
-    gens = args.maxiter if args.maxiter is not None else (
-        args.budget // pop - 1 if args.budget is not None else 30
+    gens = (
+        args.maxiter
+        if args.maxiter is not None
+        else (args.budget // pop - 1 if args.budget is not None else 30)
     )
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
     say(
@@ -143,9 +145,7 @@ def add_parser(sub: Any) -> None:
     t.add_argument("--seed", type=int, default=0, help="optimizer seed (default 0)")
     t.add_argument("--optimizer", choices=OPTIMIZERS, default="de", help="de (default) or cma")
     t.add_argument("--statistic", choices=STATISTICS, default="auto", help="Q over the runs")
-    t.add_argument(
-        "--effort-weight", type=float, default=0.01, help="λ on ‖Γτ‖ (default 0.01)"
-    )
+    t.add_argument("--effort-weight", type=float, default=0.01, help="λ on ‖Γτ‖ (default 0.01)")
     t.add_argument(
         "--stop-penalty", type=float, default=10.0, help="penalty per stopped run (default 10)"
     )

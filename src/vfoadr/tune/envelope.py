@@ -106,7 +106,9 @@ def plot_noise_envelope(rows: Mapping[str, list[dict[str, float]]]) -> Any:
         for ax, key in zip(axes, ("e_p", "tau"), strict=True):
             ax.plot(s, [r[f"{key}_p50"] for r in rr], "o-", color=color, label=f"{label}: median")
             ax.plot(s, [r[f"{key}_p95"] for r in rr], "v--", color=color, label=f"{label}: p95")
-    for ax, name in zip(axes, ("mean ‖e_p‖, last window [m]", "mean ‖Γτ‖, last window"), strict=True):
+    for ax, name in zip(
+        axes, ("mean ‖e_p‖, last window [m]", "mean ‖Γτ‖, last window"), strict=True
+    ):
         # symlog: σ = 0 (noise off) sits on the axis next to the log-spaced levels
         ax.set_xscale("symlog", linthresh=1e-6)
         ax.set_xlim(left=0.0)

@@ -87,7 +87,8 @@ class Objective:
     def __post_init__(self) -> None:
         if self.statistic not in STATISTICS:
             raise ParameterError(
-                "objective.statistic", f"must be one of {', '.join(STATISTICS)}, got {self.statistic!r}"
+                "objective.statistic",
+                f"must be one of {', '.join(STATISTICS)}, got {self.statistic!r}",
             )
         for name in ("effort_weight", "stop_penalty"):
             v = getattr(self, name)

@@ -240,7 +240,9 @@ def write_tune_outputs(result: TuneResult, outdir: str | Path) -> list[Path]:
         "best": result.best.as_dict(),
         "before": result.before.as_dict(),
         "history": result.history,
-        "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in result.settings.items()},
+        "settings": {
+            k: (list(v) if isinstance(v, tuple) else v) for k, v in result.settings.items()
+        },
         "seconds": result.seconds,
         "batches": result.batches,
     }

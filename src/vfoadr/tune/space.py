@@ -204,7 +204,7 @@ class SearchSpace:
         """Bounds in search coordinates."""
         return [p.bounds() for p in self.params]
 
-    def values(self, x: Sequence[float]) -> dict[str, float]:
+    def values(self, x: Sequence[float] | np.ndarray) -> dict[str, float]:
         """Parameter values of a search vector."""
         return {p.name: p.from_unit(xi) for p, xi in zip(self.params, x, strict=True)}
 

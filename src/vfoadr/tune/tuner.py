@@ -80,7 +80,10 @@ class TuneResult:
 
 
 def prepare_runs(
-    scenario: Any, study: Any = None, draws: int | None = None, overrides: Mapping[str, Any] | None = None
+    scenario: Any,
+    study: Any = None,
+    draws: int | None = None,
+    overrides: Mapping[str, Any] | None = None,
 ) -> tuple[Any, list[Any]]:
     """The scenario and the built runs each candidate is evaluated on.
 
@@ -130,7 +133,9 @@ def prepare_runs(
     runs = []
     for r in plan.runs[: draws or len(plan.runs)]:
         try:
-            runs.append(scenario_from_dict(plan.base, r.overrides, source=f"draw {r.index}").build())
+            runs.append(
+                scenario_from_dict(plan.base, r.overrides, source=f"draw {r.index}").build()
+            )
         except VfoadrError as exc:
             raise ScenarioError(f"study {spec.study.name}: {exc}") from None
     return sc, runs
@@ -165,7 +170,7 @@ class Evaluator:
         """
         from ..engine import run_batch
 
-        cases = []
+        cases: list[Any] = []
         where: list[tuple[int, int] | None] = []
         for vals in candidates:
             try:
@@ -253,7 +258,9 @@ def tune(
         For a bad argument, parameter name or range, or scenario; all checked before the search.
     """
     if optimizer not in OPTIMIZERS:
-        raise ParameterError("optimizer", f"must be one of {', '.join(OPTIMIZERS)}, got {optimizer!r}")
+        raise ParameterError(
+            "optimizer", f"must be one of {', '.join(OPTIMIZERS)}, got {optimizer!r}"
+        )
     seed = _check_int("seed", seed, 0)
     sc, runs = prepare_runs(scenario, study, draws, overrides)
     base = runs[0].params
@@ -327,7 +334,9 @@ def tune(
         "evaluations": ev.evaluations,
         "runs_per_candidate": 0 if plain else len(runs),
         "objective": "a plain Python function" if plain else obj.describe(len(runs)),
-        "study": None if study is None else getattr(getattr(study, "study", None), "name", str(study)),
+        "study": None
+        if study is None
+        else getattr(getattr(study, "study", None), "name", str(study)),
     }
     if optimizer == "de":
         settings.update(
