@@ -179,3 +179,18 @@ def test_objective_counts_stops_and_takes_the_statistic():
     assert (s.stopped, s.runs) == (1, 21)
     one = Objective().score([m(0.02, 1.0)], ["completed"])
     assert one.value == pytest.approx(0.02 + 0.01 * 1.0)
+
+
+def test_cma_without_the_package_says_how_to_install(monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_cma(name, *a, **k):
+        if name == "cma":
+            raise ImportError("no cma")
+        return real_import(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_cma)
+    with pytest.raises(ParameterError, match="pip install cma"):
+        tune("paper-helix", params="k_p", objective=_bowl, optimizer="cma")

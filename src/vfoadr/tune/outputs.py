@@ -156,7 +156,7 @@ def report_markdown(result: TuneResult) -> str:
         "",
         "![convergence](convergence.png)",
         "",
-        "| generation | evaluations | best so far | generation median |",
+        "| generation | evaluations | best so far | median of its candidates |",
         "|---|---|---|---|",
     ]
     for h in result.history:
@@ -184,7 +184,13 @@ def plot_convergence(result: TuneResult) -> Any:
     fig = Figure(figsize=(7, 4), layout="constrained")
     ax = fig.subplots()
     ax.plot(g, [h["best"] for h in result.history], "o-", ms=3, label="best so far")
-    ax.plot(g, [h["median"] for h in result.history], "s--", ms=3, label="generation median")
+    ax.plot(
+        g,
+        [h["median"] for h in result.history],
+        "s--",
+        ms=3,
+        label="median of the generation's candidates",
+    )
     if math.isfinite(result.before.value):
         ax.axhline(result.before.value, color="gray", lw=0.8, ls=":", label="before")
     ax.set_yscale("log")
