@@ -14,7 +14,7 @@ SHORT = ["--set", "simulation.t_final=5", "--set", "metrics.windows=[[1.0, 5.0]]
         (["--params", "k_p=5:1"], "LOW < HIGH"),
         (["--params", "omega_o_pos=10:2000"], "too large"),
         (["--params", "k_p=1:x"], "numbers"),
-        (["--sensors", "mocap"], "sensors"),
+        (["--sensors", "bogus"], "unknown sensor suite"),
         (["--sensors", "../x"], "--sensors"),
         (["--popsize", "2"], "--popsize"),
         (["--maxiter", "0"], "--maxiter"),
@@ -47,8 +47,9 @@ def test_an_output_folder_not_written_by_vfoadr_is_refused(tmp_path, capsys):
 def test_a_small_tuning_writes_its_files(tmp_path, capsys):
     out = tmp_path / "t"
     argv = ["tune", "paper-helix", *SHORT, "--params", "k_p", "--popsize", "5", "--maxiter", "1"]
-    assert main([*argv, "-o", str(out)]) == 0
+    assert main([*argv, "--sensors", "mocap", "-o", str(out)]) == 0
     cap = capsys.readouterr()
     assert "before" in cap.out and "after" in cap.out and "k_p" in cap.out
     assert "generation   1/1" in cap.err
     assert (out / "paper-helix-tuned.toml").is_file() and (out / "convergence.png").is_file()
+    assert 'suite = "mocap"' in (out / "paper-helix-tuned.toml").read_text()

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -12,14 +11,11 @@ __all__ = ["add_parser"]
 
 def _sensor_override(suite: str) -> dict[str, Any]:
     from ..errors import ScenarioError
-    from ..scenarios import Scenario
+    from ..sensors import builtin_suites
 
-    if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]{0,63}", suite):
-        raise ScenarioError(f"--sensors {suite!r}: a suite is a name such as mocap or auv-nav")
-    if "sensors" not in Scenario.model_fields:
+    if suite not in builtin_suites():
         raise ScenarioError(
-            f"--sensors {suite}: this vfoadr's scenario schema has no sensor suites "
-            "(no sensors.suite key); set the noise with --set disturbances.noise.white_std=..."
+            f"--sensors {suite!r}: unknown sensor suite; choose from {', '.join(builtin_suites())}"
         )
     return {"sensors.suite": suite}
 
