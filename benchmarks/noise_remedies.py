@@ -6,11 +6,10 @@ Usage (from the repository root)::
     python benchmarks/noise_remedies.py --seeds 5  # more seeds
     python benchmarks/noise_remedies.py --only none,a,mr
     python benchmarks/noise_remedies.py --noise 0 --seeds 1   # the frames without noise
-    python benchmarks/noise_remedies.py --suite               # the built-in 'mocap' suite
 
-The measurement (``benchmarks/mocap_frames.py``): frames of the true η at 120 Hz, held between
-frames, 6 ms late, with 0.15 mm / 0.5 mrad white noise per frame (the issue's feasibility
-check). Each remedy is a set of controller options on top of ``paper-helix`` (Table-1 gains):
+The measurement: the built-in ``mocap`` sensor suite (SPEC §15): frames of the true η every 8
+steps (125 Hz), held between frames, 6 ms late, with 0.15 mm / 0.5 mrad white noise per frame.
+Each remedy is a set of controller options on top of ``paper-helix`` (Table-1 gains):
 
 * ``none``: raw frames into the ESO;
 * ``a``: the Kalman filter on η (``eta_filter = 1``, ``kf_r`` = the frames' noise, ``kf_q`` below);
@@ -27,18 +26,13 @@ only through numerics (the runs are deterministic from the seed); the wall time 
 from __future__ import annotations
 
 import argparse
-import os
-import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-from mocap_frames import FrameParams
-
 from vfoadr.engine import Case, Components, run_batch
 from vfoadr.scenarios import load_scenario
+from vfoadr.sensors import suite
 
 LOW = {"K": (3.0,) * 3 + (8.0,) * 3, "omega_o": (60.0,) * 3 + (15.0,) * 3}
 KF = {"eta_filter": 1.0, "kf_r": (1.5e-4,) * 3 + (5e-4,) * 3}
@@ -75,15 +69,10 @@ def main() -> None:
     ap.add_argument("--only", default="", help="comma-separated remedy names")
     ap.add_argument("--kf-q", type=float, default=10.0, help="kf_q of every axis for 'a'")
     ap.add_argument("--noise", type=float, default=1.0, help="scale of the frames' noise (0: none)")
-    ap.add_argument(
-        "--suite",
-        action="store_true",
-        help="use the built-in 'mocap' sensor suite (125 Hz, 6 ms) instead of mocap_frames.py",
-    )
     args = ap.parse_args()
     names = [n for n in REMEDIES if not args.only or n in args.only.split(",")]
     b = load_scenario("paper-helix").build()
-    comp = Components(sensor="vfoadr.core.sensor_suite" if args.suite else "mocap_frames")
+    comp = Components(sensor="vfoadr.core.sensor_suite")
     cases, keys = [], []
     for name in names:
         ch = dict(REMEDIES[name])
@@ -91,21 +80,13 @@ def main() -> None:
             ch["kf_q"] = (args.kf_q,) * 6
         p = b.params.with_(**ch)
         for seed in range(1, args.seeds + 1):
-            m: object
-            if args.suite:
-                from vfoadr.sensors import suite
-
-                m = suite("mocap", p.h, seed=seed, scale=args.noise)
-            else:
-                std = tuple(args.noise * x for x in FrameParams().std)
-                m = FrameParams(seed=float(seed), h=p.h, std=std)
+            m = suite("mocap", p.h, seed=seed, scale=args.noise)
             cases.append(Case(b.vehicle, b.path, p, b.eta0, b.nu0, 100.0, None, None, m, comp))
             keys.append(name)
     t0 = time.perf_counter()
     res = run_batch(cases, log=True, decimation=10)
     wall = time.perf_counter() - t0
-    what = "the 'mocap' suite" if args.suite else "120 Hz frames held, 6 ms latency"
-    print(f"paper-helix, airship, {what}, {args.noise:g} x (0.15 mm / 0.5 mrad) noise")
+    print(f"paper-helix, airship, the 'mocap' suite, {args.noise:g} x (0.15 mm / 0.5 mrad) noise")
     print(f"median of {args.seeds} seeds, (90, 100] means on the true state; kf_q = {args.kf_q:g}")
     print(f"{'remedy':<16} {'|e_p|':>8} {'|Gamma tau|':>12} {'stopped':>8}")
     assert res.results is not None
