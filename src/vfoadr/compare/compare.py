@@ -309,12 +309,12 @@ def _short_status(error: SimulationError) -> str:
 
 
 def _paper_e_p(result: Any, window: tuple[float, float]) -> float:
-    t = np.asarray(result.t)
-    e = np.asarray(result.signals["e_p"])
-    sel = (t > window[0]) & (t <= window[1])
-    if not np.any(sel):
-        return math.nan
-    return float(np.mean(np.linalg.norm(e[sel], axis=1)))
+    # the core's own window mean of ‖e_p‖ (every sample, not the decimated log)
+    from ..core.metrics import window_label
+
+    means = result.attrs.get("metrics", {}).get("window_means", {})
+    v = means.get(window_label(*window), {}).get("e_p")
+    return math.nan if v is None else float(v)
 
 
 @dataclass

@@ -5,8 +5,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import shutil
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,8 +17,8 @@ from ..errors import ScenarioError, SimulationError
 from ..progress import ProgressMeter
 from ..simulation.closed_loop import simulate_closed_loop
 from ..simulation.metrics import METRIC_LABELS, PAPER_TABLE2
-from ..simulation.results import SimulationResult, make_temp_dir
-from .preflight import MARKER, check_output_dir, check_size, run_estimate
+from ..simulation.results import SimulationResult
+from .preflight import MARKER, check_size, output_folder, run_estimate
 from .schema import BuiltScenario, Scenario
 
 __all__ = [
@@ -251,24 +249,20 @@ def write_outputs(
         The files written (at their final location).
     """
     out = Path(outdir)
-    check_output_dir(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    # the umask's mode (mkdtemp would make a private 0700 folder of the run's outputs)
-    tmp = Path(make_temp_dir(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    status = {
+        "scenario": run.scenario.name,
+        "status": "completed" if run.completed else "stopped",
+        "stop_reason": None if run.error is None else run.error.cause,
+        "stop_time": None if run.error is None else run.error.time,
+        "message": None if run.error is None else str(run.error),
+        "engine": run.engine,
+    }
+    with output_folder(out, status) as tmp:
         spec = run.scenario.output
         if spec.netcdf:
             run.result.to_netcdf(tmp / "results.nc")
         if spec.csv:
             run.result.to_csv(tmp / "results.csv")
-        status = {
-            "scenario": run.scenario.name,
-            "status": "completed" if run.completed else "stopped",
-            "stop_reason": None if run.error is None else run.error.cause,
-            "stop_time": None if run.error is None else run.error.time,
-            "message": None if run.error is None else str(run.error),
-            "engine": run.engine,
-        }
         (tmp / "metrics.json").write_text(
             json.dumps(
                 finite_or_none({**status, "metrics": run.metrics, "paper": PAPER_TABLE2}),
@@ -292,17 +286,6 @@ def write_outputs(
             ref = run.built.path.trace(run.built.eta0[:3], length, step=max(0.01, length / 5000))
             save_figures(run.result, tmp, reference=ref, workers=figure_workers)
             _actuator_figures(run, tmp)
-        (tmp / MARKER).write_text(json.dumps(status, indent=2) + "\n", "utf-8")
-        if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
-            os.replace(out, old / "x")
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     files = sorted(p for p in out.iterdir() if p.is_file())
     for f in files:
         if on_file is not None:
