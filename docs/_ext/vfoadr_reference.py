@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -59,20 +60,56 @@ def _resolve(node: dict[str, Any], defs: dict[str, Any]) -> dict[str, Any]:
     return defs[ref.rsplit("/", 1)[-1]] if ref else node
 
 
-def _type_of(node: dict[str, Any], defs: dict[str, Any]) -> tuple[str, str]:
+def _refs(node: dict[str, Any]) -> list[tuple[str, bool]]:
+    """The definitions a property refers to (name, whether as an array of tables)."""
+    if "$ref" in node:
+        return [(node["$ref"].rsplit("/", 1)[-1], False)]
+    out: list[tuple[str, bool]] = []
+    for alt in node.get("anyOf", []):
+        out += _refs(alt)
+    if node.get("type") == "array":
+        out += [(name, True) for name, _ in _refs(node.get("items", {}))]
+    return out
+
+
+def _tables(schema: dict[str, Any]) -> dict[str, str]:
+    """Each definition's table names in a file (``[controller]``, ``[[path.waypoints]]``; a
+    definition used by several keys lists them all), in the order a reader meets them."""
+    defs = schema.get("$defs", {})
+    names: dict[str, list[str]] = {}
+    queue: list[tuple[str, dict[str, Any]]] = [("", schema)]
+    while queue:
+        prefix, node = queue.pop(0)
+        for key, prop in node.get("properties", {}).items():
+            for name, many in _refs(prop):
+                dotted = f"{prefix}.{key}" if prefix else key
+                first = name not in names
+                names.setdefault(name, []).append(f"[[{dotted}]]" if many else f"[{dotted}]")
+                if first:
+                    queue.append((dotted, defs[name]))
+    for name in defs:  # a definition reached only through another schema form
+        names.setdefault(name, [name])
+    return {name: ", ".join(paths) for name, paths in names.items()}
+
+
+def _label(name: str) -> str:
+    return "scenario-" + name.lower()
+
+
+def _type_of(node: dict[str, Any], tables: dict[str, str]) -> tuple[str, str]:
     """A short type and the allowed range of one schema node."""
     if "$ref" in node:
         name = node["$ref"].rsplit("/", 1)[-1]
-        return f"table ([{_table_name(defs[name])}](#{name.lower()}))", ""
+        return f"table {{ref}}`{tables[name].split(', ')[0]} <{_label(name)}>`", ""
     if "anyOf" in node:
         kinds, ranges = [], []
         for alt in node["anyOf"]:
             if alt.get("type") == "string" and "expression" in alt.get("description", ""):
                 continue  # every number may be written as a constant expression
             if alt.get("type") == "null":
-                kinds.append("off (omitted)")
+                kinds.append("omitted: off")
                 continue
-            k, r = _type_of(alt, defs)
+            k, r = _type_of(alt, tables)
             kinds.append(k)
             if r:
                 ranges.append(r)
@@ -83,10 +120,10 @@ def _type_of(node: dict[str, Any], defs: dict[str, Any]) -> tuple[str, str]:
     if "const" in node:
         return "string", f"`{node['const']}`"
     if kind == "array":
-        item_kind, item_range = _type_of(node.get("items", {}), defs)
+        item_kind, item_range = _type_of(node.get("items", {}), tables)
         n_min, n_max = node.get("minItems"), node.get("maxItems")
         size = f"{n_min}" if n_min == n_max and n_min is not None else "n"
-        return f"array of {size} {item_kind}", item_range
+        return f"array of {size} × {item_kind}", item_range
     bounds = []
     for key, sym in (
         ("exclusiveMinimum", ">"),
@@ -101,31 +138,26 @@ def _type_of(node: dict[str, Any], defs: dict[str, Any]) -> tuple[str, str]:
     return kind, ", ".join(bounds)
 
 
-def _table_name(node: dict[str, Any]) -> str:
-    doc = node.get("description", "")
-    if doc.startswith("``[") and "]``" in doc:
-        return doc[2 : doc.index("]``") + 1]
-    return node.get("title", "")
+def _plain(text: str) -> str:
+    """One line of Markdown from a docstring's reST: roles and double backticks as code."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"`\1`", str(text)).replace("``", "`")
+    return " ".join(text.split()).replace("|", "\\|")
 
 
-def _cell(text: str) -> str:
-    return " ".join(str(text).split()).replace("|", "\\|")
-
-
-def _properties_table(node: dict[str, Any], defs: dict[str, Any]) -> list[str]:
+def _properties_table(node: dict[str, Any], tables: dict[str, str]) -> list[str]:
     rows = ["| key | type | default | allowed | meaning |", "|---|---|---|---|---|"]
     required = set(node.get("required", []))
     for key, prop in node.get("properties", {}).items():
-        kind, allowed = _type_of(prop, defs)
+        kind, allowed = _type_of(prop, tables)
         if "default" in prop:
             default = f"`{json.dumps(prop['default'])}`"
         elif key in required:
             default = "required"
         else:
-            default = "—"
+            default = "its table's defaults"
         rows.append(
-            f"| `{key}` | {_cell(kind)} | {_cell(default)} | {_cell(allowed)} | "
-            f"{_cell(prop.get('description', ''))} |"
+            f"| `{key}` | {kind} | {_plain(default)} | {_plain(allowed)} | "
+            f"{_plain(prop.get('description', ''))} |"
         )
     return rows
 
@@ -136,6 +168,7 @@ def scenario_markdown() -> str:
 
     schema = json.loads(scenario_json_schema())
     defs = schema.get("$defs", {})
+    tables = _tables(schema)
     lines = [
         "# Scenario-file reference",
         "",
@@ -144,25 +177,22 @@ def scenario_markdown() -> str:
         "(numbers, `pi`, `e`, `+ - * / **`); units are in the meaning column. A key outside these "
         "tables is refused with one line naming it.",
         "",
-        "## Top level",
+        "## The top level",
         "",
-        _cell(schema.get("description", "")),
+        _plain(schema.get("description", "")),
         "",
-        *_properties_table(schema, defs),
+        *_properties_table(schema, tables),
         "",
     ]
-    for name in sorted(defs):
+    for name, table in tables.items():
         node = defs[name]
+        heading = ", ".join(f"`{t}`" for t in table.split(", "))
         lines.extend(
-            [
-                f"## {name}",
-                "",
-                _cell(node.get("description", "")).replace("``", "`"),
-                "",
-            ]
+            [f"({_label(name)})=", f"## {heading}", "", _plain(node.get("description", ""))]
         )
+        lines.append("")
         if node.get("properties"):
-            lines.extend(_properties_table(node, defs))
+            lines.extend(_properties_table(node, tables))
         lines.append("")
     return "\n".join(lines) + "\n"
 
