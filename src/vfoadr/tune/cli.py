@@ -121,6 +121,7 @@ def search_failure(result: Any) -> str | None:
     Parameters
     ----------
     result : TuneResult
+        A finished tuning.
 
     Returns
     -------
@@ -149,6 +150,8 @@ def add_parser(sub: Any) -> None:
     Parameters
     ----------
     sub : argparse subparsers action
+        The object ``ArgumentParser.add_subparsers()`` returned; ``tune`` is added to it, with
+        its handler as the ``func`` default.
     """
     from .objective import STATISTICS
     from .tuner import OPTIMIZERS

@@ -90,11 +90,13 @@ def plot_noise_envelope(rows: Mapping[str, list[dict[str, float]]]) -> Any:
 
     Parameters
     ----------
-    rows : mapping of label to :func:`envelope_rows`
+    rows : mapping of str to list of dict
+        Gain-set label (shown in the legend) -> its rows from :func:`envelope_rows`.
 
     Returns
     -------
     matplotlib.figure.Figure
+        Two panels, ‖e_p‖ and ‖Γτ‖, on a log y axis and a symlog σ axis (σ = 0 shown).
     """
     from matplotlib.figure import Figure
 
@@ -128,15 +130,24 @@ def save_noise_envelope(
 
     Parameters
     ----------
-    folders : mapping of label to study folder
+    folders : mapping of str to path-like
+        Gain-set label -> the output folder of a study run (holding its ``runs.csv``) that
+        varies ``disturbances.noise.white_std``.
     outfile : path-like
         PNG file.
     dpi : int
+        Resolution of the figure, in dots per inch (default 110).
 
     Returns
     -------
     list of dict
         One row per gain set and level (with ``gains``).
+
+    Raises
+    ------
+    ScenarioError
+        When a folder has no ``runs.csv``, its study does not vary the noise level, or its
+        table has no ``e_p_*`` metric column.
     """
     rows = {label: envelope_rows(_table(f)) for label, f in folders.items()}
     plot_noise_envelope(rows).savefig(Path(outfile), dpi=dpi)

@@ -52,7 +52,14 @@ class Score:
     runs: int
 
     def as_dict(self) -> dict[str, float | int]:
-        """The score as plain numbers."""
+        """The score as plain numbers.
+
+        Returns
+        -------
+        dict of str to float or int
+            Keys ``objective`` (J), ``e_p``, ``tau``, ``stopped`` and ``runs``, as in the
+            attributes.
+        """
         return {
             "objective": self.value,
             "e_p": self.e_p,
@@ -98,13 +105,36 @@ class Objective:
                 raise ParameterError(f"objective.{name}", f"must be >= 0, got {v!r}")
 
     def resolved(self, runs: int) -> str:
-        """The statistic used for ``runs`` runs."""
+        """The statistic used for ``runs`` runs.
+
+        Parameters
+        ----------
+        runs : int
+            Number of runs per candidate.
+
+        Returns
+        -------
+        str
+            ``statistic``, with ``auto`` resolved: ``p95`` for more than one run, else
+            ``mean``.
+        """
         if self.statistic == "auto":
             return "p95" if runs > 1 else "mean"
         return self.statistic
 
     def describe(self, runs: int) -> str:
-        """The objective as one line of text."""
+        """The objective as one line of text.
+
+        Parameters
+        ----------
+        runs : int
+            Number of runs per candidate (resolves the ``auto`` statistic, and is stated).
+
+        Returns
+        -------
+        str
+            The formula of J with the statistic, the weights and the metric window filled in.
+        """
         q = self.resolved(runs)
         return (
             f"J = {q}(‖e_p‖) + {self.effort_weight:g}·{q}(‖Γτ‖) + {self.stop_penalty:g}·stops, "
@@ -135,6 +165,8 @@ class Objective:
         Returns
         -------
         Score
+            J and its parts; a run whose status is not ``"completed"``, or whose window means
+            are not finite, counts as stopped.
         """
         e, u = [], []
         stopped = 0
@@ -155,5 +187,16 @@ class Objective:
         return Score(float(value), qe, qu, stopped, n)
 
     def refused(self, runs: int) -> Score:
-        """The score of a candidate the controller refuses."""
+        """The score of a candidate the controller refuses.
+
+        Parameters
+        ----------
+        runs : int
+            Number of runs the candidate would have had.
+
+        Returns
+        -------
+        Score
+            J = 2 ρ max(runs, 1), every run counted as stopped, NaN path error and effort.
+        """
         return Score(2.0 * self.stop_penalty * max(runs, 1), math.nan, math.nan, runs, runs)

@@ -44,12 +44,22 @@ def to_toml(data: dict[str, Any], header: str = "") -> str:
     Parameters
     ----------
     data : dict
+        Top-level keys to values; a dict value is a table (nested dicts: sub-tables), except
+        that a ``params`` table of plain values inside a table is written inline. Values
+        may be bool, int, float (``nan`` and ``inf`` allowed), str, lists or tuples of
+        those, and dicts.
     header : str
-        Comment lines put first.
+        Comment lines put first (each line gets ``#``; default: none).
 
     Returns
     -------
     str
+        The TOML text, ending with a newline.
+
+    Raises
+    ------
+    TypeError
+        For a value of another type.
     """
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
 
@@ -77,10 +87,19 @@ def tuned_scenario_dict(result: TuneResult) -> dict[str, Any]:
     Parameters
     ----------
     result : TuneResult
+        A finished tuning of a scenario's controller (``best_params`` set).
 
     Returns
     -------
     dict
+        The scenario as plain tables (as :func:`to_toml` takes them), the tuned entries of
+        ``[controller]`` set to the best values, the name ending in ``-tuned`` and the
+        description saying it was tuned.
+
+    Raises
+    ------
+    ValueError
+        When ``result.best_params`` is None (a tuning of a plain objective).
     """
     from ..studies.plan import json_dump
 
@@ -211,11 +230,23 @@ def write_tune_outputs(result: TuneResult, outdir: str | Path) -> list[Path]:
     Parameters
     ----------
     result : TuneResult
+        A finished tuning of a scenario's controller (``best_params`` set).
     outdir : path-like
+        Output folder; created if missing. Refused when it holds files vfoadr did not write.
 
     Returns
     -------
     list of Path
+        The files written: the tuned scenario, ``report.md``, ``convergence.png`` and
+        ``tune.json`` (the folder's marker file is written too, not listed).
+
+    Raises
+    ------
+    ScenarioError
+        When the output folder cannot be used (see
+        :func:`vfoadr.scenarios.preflight.check_output_dir`).
+    ValueError
+        When ``result.best_params`` is None.
     """
     from .._json import finite_or_none
     from ..scenarios.preflight import MARKER, check_output_dir

@@ -98,22 +98,58 @@ class TuneParam:
     off_below: float = 0.0
 
     def to_unit(self, value: float) -> float:
-        """The search coordinate of a value (log10 on a log scale), clipped to the range."""
+        """The search coordinate of a value (log10 on a log scale), clipped to the range.
+
+        Parameters
+        ----------
+        value : float
+            A value of the parameter, in its own unit; clipped to [``low``, ``high``] first.
+
+        Returns
+        -------
+        float
+            ``log10(value)`` on a log scale, else the clipped value itself.
+        """
         v = min(max(float(value), self.low), self.high)
         return math.log10(v) if self.log else v
 
     def bounds(self) -> tuple[float, float]:
-        """Range in search coordinates."""
+        """Range in search coordinates.
+
+        Returns
+        -------
+        tuple of float
+            ``(log10(low), log10(high))`` on a log scale, else ``(low, high)``.
+        """
         return (math.log10(self.low), math.log10(self.high)) if self.log else (self.low, self.high)
 
     def from_unit(self, x: float) -> float:
-        """The parameter value of a search coordinate."""
+        """The parameter value of a search coordinate.
+
+        Parameters
+        ----------
+        x : float
+            Search coordinate (log10 of the value on a log scale, else the value).
+
+        Returns
+        -------
+        float
+            The value in the parameter's unit, clipped to [``low``, ``high``]; 0 (off) when it
+            lies below ``off_below``.
+        """
         v = 10.0 ** float(x) if self.log else float(x)
         v = min(max(v, self.low), self.high)
         return 0.0 if v < self.off_below else v
 
     def describe(self) -> str:
-        """One line: name, range, scale."""
+        """One line: name, range, scale.
+
+        Returns
+        -------
+        str
+            For example ``"k_p ∈ [0.2, 10] (log)"``, with ``"; < X is 0 (off)"`` added inside
+            the parentheses when ``off_below`` is set.
+        """
         scale = "log" if self.log else "linear"
         extra = f"; < {self.off_below:g} is 0 (off)" if self.off_below else ""
         return f"{self.name} ∈ [{self.low:g}, {self.high:g}] ({scale}{extra})"
@@ -191,7 +227,13 @@ def _param_spec(path: tuple[str, ...]) -> Param:
 
 @dataclass(frozen=True)
 class SearchSpace:
-    """The searched parameters and how a candidate vector becomes controller parameters."""
+    """The searched parameters and how a candidate vector becomes controller parameters.
+
+    Attributes
+    ----------
+    params : tuple of TuneParam
+        The searched parameters, in the order of the entries of a search vector.
+    """
 
     params: tuple[TuneParam, ...]
 
@@ -201,15 +243,46 @@ class SearchSpace:
         return tuple(p.name for p in self.params)
 
     def bounds(self) -> list[tuple[float, float]]:
-        """Bounds in search coordinates."""
+        """Bounds in search coordinates.
+
+        Returns
+        -------
+        list of tuple of float
+            ``(low, high)`` of each parameter in search coordinates (see
+            :meth:`TuneParam.bounds`), in vector order.
+        """
         return [p.bounds() for p in self.params]
 
     def values(self, x: Sequence[float] | np.ndarray) -> dict[str, float]:
-        """Parameter values of a search vector."""
+        """Parameter values of a search vector.
+
+        Parameters
+        ----------
+        x : sequence of float or numpy.ndarray
+            Search vector, one coordinate per parameter in vector order (its length must be
+            ``len(params)``).
+
+        Returns
+        -------
+        dict of str to float
+            Name -> value in the parameter's unit (see :meth:`TuneParam.from_unit`).
+        """
         return {p.name: p.from_unit(xi) for p, xi in zip(self.params, x, strict=True)}
 
     def unit_of(self, base: ControllerParams) -> np.ndarray:
-        """The search vector of a parameter object (clipped to the ranges)."""
+        """The search vector of a parameter object (clipped to the ranges).
+
+        Parameters
+        ----------
+        base : ControllerParams
+            The controller parameters to read the searched values from (the mean over a
+            group's entries).
+
+        Returns
+        -------
+        numpy.ndarray
+            One search coordinate per parameter, in vector order.
+        """
         out = []
         for p in self.params:
             v = np.asarray(_get(base, p.path), dtype=float).reshape(-1)
@@ -218,7 +291,18 @@ class SearchSpace:
         return np.array(out)
 
     def current(self, base: ControllerParams) -> dict[str, float]:
-        """The values the searched names have in ``base`` (the mean over a group's entries)."""
+        """The values the searched names have in ``base`` (the mean over a group's entries).
+
+        Parameters
+        ----------
+        base : ControllerParams
+            The controller parameters to read.
+
+        Returns
+        -------
+        dict of str to float
+            Name -> current value in the parameter's unit (not clipped to the range).
+        """
         out = {}
         for p in self.params:
             v = np.asarray(_get(base, p.path), dtype=float).reshape(-1)
@@ -231,11 +315,21 @@ class SearchSpace:
         Parameters
         ----------
         base : ControllerParams
-        values : mapping of name to value
+            The parameters to start from; fields no searched name sets are kept.
+        values : mapping of str to float
+            Name -> value in the parameter's unit; names not in the space are ignored, searched
+            names missing here keep their value from ``base``.
 
         Returns
         -------
         ControllerParams
+            A new parameter object (``base`` is not changed); a group name sets each of its
+            entries to the value.
+
+        Raises
+        ------
+        ParameterError
+            When the parameter classes refuse a value.
         """
         # collect all changes per field first: two names may set parts of one vector
         changes: dict[tuple[str, ...], Any] = {}
@@ -263,7 +357,13 @@ class SearchSpace:
         return base.with_(**top)
 
     def describe(self) -> list[str]:
-        """One line per parameter."""
+        """One line per parameter.
+
+        Returns
+        -------
+        list of str
+            :meth:`TuneParam.describe` of each parameter, in vector order.
+        """
         return [p.describe() for p in self.params]
 
 
@@ -356,10 +456,13 @@ def default_space(base: ControllerParams) -> list[str]:
     Parameters
     ----------
     base : ControllerParams
+        The scenario's controller parameters. The names do not depend on it at present: the
+        filters that are off are those off in the default :class:`ControllerParams`.
 
     Returns
     -------
     list of str
+        Parameter names, :data:`DEFAULT_NAMES` first.
     """
     names = list(DEFAULT_NAMES)
     defaults = ControllerParams()
@@ -378,10 +481,16 @@ def parse_params(text: str) -> list[tuple[str, float | None, float | None, bool 
     Parameters
     ----------
     text : str
+        Comma-separated items ``NAME``, ``NAME=LOW:HIGH`` or ``NAME=LOW:HIGH:log|lin``; a
+        ``NAME`` is dot-separated identifiers or entry numbers (``K.3``); empty items are
+        skipped.
 
     Returns
     -------
     list of tuple
+        ``(name, low, high, log)`` per item, in the order given: ``low`` and ``high`` are
+        ``None`` for a bare name; ``log`` is ``None`` unless ``:log`` (True) or ``:lin``
+        (False) was given.
 
     Raises
     ------
@@ -428,12 +537,22 @@ def make_space(
     Parameters
     ----------
     base : ControllerParams
+        The scenario's controller parameters: the ranges are checked against them, and
+        default ranges derived from their values.
     params : str, or sequence of names or (name, low, high[, log]) tuples, optional
-        A string is parsed by :func:`parse_params`; default :func:`default_space`.
+        A string is parsed by :func:`parse_params`; default :func:`default_space`. A missing
+        or ``None`` range end or scale takes its default.
 
     Returns
     -------
     SearchSpace
+        The parameters in the order given.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name or a bad range (see :func:`make_param`), two names that set the
+        same entry, or an empty space.
     """
     if params is None:
         items: list[tuple[Any, ...]] = [(n,) for n in default_space(base)]

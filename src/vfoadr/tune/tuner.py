@@ -44,6 +44,7 @@ class TuneResult:
     scenario : Scenario
         The scenario tuned (its own settings are the "before").
     space : SearchSpace
+        The searched parameters and their ranges.
     best_values : dict
         The best value of each searched parameter.
     best_params : ControllerParams or None
@@ -62,7 +63,10 @@ class TuneResult:
     seconds : float
         Wall time of the search.
     batches : int
-        ``run_batch`` calls made (one per generation).
+        ``run_batch`` calls made (one per generation; 0 with a plain objective).
+    runs : list of BuiltScenario
+        The built runs each candidate was evaluated on (from :func:`prepare_runs`; not in the
+        ``repr``).
     """
 
     scenario: Any
@@ -102,10 +106,16 @@ def prepare_runs(
     Returns
     -------
     scenario : Scenario
+        The scenario, loaded when given by name or file.
     runs : list of BuiltScenario
+        The built runs: the scenario alone without a study, else one per study draw (the
+        first ``draws`` of them).
 
     Raises
     ------
+    ParameterError
+        For ``draws`` without a study (other than 1), not an integer >= 1, or more than the
+        study's runs.
     ScenarioError
         For an invalid scenario, study or drawn run.
     """
@@ -147,9 +157,11 @@ class Evaluator:
     Parameters
     ----------
     space : SearchSpace
+        How a candidate's values by name are set on each run's controller parameters.
     runs : list of BuiltScenario
         The runs of each candidate.
     objective : Objective
+        How a candidate's runs are scored.
     """
 
     def __init__(self, space: SearchSpace, runs: Sequence[Any], objective: Objective) -> None:
@@ -163,10 +175,14 @@ class Evaluator:
         Parameters
         ----------
         candidates : sequence of mapping
+            Per candidate, parameter name -> value (see :meth:`SearchSpace.apply`); an empty
+            mapping is the runs' own setting.
 
         Returns
         -------
         list of Score
+            One per candidate, in order; a candidate the controller's parameter checks refuse
+            gets :meth:`Objective.refused`.
         """
         from ..engine import run_batch
 
@@ -238,9 +254,10 @@ def tune(
     popsize : int, optional
         Candidates per generation (default max(8, 4 n) for n parameters; at least 5).
     maxiter : int, optional
-        Generations after the initial population (default 30).
+        Generations after the initial population (default 30; at least 1).
     budget : int, optional
-        Total candidate evaluations instead of ``maxiter``: maxiter = budget // popsize - 1.
+        Total candidate evaluations instead of ``maxiter`` (at least 2 ``popsize``; not both):
+        maxiter = budget // popsize - 1.
     optimizer : str
         ``de`` (default) or ``cma``.
     progress : callable, optional
@@ -251,6 +268,8 @@ def tune(
     Returns
     -------
     TuneResult
+        The best candidate, the scenario's own setting evaluated on the same runs, and the
+        history of the search.
 
     Raises
     ------
