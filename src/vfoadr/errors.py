@@ -49,6 +49,17 @@ class ScenarioError(VfoadrError, ValueError):
 class SimulationError(VfoadrError, RuntimeError):
     """A simulation stopped early.
 
+    Parameters
+    ----------
+    message : str
+        What happened, in one line (the exception's text).
+    time : float
+        Simulation time at which the run stopped (s); stored as a float.
+    cause : str
+        Short machine-readable cause (see ``cause`` below).
+    result : object or None, optional
+        What was computed up to the stop, when available (default None).
+
     Attributes
     ----------
     time : float
@@ -67,8 +78,33 @@ class SimulationError(VfoadrError, RuntimeError):
 
 
 class SingularityError(SimulationError):
-    """The pitch angle reached the Euler-angle singularity |cos θ| < 1e-6 (SPEC §1)."""
+    """The pitch angle reached the Euler-angle singularity |cos θ| < 1e-6 (SPEC §1).
+
+    Parameters
+    ----------
+    message : str
+        What happened, in one line (the exception's text).
+    time : float
+        Simulation time at which the run stopped (s).
+    cause : str
+        ``"pitch-singularity"`` where vfoadr raises it.
+    result : object or None, optional
+        The result object up to the stop, when available (default None).
+    """
 
 
 class DivergenceError(SimulationError):
-    """The state became non-finite (a blow-up)."""
+    """The state became non-finite (a blow-up).
+
+    Parameters
+    ----------
+    message : str
+        What happened, in one line (the exception's text).
+    time : float
+        Simulation time at which the run stopped (s).
+    cause : str
+        Short machine-readable cause: ``"non-finite"`` (the plant's state) or
+        ``"controller-non-finite"`` (the controller's output), where vfoadr raises it.
+    result : object or None, optional
+        The result object up to the stop, when available (default None).
+    """

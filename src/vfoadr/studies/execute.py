@@ -47,7 +47,10 @@ def flatten_metrics(metrics: dict[str, Any] | None) -> dict[str, float]:
 
     Returns
     -------
-    dict
+    dict of str to float
+        One column ``<metric>_<window>`` per metric of each window (the window written as
+        ``40_50``, a decimal point as ``p``), then ``sup_e_p``, ``sup_e_2pi`` and
+        ``freeze_after_t_off``; empty when ``metrics`` is None or empty.
     """
     out: dict[str, float] = {}
     if not metrics:
@@ -116,6 +119,9 @@ def run_chunk(
     base : dict
         Base scenario tables.
     tasks : sequence of (index, seed, inputs, overrides)
+        The planned runs (as :class:`~vfoadr.studies.plan.RunPlan` fields): ``overrides``
+        (dotted keys) are applied to ``base``; ``index``, ``seed`` and ``inputs`` are copied
+        into the row.
     series_every : float
         Sampling of the returned e_p(t) and position series (s).
     trajectories : bool
@@ -165,7 +171,21 @@ class SerialExecutor:
     name = "serial"
 
     def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
-        """Yield ``fn(*job)`` for each job, in order."""
+        """Yield ``fn(*job)`` for each job, in order.
+
+        Parameters
+        ----------
+        fn : callable
+            The function to run, e.g. :func:`run_chunk`; called in this process, numba on
+            one thread.
+        jobs : sequence of tuple
+            The positional arguments of each call.
+
+        Yields
+        ------
+        object
+            ``fn(*job)`` of each job, in the order of ``jobs``.
+        """
         import numba
 
         old = numba.get_num_threads()
@@ -181,7 +201,13 @@ class SerialExecutor:
 
 
 def cores() -> int:
-    """The cores this process may run on (its CPU affinity where the platform says)."""
+    """The cores this process may run on (its CPU affinity where the platform says).
+
+    Returns
+    -------
+    int
+        At least 1: the size of the CPU affinity set, else ``os.cpu_count()``.
+    """
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):  # pragma: no cover - not Linux
@@ -194,10 +220,12 @@ def check_workers(workers: Any) -> int | None:
     Parameters
     ----------
     workers : object
+        The value given (from a call or the command line).
 
     Returns
     -------
     int or None
+        ``workers`` as a Python int, or None.
 
     Raises
     ------
@@ -287,7 +315,22 @@ class ProcessExecutor:
         )
 
     def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
-        """Yield results as the jobs complete (any order)."""
+        """Yield results as the jobs complete (any order).
+
+        Parameters
+        ----------
+        fn : callable
+            The function to run, e.g. :func:`run_chunk`; it must be picklable (a top-level
+            function).
+        jobs : sequence of tuple
+            The positional arguments of each call.
+
+        Yields
+        ------
+        object
+            ``fn(*job)`` of each job, in the order they complete; the jobs
+            not yet started are cancelled when the iteration stops.
+        """
         futures = [self._pool.submit(fn, *job) for job in jobs]
         try:
             for fut in cf.as_completed(futures):
@@ -372,7 +415,22 @@ class DaskExecutor:
         self.address = address
 
     def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
-        """Yield results as the jobs complete (any order)."""
+        """Yield results as the jobs complete (any order).
+
+        Parameters
+        ----------
+        fn : callable
+            The function to run, e.g. :func:`run_chunk`; it must be picklable (a top-level
+            function).
+        jobs : sequence of tuple
+            The positional arguments of each call.
+
+        Yields
+        ------
+        object
+            ``fn(*job)`` of each job, in the order they complete; the tasks
+            not yet done are cancelled when the iteration stops.
+        """
         from dask.distributed import as_completed
 
         host_threads = self.host_threads()
@@ -387,7 +445,14 @@ class DaskExecutor:
                 fut.cancel()
 
     def host_threads(self) -> dict[str, int]:
-        """For each worker (address): the threads of all the workers on its host."""
+        """For each worker (address): the threads of all the workers on its host.
+
+        Returns
+        -------
+        dict of str to int
+            Worker address -> the sum of ``nthreads`` over the workers of the scheduler on
+            the same host.
+        """
         try:
             info = self._client.scheduler_info(n_workers=-1)
         except TypeError:  # distributed before n_workers (all workers listed then)
@@ -441,24 +506,27 @@ def make_executor(
     Parameters
     ----------
     kind : str
+        ``serial``, ``local`` or ``dask`` (ignored when ``scheduler`` is given).
     scheduler : str, optional
         Dask scheduler address (implies ``dask``).
     workers : int, optional
         Processes (``local``) or local Dask workers, an integer >= 1; None (the default): one
         per core.
     timeout : float
-        Dask connection timeout (s), > 0.
+        Dask connection timeout (s), > 0 and <= 1e6 (default 10).
 
     Returns
     -------
     SerialExecutor or ProcessExecutor or DaskExecutor
+        A started executor; call its ``close()`` when done.
 
     Raises
     ------
     ParameterError
-        When ``workers`` is not None or an integer >= 1, or ``timeout`` is not > 0.
+        When ``workers`` is not None or an integer >= 1, or ``timeout`` is not in (0, 1e6].
     ScenarioError
-        For an unknown ``kind``, or when the Dask scheduler does not answer.
+        For an unknown ``kind``, a malformed scheduler address, Dask not installed, or when
+        the Dask scheduler does not answer.
     """
     workers = check_workers(workers)
     if isinstance(timeout, bool) or not (

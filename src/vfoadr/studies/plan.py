@@ -39,6 +39,7 @@ class RunPlan:
     Attributes
     ----------
     index : int
+        The run's position in the study, from 0.
     seed : int
         The run's own seed (noise stream, Gauss-Markov current), from the master seed.
     inputs : dict
@@ -60,9 +61,11 @@ class StudyPlan:
     Attributes
     ----------
     spec : StudySpec
+        The study definition.
     base : dict
         The base scenario's tables (resolved, so a resume does not need the original file).
     runs : tuple of RunPlan
+        Every run, in index order.
     fingerprint : str
         Hash of the spec and the base: identifies the study in its output folder.
     draws : str
@@ -93,10 +96,13 @@ def json_dump(model: Any) -> dict[str, Any]:
     Parameters
     ----------
     model : pydantic.BaseModel
+        A validated model (a scenario, a study).
 
     Returns
     -------
     dict
+        The model's fields as JSON-compatible data, except that non-finite floats are kept as
+        Python floats.
     """
     out: dict[str, Any] = _restore_nonfinite(model.model_dump(mode="json"), model.model_dump())
     return out
@@ -113,6 +119,8 @@ def canonical(value: Any) -> str:
     Returns
     -------
     str
+        Equal for equal data: floats formatted with ``.12g``, lists and tuples alike as
+        ``[...]``, dicts as ``{...}`` with sorted keys, anything else by ``repr``.
     """
     if isinstance(value, np.generic):
         value = value.item()
@@ -131,6 +139,7 @@ def draws_fingerprint(runs: tuple[RunPlan, ...] | list[RunPlan]) -> str:
     Parameters
     ----------
     runs : sequence of RunPlan
+        The planned runs, in index order (the order counts).
 
     Returns
     -------
@@ -200,17 +209,21 @@ def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan
     Parameters
     ----------
     spec : StudySpec
+        The study definition: runs, master seed, overrides and varied parameters.
     base : dict, optional
         Base scenario tables; by default loaded from ``spec.study.base``.
 
     Returns
     -------
     StudyPlan
+        Every run's seed, drawn inputs and overrides, with the two fingerprints.
 
     Raises
     ------
     ScenarioError
-        If the base scenario with the fixed overrides is invalid.
+        If the base scenario with the fixed overrides is invalid, both ``sobol`` and ``lhs``
+        are used, ``mode = "scale"`` meets a base value that is not numeric, or a list index
+        is out of range.
     """
     if base is None:
         base = json_dump(load_scenario(spec.study.base))

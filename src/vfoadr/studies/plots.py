@@ -26,6 +26,8 @@ def plot_distributions(table: Any) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        Two panels (‖e_p‖, ‖Γτ‖), one histogram per metric window; log-spaced bins when the
+        values span more than a factor 30.
     """
     from matplotlib.figure import Figure
 
@@ -67,11 +69,16 @@ def plot_envelope(store: StudyStore, table: Any) -> Figure:
     Parameters
     ----------
     store : StudyStore
+        The study's folder, read for the saved ‖e_p‖(t) series.
     table : pandas.DataFrame
+        The study table (one row per run: ``index``, ``status``, the metric columns), as
+        :func:`~vfoadr.studies.study.reduce_study` builds it.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One panel; runs without a readable series are left out, and runs that stopped early
+        count only while they ran.
     """
     from matplotlib.figure import Figure
 
@@ -107,13 +114,17 @@ def plot_worst_paths(store: StudyStore, table: Any, n: int = 3) -> Figure:
     Parameters
     ----------
     store : StudyStore
+        The study's folder, read for the saved position series.
     table : pandas.DataFrame
+        The study table (one row per run: ``index``, ``status``, the metric columns), as
+        :func:`~vfoadr.studies.study.reduce_study` builds it.
     n : int
-        How many runs.
+        How many runs (default 3); runs without a readable series are skipped, not replaced.
 
     Returns
     -------
     matplotlib.figure.Figure
+        One 3D panel, z pointing down.
     """
     from matplotlib.figure import Figure
 
@@ -148,12 +159,17 @@ def save_study_figures(store: StudyStore, table: Any, dpi: int = 110) -> list[Pa
     Parameters
     ----------
     store : StudyStore
+        The study's folder, where the figures are written (its root).
     table : pandas.DataFrame
+        The study table (one row per run: ``index``, ``status``, the metric columns), as
+        :func:`~vfoadr.studies.study.reduce_study` builds it.
     dpi : int
+        Resolution of the figures, in dots per inch (default 110).
 
     Returns
     -------
     list of Path
+        The three files written (each written to a temporary name, then renamed).
     """
     from ..simulation.results import atomic_write
 

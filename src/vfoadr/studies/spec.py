@@ -49,11 +49,24 @@ class VarySpec(_Model):
     """One varied parameter (``[[vary]]``)."""
 
     param: str = Field(description="dotted scenario key, e.g. vehicle.mass_scale or initial.eta.5")
-    dist: Literal["normal", "uniform", "log-uniform", "list", "sobol", "lhs"]
-    low: Num | None = None
-    high: Num | None = None
-    mean: Num | None = None
-    std: Num | None = None
+    dist: Literal["normal", "uniform", "log-uniform", "list", "sobol", "lhs"] = Field(
+        description="distribution of the drawn value: normal (mean, std), uniform, log-uniform "
+        "(low > 0), sobol or lhs (joint quasi-random design) on [low, high], or list (values)"
+    )
+    low: Num | None = Field(
+        None,
+        description="lower end of the range (uniform, log-uniform, sobol, lhs: required, "
+        "finite, < high); for normal an optional clip bound",
+    )
+    high: Num | None = Field(
+        None,
+        description="upper end of the range (uniform, log-uniform, sobol, lhs: required, "
+        "finite, > low); for normal an optional clip bound",
+    )
+    mean: Num | None = Field(None, description="normal: the mean (required, finite)")
+    std: Num | None = Field(
+        None, description="normal: the standard deviation (required, finite, >= 0)"
+    )
     values: list[Any] | None = Field(None, description="for dist = 'list'")
     cycle: bool = Field(True, description="list: run i takes values[i % n] (else random)")
     mode: Literal["set", "scale"] = Field("set", description="set the value or scale the base")
@@ -109,9 +122,14 @@ class StudyHeader(_Model):
 class StudySpec(_Model):
     """A complete study file."""
 
-    study: StudyHeader
-    overrides: dict[str, Any] = Field(default_factory=dict)
-    vary: list[VarySpec] = Field(default_factory=list)
+    study: StudyHeader = Field(description="the [study] table: name, base scenario, runs, seed")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict,
+        description="fixed changes to the base scenario, dotted key -> value, applied to every run",
+    )
+    vary: list[VarySpec] = Field(
+        default_factory=list, description="the varied parameters, one [[vary]] table each"
+    )
 
 
 def _unwrap(tp: Any) -> Any:
@@ -158,6 +176,8 @@ def study_from_dict(
     Parameters
     ----------
     data : dict
+        The study's tables (``study``, optionally ``overrides`` and ``vary``), as parsed from
+        TOML.
     source : str
         For messages.
     folder : Path, optional
@@ -166,6 +186,14 @@ def study_from_dict(
     Returns
     -------
     StudySpec
+        The validated study; a relative ``base`` that names a file in ``folder`` is made
+        absolute.
+
+    Raises
+    ------
+    ScenarioError
+        For an invalid table or value, or a varied or indexed key that is not a numeric
+        scenario key.
     """
     try:
         spec = StudySpec.model_validate(data)
@@ -190,10 +218,19 @@ def load_study(spec: str | Path) -> StudySpec:
     Parameters
     ----------
     spec : str or Path
+        The name of a built-in study (a name is never read as a path into the package), else
+        the path of a TOML study file.
 
     Returns
     -------
     StudySpec
+        The validated study.
+
+    Raises
+    ------
+    ScenarioError
+        When ``spec`` is neither a built-in study nor a readable file, or the file is not a
+        valid study.
     """
     from importlib import resources
 

@@ -84,10 +84,15 @@ def to_json_data(o: Any) -> Any:
     Parameters
     ----------
     o : object
+        The data: numbers, strings, None, numpy scalars and arrays, and dicts, lists and tuples
+        of them.
 
     Returns
     -------
     object
+        The same structure with dicts and lists rebuilt (tuples and arrays become lists) and
+        every non-finite float replaced by its marked object; other values are kept as they
+        are.
     """
     return json_data(
         o, lambda v: {FLOAT_MARK: "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf")}
@@ -100,11 +105,14 @@ def dumps_json(o: Any, *, indent: int | None = None) -> str:
     Parameters
     ----------
     o : object
+        The data, as :func:`to_json_data` takes it.
     indent : int, optional
+        Indentation of the nested levels, in spaces (default None: everything on one line).
 
     Returns
     -------
     str
+        The JSON text, without a trailing newline.
     """
     return json.dumps(to_json_data(o), indent=indent, allow_nan=False)
 
@@ -121,14 +129,18 @@ def loads_json(text: str | bytes) -> Any:
     Parameters
     ----------
     text : str or bytes
+        JSON text (bytes are decoded as ``json.loads`` does: UTF-8, UTF-16 or UTF-32).
 
     Returns
     -------
     object
+        The parsed value; an object that is exactly ``{"$float": "inf"}`` (``"-inf"``,
+        ``"nan"``) becomes that float.
 
     Raises
     ------
     json.JSONDecodeError
+        When ``text`` is not valid JSON.
     """
     return json.loads(text, object_hook=_unmark)
 
@@ -178,7 +190,14 @@ def _atomic_bytes(path: Path, data: bytes) -> None:
 
 
 def versions() -> dict[str, str]:
-    """The versions that decide a plan's draws: vfoadr, numpy, scipy."""
+    """The versions that decide a plan's draws: vfoadr, numpy, scipy.
+
+    Returns
+    -------
+    dict of str to str
+        Package name (``vfoadr``, ``numpy``, ``scipy``) -> its installed version, or
+        ``"unknown"`` when its metadata cannot be found.
+    """
     from importlib.metadata import PackageNotFoundError, version
 
     out = {}
@@ -209,6 +228,7 @@ def check_draws(doc: dict[str, Any], plan: StudyPlan, source: str | Path) -> Non
     Raises
     ------
     ScenarioError
+        When the folder stored a fingerprint of its draws and ``plan``'s differs.
     """
     stored = doc.get("draws")
     if stored is None or stored == plan.draws:
@@ -264,6 +284,8 @@ class StudyStore:
         Parameters
         ----------
         plan : StudyPlan
+            The study's plan; its definition is written to ``study.json`` in a new folder, or
+            compared with the one there.
 
         Returns
         -------
@@ -307,6 +329,12 @@ class StudyStore:
 
     def load_definition(self) -> dict[str, Any]:
         """The ``study.json`` of an existing study folder.
+
+        Returns
+        -------
+        dict
+            The parsed definition: at least ``fingerprint`` (str), ``spec`` and ``base``
+            (dicts); from format 2 also ``format``, ``name``, ``draws`` and ``versions``.
 
         Raises
         ------
@@ -426,7 +454,13 @@ class StudyStore:
                 yield int(m.group(1)), p
 
     def done(self) -> set[int]:
-        """Indices of the runs that have a record (not checked: see :meth:`heal`)."""
+        """Indices of the runs that have a record (not checked: see :meth:`heal`).
+
+        Returns
+        -------
+        set of int
+            The index of every ``runs/run_NNNNNN.json`` present.
+        """
         return {i for i, _ in self._records()}
 
     def write_run(self, row: dict[str, Any], *, netcdf: bool = True, mcap: bool = False) -> None:
@@ -467,7 +501,10 @@ class StudyStore:
         Returns
         -------
         rows : list of dict
+            The run records that parse as JSON objects holding their own index, sorted by
+            index.
         problems : list of str
+            One line per record left out, naming its file and what is wrong.
         """
         out, problems = [], []
         for index, p in self._records():
@@ -481,11 +518,31 @@ class StudyStore:
         return sorted(out, key=lambda r: r["index"]), problems
 
     def rows(self) -> list[dict[str, Any]]:
-        """All readable rows, sorted by index (see :meth:`read_rows`)."""
+        """All readable rows, sorted by index (see :meth:`read_rows`).
+
+        Returns
+        -------
+        list of dict
+            The ``rows`` of :meth:`read_rows` (its problems are dropped).
+        """
         return self.read_rows()[0]
 
     def series_problem(self, index: int) -> str | None:
-        """What is wrong with the saved series of run ``index`` (None: fine or none saved)."""
+        """What is wrong with the saved series of run ``index`` (None: fine or none saved).
+
+        Every array is read, so a damaged (CRC) member is found.
+
+        Parameters
+        ----------
+        index : int
+            The run's index in the plan.
+
+        Returns
+        -------
+        str or None
+            One phrase (``"cannot be read (...)"`` or ``"lacks ..."``), or None when the
+            series is sound or there is none.
+        """
         f = self._stem(index).with_suffix(".npz")
         if not f.is_file():
             return None
@@ -501,7 +558,20 @@ class StudyStore:
         return None
 
     def series(self, index: int) -> dict[str, np.ndarray] | None:
-        """The saved series of run ``index``, if any and readable."""
+        """The saved series of run ``index``, if any and readable.
+
+        Parameters
+        ----------
+        index : int
+            The run's index in the plan.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray or None
+            ``t`` (s), ``e_p`` (‖e_p‖ = ‖[s₁, s₂]‖ of the true state, in the unit of the path
+            surfaces) and the true position ``x``, ``y``, ``z`` (m), decimated; None when there
+            is no series, it cannot be read, or it lacks one of them.
+        """
         f = self._stem(index).with_suffix(".npz")
         if not f.is_file():
             return None
@@ -573,6 +643,7 @@ class StudyStore:
         Parameters
         ----------
         plan : StudyPlan
+            The study's plan, which each record's index, seed and drawn inputs must match.
 
         Returns
         -------

@@ -39,6 +39,7 @@ class StudyOutcome:
     Attributes
     ----------
     store : StudyStore
+        The study's folder.
     ran : int
         Runs computed in this call.
     skipped : int
@@ -48,6 +49,7 @@ class StudyOutcome:
     table : pandas.DataFrame
         One row per run.
     files : list of Path
+        The files the reduction wrote (tables, summaries, figures).
     completed : int
         Runs of the folder (this call's and earlier ones) that completed; 0 when none did
         (the CLI exits non-zero then).
@@ -85,10 +87,13 @@ def resume_plan(root: str | Path) -> StudyPlan:
     Parameters
     ----------
     root : path-like
+        The study folder (holding ``study.json``).
 
     Returns
     -------
     StudyPlan
+        The plan recomputed from the stored spec and base scenario, checked to have the
+        stored fingerprints.
 
     Raises
     ------
@@ -131,20 +136,32 @@ def run_study(
     Parameters
     ----------
     plan : StudyPlan
+        The study's runs (from :func:`~vfoadr.studies.plan.plan_study` or
+        :func:`resume_plan`).
     outdir : path-like
         Study folder (created, or resumed when it holds the same study).
-    executor
-        From :func:`~vfoadr.studies.execute.make_executor`.
+    executor : SerialExecutor, ProcessExecutor or DaskExecutor
+        From :func:`~vfoadr.studies.execute.make_executor`; not closed here.
     progress : ProgressMeter, optional
         Receives the number of finished runs.
     figures : bool
-        Write the study figures in the reduction.
+        Write the study figures in the reduction (default True).
     on_row : callable, optional
         Called with each finished row (after it is on disk).
 
     Returns
     -------
     StudyOutcome
+        The counts of this call and of the folder, the summary, the table and the files.
+
+    Raises
+    ------
+    ScenarioError
+        When the folder holds another study or foreign files, or another process holds its
+        lock.
+    OutputFormatError
+        When the study asks for MCAP trajectories and the robot extra is not installed
+        (checked before anything is written).
     """
     if plan.spec.study.mcap:
         from ..simulation.mcap import require_mcap
@@ -259,16 +276,25 @@ def reduce_study(
     Parameters
     ----------
     store : StudyStore
+        The study's folder: its run records are read, and the outputs written into it.
     spec : StudySpec
+        The study definition (its name and planned runs go into the summary).
     figures : bool
+        Also write the study figures (default True; none when no row was read).
     notes : sequence of str
         Lines added to the summary's notes (what a run healed).
 
     Returns
     -------
     summary : dict
+        As written to ``summary.json``: ``study``, ``runs_planned``, ``runs_done``,
+        ``status`` (count per status), ``metrics`` (per key metric column: percentiles,
+        ``n``, ``stopped``, ``invalid``), ``worst`` (up to five runs) and ``notes``.
     table : pandas.DataFrame
+        One row per readable run record, sorted by index (also written as ``runs.csv``).
     files : list of Path
+        The files written: ``runs.csv``, ``runs.parquet`` (with pyarrow), ``summary.json``,
+        ``summary.txt`` and the figures.
     """
     import pandas as pd
 
