@@ -68,7 +68,14 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def add_parsers(sub: Any) -> None:
-    """Add ``node``, ``sim-node`` and ``sil`` to the ``vfoadr`` subparsers."""
+    """Add ``node``, ``sim-node`` and ``sil`` to the ``vfoadr`` subparsers.
+
+    Parameters
+    ----------
+    sub : argparse subparsers action
+        The object ``ArgumentParser.add_subparsers()`` returned; each command is added with
+        its handler as the ``func`` default.
+    """
     n = sub.add_parser("node", help="run the controller as a ROS 2-compatible DDS node")
     _common(n)
     n.add_argument(
@@ -131,6 +138,12 @@ def resolve_args(args: argparse.Namespace) -> argparse.Namespace:
     Returns
     -------
     argparse.Namespace
+        ``args`` itself, filled in.
+
+    Raises
+    ------
+    ScenarioError
+        For a node configuration file that is invalid.
     """
     from .config import load_node_config
 
@@ -154,7 +167,26 @@ def _given(args: argparse.Namespace, key: str, default: str) -> str:
 
 
 def settings_from_args(args: argparse.Namespace) -> Any:
-    """The :class:`vfoadr.robot.dds.DdsSettings` of the command-line options (validated)."""
+    """The :class:`vfoadr.robot.dds.DdsSettings` of the command-line options (validated).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``node``, ``sim-node`` or ``sil``; filled in first by
+        :func:`resolve_args` (in place).
+
+    Returns
+    -------
+    DdsSettings
+        The topics, frames, QoS, domain and node name of the options.
+
+    Raises
+    ------
+    ParameterError
+        For a topic, node name, namespace, frame, input or domain the settings refuse.
+    ScenarioError
+        For a node configuration file that is invalid.
+    """
     from ..simulation.ros_frames import Frames
     from .dds import DdsSettings
 

@@ -64,13 +64,31 @@ class NodeConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    scenario: str
-    set: list[str] = Field(default_factory=list)
-    node: _Node = Field(default_factory=_Node)
-    topics: _Topics = Field(default_factory=_Topics)
+    scenario: str = Field(
+        description="a built-in scenario name, or a scenario file (relative to this file)"
+    )
+    set: list[str] = Field(
+        default_factory=list, description="scenario overrides KEY=VALUE, as with --set"
+    )
+    node: _Node = Field(
+        default_factory=_Node,
+        description="the [node] table: input, frames, frame ids, timeout, QoS, DDS domain and "
+        "configuration, node name and namespace (each optional)",
+    )
+    topics: _Topics = Field(
+        default_factory=_Topics,
+        description="the [topics] table: the pose (measurement) and wrench (command) topics",
+    )
 
     def options(self) -> dict[str, Any]:
-        """The command-line option names (``args`` attributes) this file sets, and their values."""
+        """The command-line option names (``args`` attributes) this file sets, and their values.
+
+        Returns
+        -------
+        dict of str to object
+            Option name (``input``, ``frames``, ..., ``pose_topic``, ``wrench_topic``) -> value,
+            for the keys the file gives (those left out or None are not in it).
+        """
         n, t = self.node, self.topics
         pairs = {
             "input": n.input,

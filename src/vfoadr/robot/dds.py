@@ -89,13 +89,14 @@ def ros_topic_name(name: str, what: str = "topic") -> str:
     Parameters
     ----------
     name : str
+        The topic name, absolute (``/a/b``) or relative (``a/b``).
     what : str
-        The option's name, for the message.
+        The option's name, for the message (default ``"topic"``).
 
     Returns
     -------
     str
-        ``/a/b``.
+        The fully qualified name, ``/a/b``.
 
     Raises
     ------
@@ -122,10 +123,12 @@ def ros_node_name(name: str) -> str:
     Parameters
     ----------
     name : str
+        The node name, without a namespace.
 
     Returns
     -------
     str
+        ``name`` unchanged, once checked.
 
     Raises
     ------
@@ -147,10 +150,12 @@ def ros_namespace(name: str) -> str:
     Parameters
     ----------
     name : str
+        The namespace: ``/``, or tokens separated by ``/`` with or without a leading ``/``.
 
     Returns
     -------
     str
+        The absolute namespace: ``/`` or ``/a/b``.
 
     Raises
     ------
@@ -166,7 +171,23 @@ def ros_namespace(name: str) -> str:
 
 
 def dds_topic_name(name: str) -> str:
-    """The DDS topic of a ROS 2 topic: ``rt`` + the fully qualified name (``rt/a/b``)."""
+    """The DDS topic of a ROS 2 topic: ``rt`` + the fully qualified name (``rt/a/b``).
+
+    Parameters
+    ----------
+    name : str
+        A ROS 2 topic name, absolute or relative (checked by :func:`ros_topic_name`).
+
+    Returns
+    -------
+    str
+        The DDS topic name ROS 2's rmw layers use for it.
+
+    Raises
+    ------
+    ParameterError
+        For a name ROS 2 refuses.
+    """
     return "rt" + ros_topic_name(name)
 
 
@@ -191,7 +212,10 @@ class DdsSettings:
         Simulated time, ``rosgraph_msgs/Clock`` (the sim-node publishes it, for
         ``use_sim_time`` nodes).
     input : {"odometry", "pose"}
+        The message type on ``pose_topic`` (default ``odometry``).
     frames : Frames
+        The frame convention of the messages and the frame ids written into them (default:
+        ENU world ``map``, FLU body ``base_link``).
     best_effort_input : bool
         Subscribe to measurements best-effort (matches a sensor-data publisher).
     domain_id : int or None
@@ -249,7 +273,14 @@ class DdsSettings:
         return int(self.domain_id or 0)
 
     def describe(self) -> str:
-        """One line: domain, configuration, topics."""
+        """One line: domain, configuration, topics.
+
+        Returns
+        -------
+        str
+            The domain id, the DDS configuration in use (``CYCLONEDDS_URI``, ``loopback`` or
+            ``system``), the measurement and command topics and the frames.
+        """
         cfg = "CYCLONEDDS_URI" if self._uses_env() else self.dds
         return (
             f"DDS domain {self.domain} ({cfg}); {self.pose_topic} ({self.input}) -> "
@@ -450,7 +481,9 @@ def run_controller(
     Parameters
     ----------
     node : ControllerNode
+        The controller, fed every measurement that arrives and polled for its timeout.
     settings : DdsSettings
+        Topics, frames, QoS and DDS domain.
     stop : threading.Event
         Set it (from a SIGINT handler) to stop; the loop checks it at least every 50 ms.
     duration : float, optional
@@ -538,7 +571,9 @@ def run_sim(
     Parameters
     ----------
     sim : SimVehicle
+        The simulated vehicle: measured, driven and stepped until its horizon.
     settings : DdsSettings
+        Topics, frames, QoS and DDS domain (the same as the controller node's).
     mode : {"lockstep", "realtime"}
         ``lockstep``: publish sample k, wait for the command stamped k (resending the sample
         every 0.2 s), integrate: deterministic, as fast as the loop goes. ``realtime``: one step
@@ -549,6 +584,8 @@ def run_sim(
     step_timeout : float
         Lock-step: seconds without the answer to a sample before giving up.
     stop : threading.Event, optional
+        Set it (from a SIGINT handler) to end the run early; default: a private event that
+        is never set.
     on_step : callable, optional
         Called with (sample, applied τ) at every step (for logging).
 
@@ -558,10 +595,13 @@ def run_sim(
         ``steps``, ``latency_s`` (array: publication of a sample to the arrival of its
         command), ``resent`` (lock-step resends), ``late`` (real time: samples whose command
         did not arrive within the step), ``stale`` (commands for other samples),
-        ``published`` (samples sent), ``received`` (commands taken), ``wall_s``.
+        ``published`` (samples sent), ``received`` (commands taken), ``wall_s`` (wall time
+        of the stepping, s) and ``mode``.
 
     Raises
     ------
+    ParameterError
+        For a ``mode`` other than ``lockstep`` or ``realtime``.
     RobotError
         When no controller node appears, or (lock-step) a sample stays unanswered.
     """

@@ -118,7 +118,21 @@ class ActuatorAllocator(Protocol):
 
     def allocate(self, tau: Array, nu: Array | None) -> Array:
         """Set-points (len(names),) realising the generalised forces τ (6,) (FRD) at the
-        measured body velocity ν (6,) (FRD; None when the input carries none)."""
+        measured body velocity ν (6,) (FRD; None when the input carries none).
+
+        Parameters
+        ----------
+        tau : ndarray, shape (6,)
+            Generalised forces Γτ in FRD (X, Y, Z in N; K, M, N in N m).
+        nu : ndarray, shape (6,) or None
+            The last good measured body velocity (FRD; m/s and rad/s), or None when the
+            measurements carry none.
+
+        Returns
+        -------
+        ndarray, shape (len(names),)
+            The actuator set-points, in the order of ``names``.
+        """
         ...
 
 
@@ -143,7 +157,22 @@ class PlantAllocator:
         self.speed = float(speed)
 
     def allocate(self, tau: Array, nu: Array | None) -> Array:
-        """[n (rpm), δ_r (rad), δ_s (rad)], saturated as the plant saturates them."""
+        """[n (rpm), δ_r (rad), δ_s (rad)], saturated as the plant saturates them.
+
+        Parameters
+        ----------
+        tau : ndarray, shape (6,)
+            Generalised forces Γτ in FRD; only X (N), M and N (N m) are allocated, the
+            other entries are not used.
+        nu : ndarray, shape (6,) or None
+            Measured body velocity (FRD); its (u, v, w) (m/s) set the flow speed. None: (u,
+            v, w) = (``speed``, 0, 0).
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            Propeller speed n (rpm), rudder angle δ_r (rad) and stern-plane angle δ_s (rad).
+        """
         u, v, w = (self.speed, 0.0, 0.0) if nu is None else (float(x) for x in nu[:3])
         U = math.sqrt(u * u + v * v + w * w)
         got = self.plant.allocate(self.P, U, u, v, w, float(tau[0]), float(tau[4]), float(tau[5]))
@@ -192,6 +221,13 @@ class ControllerNode:
     clock : callable, optional
         Monotonic clock in seconds (default :func:`time.monotonic`; tests pass their own).
     logger : logging.Logger, optional
+        Where rejected measurements, timeouts and failures are logged as warnings (the first
+        ``LOG_FIRST`` of each kind; default the ``vfoadr.robot`` logger).
+
+    Raises
+    ------
+    ParameterError
+        When ``timeout`` is not a finite number > 0.
     """
 
     def __init__(
@@ -233,12 +269,15 @@ class ControllerNode:
         Parameters
         ----------
         built : BuiltScenario
+            The built scenario: its controller parameters, path, vehicle Γ and start pose.
         **kwargs
-            As for :class:`ControllerNode`.
+            As for :class:`ControllerNode`; without ``actuators``, an actuated vehicle gets a
+            :class:`PlantAllocator` at the desired surge speed ``u_d``.
 
         Returns
         -------
         ControllerNode
+            The node, its :attr:`start_eta` set to the scenario's start pose.
         """
         if "actuators" not in kwargs and getattr(built.vehicle, "plant_module", None):
             kwargs["actuators"] = PlantAllocator(built.vehicle, built.params.u_d)
@@ -256,6 +295,8 @@ class ControllerNode:
         Parameters
         ----------
         eta : array_like, shape (6,), optional
+            The pose of the warm-up step (NED position in m, ZYX Euler angles in rad);
+            default :attr:`start_eta`.
         """
         from ..control.controller import VfoAdrController
 
@@ -301,6 +342,7 @@ class ControllerNode:
         Parameters
         ----------
         sample : Sample
+            The measurement (stamp, pose and optionally body velocity in vfoadr's frames).
 
         Returns
         -------

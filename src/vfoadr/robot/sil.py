@@ -68,11 +68,20 @@ def compare_results(a: SimulationResult, b: SimulationResult) -> dict[str, float
     Parameters
     ----------
     a, b : SimulationResult
+        The two runs (e.g. the SIL run and the in-process one); their first common samples
+        must have the same times (within 1 ns).
 
     Returns
     -------
     dict
-        ``position_m``, ``attitude_rad``, ``tau`` (max abs differences), ``samples``.
+        ``position_m`` (m), ``attitude_rad`` (rad), ``tau`` (max abs differences of η's
+        position, its Euler angles and Γτ over the common samples), ``samples`` (their
+        number).
+
+    Raises
+    ------
+    RobotError
+        When the runs share no sample, or their sample times differ.
     """
     n = min(len(a.t), len(b.t))
     if n == 0 or not np.allclose(a.t[:n], b.t[:n], atol=1e-9):
@@ -87,7 +96,23 @@ def compare_results(a: SimulationResult, b: SimulationResult) -> dict[str, float
 
 
 def node_command(scenario: str, overrides: list[str], settings: DdsSettings) -> list[str]:
-    """The ``vfoadr node`` command line of these settings (run with this interpreter)."""
+    """The ``vfoadr node`` command line of these settings (run with this interpreter).
+
+    Parameters
+    ----------
+    scenario : str
+        The scenario as the node loads it: a built-in name or a TOML file.
+    overrides : list of str
+        ``KEY=VALUE`` overrides, each passed as ``--set``.
+    settings : DdsSettings
+        The DDS domain and configuration, input type, frames and the pose and wrench topics
+        are passed on (the other settings keep the node's defaults).
+
+    Returns
+    -------
+    list of str
+        The argument vector, starting with ``sys.executable -m vfoadr node``.
+    """
     fr = settings.frames
     cmd = [sys.executable, "-m", "vfoadr", "node", scenario]
     for o in overrides:
@@ -118,6 +143,12 @@ def child_environment() -> dict[str, str]:
 
     The folder holding the imported package goes first on ``PYTHONPATH`` (absolute), so a
     relative ``PYTHONPATH=src`` still holds after a change of the working folder.
+
+    Returns
+    -------
+    dict of str to str
+        A copy of ``os.environ`` with that ``PYTHONPATH``, and ``PYTHONUNBUFFERED=1`` unless
+        it is set.
     """
     import vfoadr
 
@@ -130,7 +161,21 @@ def child_environment() -> dict[str, str]:
 
 
 def final_position_error(result: SimulationResult, path: Any) -> float:
-    """‖s(p)‖ at the last sample of a run."""
+    """‖s(p)‖ at the last sample of a run.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run; its last logged position η[:3] (NED, m) is used.
+    path : Path
+        The path whose surface values s = (s₁, s₂) are evaluated there.
+
+    Returns
+    -------
+    float
+        ‖e_p‖ = ‖(s₁, s₂)‖ at the last sample (in the unit of the path's surfaces); NaN for a
+        run with no samples.
+    """
     if len(result.t) == 0:
         return float("nan")
     s, _, _ = path.evaluate(np.asarray(result["eta"][-1, :3], dtype=float))
@@ -158,7 +203,10 @@ def run_sil(
     overrides : list of str
         The ``KEY=VALUE`` overrides, passed on to the node.
     settings : DdsSettings
+        Topics, frames, QoS and DDS domain of both processes.
     mode : {"lockstep", "realtime"}
+        How the simulated vehicle steps (see :func:`vfoadr.robot.dds.run_sim`; default
+        ``lockstep``).
     wait : float
         Seconds for the node to come up (it compiles or loads the controller first).
     compare : bool
@@ -167,6 +215,8 @@ def run_sil(
     Returns
     -------
     SilOutcome
+        The SIL run's log, the transport figures and the node's summary; with ``compare``,
+        the in-process run and the differences.
 
     Raises
     ------

@@ -90,11 +90,30 @@ class SimVehicle:
         return self.k > self.n or self.error is not None
 
     def stamp_ns(self, k: int | None = None) -> int:
-        """Timestamp (ns) of sample k (default the current one): round(k h 10⁹)."""
+        """Timestamp (ns) of sample k (default the current one): round(k h 10⁹).
+
+        Parameters
+        ----------
+        k : int, optional
+            Sample index, from 0 (default: the current sample).
+
+        Returns
+        -------
+        int
+            The sample's time t_k = k h, in ns, rounded to an integer.
+        """
         return round((self.k if k is None else k) * self.h * 1e9)
 
     def measure(self) -> Sample:
-        """Sample k: the measured η (scenario's sensor), ν (true unless measured), stamped k h."""
+        """Sample k: the measured η (scenario's sensor), ν (true unless measured), stamped k h.
+
+        Returns
+        -------
+        Sample
+            Stamp :meth:`stamp_ns`, ``eta`` (6,) as the loop's measurement vector holds it
+            after the scenario's sensor model (and navigation filter, when there is one), and
+            ``nu`` (6,) the body velocity in the same vector.
+        """
         # the loop's measured vector (sensor contract): η, ν (true unless measured), flags, and
         # the raw channel blocks a navigation filter reads
         eta = np.zeros(N_MEASURED if self._nav_on else 16)
