@@ -51,11 +51,14 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
     metrics : dict
         As in ``result.attrs["metrics"]``.
     paper : bool
-        Show the paper's columns.
+        Show the paper's columns (default True): each window's run value is followed by the
+        paper's Table 2 value.
 
     Returns
     -------
     str
+        One header line and one line per signal of ``METRIC_LABELS``, a column per averaging
+        window (and its paper value).
     """
     from .simulation.metrics import METRIC_LABELS, PAPER_TABLE2
 

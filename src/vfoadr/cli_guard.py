@@ -79,6 +79,9 @@ def streams() -> tuple[TextIO, TextIO]:
     Returns
     -------
     (TextIO, TextIO)
+        stdout, wrapped so that a failed write raises :class:`OutputError`, and stderr
+        (``os.devnull`` when there is none); a stream whose encoding cannot show the tables'
+        symbols is set to replace them.
 
     Raises
     ------
@@ -108,6 +111,7 @@ def crash_report(exc: BaseException, argv: Sequence[str]) -> Path | None:
     Parameters
     ----------
     exc : BaseException
+        The unexpected exception; its traceback goes into the report.
     argv : sequence of str
         The command's arguments.
 

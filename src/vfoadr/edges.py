@@ -64,10 +64,12 @@ def name_problem(value: Any) -> str | None:
     Parameters
     ----------
     value : object
+        The candidate name, as read from a file or the command line.
 
     Returns
     -------
     str or None
+        One phrase saying what is wrong and what is allowed (:data:`NAME_RULE`), or None.
     """
     if not isinstance(value, str):
         return f"must be a string, got {type(value).__name__}"
@@ -83,16 +85,19 @@ def check_name(value: Any, what: str) -> str:
     Parameters
     ----------
     value : object
+        The candidate name.
     what : str
         The field, for the message (``"name"``, ``"study.name"``).
 
     Returns
     -------
     str
+        ``value``, allowed.
 
     Raises
     ------
     ScenarioError
+        ``<what>: <problem>`` for a name outside :data:`NAME_RULE` (or not a string).
     """
     problem = name_problem(value)
     if problem is not None:
@@ -110,11 +115,13 @@ def default_output(prefix: str, name: str, *, what: str = "name") -> Path:
     name : str
         The scenario's, study's or comparison's name (checked by :func:`check_name`).
     what : str
-        The field the name came from.
+        The field the name came from (default ``"name"``).
 
     Returns
     -------
     Path
+        The relative path ``vfoadr-out/<prefix><name>`` (:data:`OUTPUT_ROOT`); nothing is
+        created.
 
     Raises
     ------
@@ -148,12 +155,14 @@ def read_input_text(path: str | os.PathLike[str], what: str = "file") -> str:
     Parameters
     ----------
     path : path-like
+        The input file.
     what : str
-        What the file is, for messages (``"scenario file"``).
+        What the file is, for messages (``"scenario file"``; default ``"file"``).
 
     Returns
     -------
     str
+        The file's text, decoded as UTF-8, without a leading byte-order mark.
 
     Raises
     ------
@@ -200,12 +209,14 @@ def parse_toml(text: str, source: str) -> dict[str, Any]:
     Parameters
     ----------
     text : str
+        The TOML document (a leading byte-order mark is dropped).
     source : str
         Where it came from, for messages.
 
     Returns
     -------
     dict
+        The parsed tables, nested at most :data:`MAX_DEPTH` levels.
 
     Raises
     ------
@@ -248,11 +259,15 @@ def capped_lines(lines: list[str], limit: int = MAX_ERROR_LINES) -> list[str]:
     Parameters
     ----------
     lines : list of str
+        The error lines.
     limit : int
+        How many lines to keep (default :data:`MAX_ERROR_LINES`).
 
     Returns
     -------
     list of str
+        ``lines`` itself when it has at most ``limit`` lines, else its first ``limit`` and
+        ``"... and N more problems"``.
     """
     if len(lines) <= limit:
         return lines
@@ -276,12 +291,15 @@ def is_present(path: str | os.PathLike[str], what: str = "file") -> bool:
     Parameters
     ----------
     path : path-like
+        The path to look up (a link is not followed).
     what : str
-        What the path names, for the message.
+        What the path names, for the message (default ``"file"``).
 
     Returns
     -------
     bool
+        True when anything is there; False when nothing is (or a part of the path is not a
+        folder).
 
     Raises
     ------
@@ -303,12 +321,15 @@ def check_path_text(path: str | os.PathLike[str], what: str) -> None:
     Parameters
     ----------
     path : path-like
+        The output path as given.
     what : str
         The option, for the message (``--out``).
 
     Raises
     ------
     ScenarioError
+        For a NUL byte, a path over 4000 bytes or a component over 255 bytes (file-system
+        encoding).
     """
     text = os.fspath(path)
     if "\x00" in str(text):

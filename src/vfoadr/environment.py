@@ -44,11 +44,12 @@ def current_from_speed_direction(speed: float, beta: float, alpha: float = 0.0) 
     beta : float
         Direction in the horizontal plane, from x_G towards y_G (rad).
     alpha : float
-        Angle below the horizontal plane (rad), positive downwards.
+        Angle below the horizontal plane (rad), positive downwards (default 0: horizontal).
 
     Returns
     -------
     ndarray, shape (3,)
+        The current velocity v_c in {G} (north, east, down; m/s), of norm ``abs(speed)``.
     """
     ca = math.cos(alpha)
     return speed * np.array([ca * math.cos(beta), ca * math.sin(beta), math.sin(alpha)])

@@ -53,7 +53,18 @@ ACTUATOR_FIGURE_NAMES: tuple[str, ...] = ("actuators.png", "crab_angles.png")
 
 
 def has_actuators(result: SimulationResult) -> bool:
-    """Whether a run logged actuator signals (a plant such as ``remus100-actuated``)."""
+    """Whether a run logged actuator signals (a plant such as ``remus100-actuated``).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run.
+
+    Returns
+    -------
+    bool
+        True when it has both the ``actuators`` and the ``crab`` signals.
+    """
     return "actuators" in result.signals and "crab" in result.signals
 
 
@@ -195,11 +206,14 @@ def save_actuator_figures(
     Parameters
     ----------
     result : SimulationResult
+        A run with actuator signals (see :func:`has_actuators`).
     outdir : path-like
         Output folder (created if missing).
     n_max, delta_max : float
-        Limits drawn on the actuator figure.
+        Limits drawn on the actuator figure: propeller speed (rpm, default 1525) and fin
+        angle (rad, default 15°).
     dpi : int
+        Resolution of the PNG files, in dots per inch (default 120).
 
     Returns
     -------

@@ -50,7 +50,18 @@ _VAR_TH = (39, 42, 44)
 
 
 def has_navigation_error(result: SimulationResult) -> bool:
-    """Whether the controller read anything but the truth (a sensor suite or a filter)."""
+    """Whether the controller read anything but the truth (a sensor suite or a filter).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run.
+
+    Returns
+    -------
+    bool
+        True when it has a ``nav_error`` signal that is not zero everywhere.
+    """
     return "nav_error" in result.signals and bool(np.any(result["nav_error"]))
 
 
@@ -105,9 +116,11 @@ def save_navigation_figures(
     Parameters
     ----------
     result : SimulationResult
+        A run with the ``nav_error`` signal (see :func:`has_navigation_error`).
     outdir : path-like
         Output folder (created if missing).
     dpi : int
+        Resolution of the PNG file, in dots per inch (default 120).
 
     Returns
     -------

@@ -11,10 +11,24 @@ class ProgressMeter(Protocol):
     """What a long computation reports to: ``start(total)``, ``update(done)``, ``close()``."""
 
     def start(self, total: int, description: str = "") -> None:
-        """Begin a computation of ``total`` units."""
+        """Begin a computation of ``total`` units.
+
+        Parameters
+        ----------
+        total : int
+            Number of units the computation will finish (steps, runs).
+        description : str
+            Short label of the computation (default empty).
+        """
 
     def update(self, done: int) -> None:
-        """``done`` units are finished in all (absolute, not an increment)."""
+        """``done`` units are finished in all (absolute, not an increment).
+
+        Parameters
+        ----------
+        done : int
+            Units finished so far, from 0 to ``total``.
+        """
 
     def close(self) -> None:
         """The computation ended (normally or not)."""
@@ -24,10 +38,24 @@ class NoProgress:
     """A progress meter that shows nothing (the default)."""
 
     def start(self, total: int, description: str = "") -> None:
-        """Ignore."""
+        """Ignore.
+
+        Parameters
+        ----------
+        total : int
+            Number of units (ignored).
+        description : str
+            Label (ignored).
+        """
 
     def update(self, done: int) -> None:
-        """Ignore."""
+        """Ignore.
+
+        Parameters
+        ----------
+        done : int
+            Units finished so far (ignored).
+        """
 
     def close(self) -> None:
         """Ignore."""
@@ -51,7 +79,15 @@ class TqdmProgress:
         self._last = 0
 
     def start(self, total: int, description: str = "") -> None:
-        """Open the bar."""
+        """Open the bar.
+
+        Parameters
+        ----------
+        total : int
+            Number of units; the length of the bar.
+        description : str
+            Text shown before the bar (default empty).
+        """
         from tqdm.auto import tqdm
 
         self._bar = tqdm(
@@ -60,7 +96,13 @@ class TqdmProgress:
         self._last = 0
 
     def update(self, done: int) -> None:
-        """Advance the bar to ``done``."""
+        """Advance the bar to ``done``.
+
+        Parameters
+        ----------
+        done : int
+            Units finished so far (absolute); ignored before :meth:`start`.
+        """
         if self._bar is not None:
             self._bar.update(done - self._last)
             self._last = done

@@ -51,7 +51,22 @@ class FirstOrderStep:
             raise ParameterError("current.omega", f"must be > 0 1/s, got {self.omega!r}")
 
     def at(self, t: float, start: float) -> tuple[float, float]:
-        """Value and its time derivative at ``t``, starting from ``start``."""
+        """Value and its time derivative at ``t``, starting from ``start``.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        start : float
+            The value held until ``t_switch`` (V₀ or β₀), in the value's unit.
+
+        Returns
+        -------
+        tuple of float
+            ``(value, d value / dt)``: ``(start, 0)`` up to ``t_switch``, then
+            ``final + (start - final) exp(-omega (t - t_switch))`` and its exact derivative
+            (unit of the value per s).
+        """
         if t <= self.t_switch:
             return start, 0.0
         e = math.exp(-self.omega * (t - self.t_switch))
