@@ -78,7 +78,7 @@ class SimulationError(VfoadrError, RuntimeError):
 
 
 class SingularityError(SimulationError):
-    """The pitch angle reached the Euler-angle singularity |cos θ| < 1e-6 (SPEC §1).
+    """The pitch angle reached the Euler-angle singularity ``|cos θ| < 1e-6`` (SPEC §1).
 
     Parameters
     ----------

@@ -1,21 +1,21 @@
 """Study definitions: a base scenario and what varies across runs (TOML, validated by pydantic).
 
-```toml
-[study]
-name = "my-study"
-base = "paper-helix"          # built-in scenario or a TOML file (relative to this file)
-runs = 100
-seed = 2024                   # master seed: every draw of every run derives from it
+.. code-block:: toml
 
-[overrides]                   # fixed changes to the base scenario (dotted keys)
-"disturbances.current.speed" = 0.05
+    [study]
+    name = "my-study"
+    base = "paper-helix"          # built-in scenario or a TOML file (relative to this file)
+    runs = 100
+    seed = 2024                   # master seed: every draw of every run derives from it
 
-[[vary]]
-param = "vehicle.mass_scale"  # any numeric scenario key; ".N" picks a list element
-dist = "uniform"              # normal | uniform | log-uniform | list | sobol | lhs
-low = 0.5
-high = 1.5
-```
+    [overrides]                   # fixed changes to the base scenario (dotted keys)
+    "disturbances.current.speed" = 0.05
+
+    [[vary]]
+    param = "vehicle.mass_scale"  # any numeric scenario key; ".N" picks a list element
+    dist = "uniform"              # normal | uniform | log-uniform | list | sobol | lhs
+    low = 0.5
+    high = 1.5
 
 ``mode = "scale"`` multiplies the base value (element-wise for vectors) instead of setting it.
 ``sobol`` and ``lhs`` draw all such parameters jointly as one scrambled quasi-random design over
