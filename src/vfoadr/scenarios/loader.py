@@ -31,6 +31,7 @@ def builtin_scenarios() -> tuple[str, ...]:
     Returns
     -------
     tuple of str
+        The names, sorted, that :func:`load_scenario` accepts in place of a file.
     """
     folder = resources.files("vfoadr.scenarios") / "builtin"
     return tuple(sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml")))
@@ -111,6 +112,7 @@ def format_validation_error(
     Parameters
     ----------
     exc : pydantic.ValidationError
+        The error pydantic raised while validating a scenario.
     overrides : mapping, optional
         The ``--set`` keys given, to name them in their lines.
     hint : str
@@ -119,6 +121,8 @@ def format_validation_error(
     Returns
     -------
     str
+        The problems, one per line (:data:`vfoadr.edges.MAX_ERROR_LINES` at most, then one line
+        counting the rest).
     """
     found: dict[str, list[tuple[bool, str]]] = {}
     for err in exc.errors():
@@ -196,6 +200,7 @@ def scenario_from_dict(
     Returns
     -------
     Scenario
+        The validated scenario.
 
     Raises
     ------
@@ -226,6 +231,7 @@ def load_scenario(spec: str | Path, overrides: Mapping[str, Any] | None = None) 
     Returns
     -------
     Scenario
+        The validated scenario.
 
     Raises
     ------
@@ -255,6 +261,8 @@ def scenario_json_schema() -> str:
     Returns
     -------
     str
+        The schema of :class:`~vfoadr.scenarios.schema.Scenario` (``$defs`` holds the tables),
+        indented by 2, non-ASCII characters kept.
     """
     return json.dumps(Scenario.model_json_schema(), indent=2, ensure_ascii=False)
 

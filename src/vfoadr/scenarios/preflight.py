@@ -64,7 +64,14 @@ def _gib(n: float) -> str:
 
 
 def available_memory() -> int:
-    """Memory available to a new allocation (bytes): MemAvailable, else physical memory."""
+    """Memory available to a new allocation (bytes): MemAvailable, else physical memory.
+
+    Returns
+    -------
+    int
+        ``MemAvailable`` of ``/proc/meminfo`` (bytes); where that cannot be read, the physical
+        memory; where neither can, 8 GiB.
+    """
     try:
         with open("/proc/meminfo", encoding="ascii") as f:
             for line in f:
@@ -93,6 +100,8 @@ def estimate_run(t_final: float, h: float, decimation: int, columns: int = 48) -
     Returns
     -------
     RunEstimate
+        Steps ``round(t_final / h)``, logged rows, peak memory (two copies of the log, 8 bytes
+        per float) and time at :data:`STEP_SECONDS` per step.
     """
     steps = round(t_final / h) if h > 0 and math.isfinite(t_final / h) else 2**62
     rows = steps // max(1, decimation) + 2
@@ -107,6 +116,7 @@ def check_size(est: RunEstimate, *, allow_large: bool = False, what: str = "simu
     Parameters
     ----------
     est : RunEstimate
+        The estimate of the run (:func:`estimate_run`).
     allow_large : bool
         Go on whatever the estimate (``--allow-large``).
     what : str
@@ -177,6 +187,7 @@ def check_output_dir(outdir: str | os.PathLike[str], *, what: str = "--out") -> 
     Parameters
     ----------
     outdir : path-like
+        The run's output folder; it may not exist yet.
     what : str
         Name of the option, for messages.
 
@@ -221,12 +232,14 @@ def check_writable_folder(folder: str | os.PathLike[str], *, what: str = "--out"
     Parameters
     ----------
     folder : path-like
+        The folder; it may not exist yet (its nearest existing ancestor must be a folder).
     what : str
         Name of the option, for messages.
 
     Raises
     ------
     ScenarioError
+        When a part of the path is a file or nothing can be written there.
     """
     check_path_text(folder, what)
     out = Path(folder)
@@ -239,12 +252,15 @@ def check_output_file(path: str | os.PathLike[str], *, what: str = "-o") -> None
     Parameters
     ----------
     path : path-like
+        The file to write; it may exist (a plain file is replaced).
     what : str
         Name of the option, for messages.
 
     Raises
     ------
     ScenarioError
+        When the path is a folder or not a plain file, its folder is missing, or nothing can be
+        written there.
     """
     check_path_text(path, what)
     p = Path(path)
@@ -268,12 +284,14 @@ def check_new_folder(path: str | os.PathLike[str], *, what: str) -> None:
     Parameters
     ----------
     path : path-like
+        The folder to make; it must not exist.
     what : str
         Name of the option, for messages.
 
     Raises
     ------
     ScenarioError
+        When something is at ``path``, or a file cannot be written in its parent.
     """
     p = Path(path)
     if p.exists():

@@ -47,7 +47,13 @@ class ScenarioRun:
     error : SimulationError or None
         Why the run stopped early, if it did.
     engine : str
-        Which implementation ran.
+        Which implementation ran (``"fast"`` or ``"python"``).
+    files : list of Path
+        The files :func:`write_outputs` wrote (empty until then).
+    engine_note : str or None
+        Why the loop ran in Python under ``engine="auto"``; ``None`` when compiled or asked for.
+    notes : tuple of str
+        What was adapted while building (metric windows scaled to the horizon).
     """
 
     scenario: Scenario
@@ -75,6 +81,7 @@ def choose_engine(built: BuiltScenario, engine: str = "auto") -> tuple[str, str 
     Parameters
     ----------
     built : BuiltScenario
+        The built scenario (its path, environment, measurement model and windows decide).
     engine : str
         ``"auto"`` (compiled where it applies), ``"fast"`` (compiled, or an error) or
         ``"python"`` (the loop in Python around the compiled pieces).
@@ -184,6 +191,9 @@ def metrics_rows(metrics: dict[str, Any], paper: bool = True) -> list[dict[str, 
     Returns
     -------
     list of dict
+        One row per window mean and per ultimate bound, with keys ``kind`` (``"mean"`` or
+        ``"sup"``), ``signal`` (label), ``key``, ``window``, ``value`` and ``paper`` (the
+        paper's Table-2 value, or ``None``).
     """
     rows = []
     for win, vals in metrics["window_means"].items():
@@ -237,7 +247,9 @@ def write_outputs(
     Parameters
     ----------
     run : ScenarioRun
+        The run to write; its ``files`` is set to the files written.
     outdir : path-like
+        The output folder (created, or replaced when vfoadr wrote it).
     figures : bool, optional
         Override the scenario's ``output.figures``.
     on_file : callable, optional

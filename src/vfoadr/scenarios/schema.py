@@ -336,6 +336,7 @@ def params_model(cls: type, name: str, *, exclude: tuple[str, ...] = ()) -> type
                 sub = create_model(
                     f"{p.nested.__name__}Spec",
                     __base__=sub,
+                    __doc__=sub.__doc__,
                     enabled=(bool, Field(default is not None, description="switch it on")),
                 )
             fields[f.name] = (sub, Field(default_factory=sub, description=desc or None))
@@ -397,16 +398,27 @@ else:
 class CurrentSpec(_Model):
     """``[disturbances.current]``: an ocean current in {G}."""
 
-    type: Literal["constant", "gauss-markov", "schedule"] = "constant"
+    type: Literal["constant", "gauss-markov", "schedule"] = Field(
+        "constant",
+        description="constant (velocity, or speed with direction), gauss-markov (a first-order "
+        "Gauss-Markov speed, Fossen 2021 §10.3.1) or schedule (first-order steps of speed and "
+        "direction)",
+    )
     velocity: list[Num] | None = Field(None, min_length=3, max_length=3, description="m/s in {G}")
     speed: NonNegNum | None = Field(None, description="m/s (with direction)")
     direction: Num = Field(0.0, description="horizontal direction β_c (rad)")
     vertical_angle: Num = Field(0.0, description="angle below the horizontal α_c (rad)")
-    mu: NonNegNum = 0.1
-    sigma: NonNegNum = 0.01
-    direction_sigma: NonNegNum = 0.0
+    mu: NonNegNum = Field(
+        0.1, description="gauss-markov: inverse time constant μ of the speed process (1/s)"
+    )
+    sigma: NonNegNum = Field(
+        0.01, description="gauss-markov: intensity σ of the speed's white noise (m/s/√s)"
+    )
+    direction_sigma: NonNegNum = Field(
+        0.0, description="gauss-markov: random-walk intensity of both direction angles (rad/√s)"
+    )
     dt: SampleNum = Field(0.1, description="gauss-markov: sample time of the process (s)")
-    seed: int = Field(0, ge=0, lt=2**63)
+    seed: int = Field(0, ge=0, lt=2**63, description="gauss-markov: seed of the drawn process")
     # --- type "schedule": first-order steps of speed and direction (MSS SIMremus100) ---
     vertical_speed: Num = Field(0.0, description="schedule: vertical current w_c in {G} (m/s)")
     speed_step: tuple[NonNegNum, Num, RateNum] | None = Field(
@@ -432,7 +444,7 @@ class NoiseSpec(_Model):
 
     white_std: list[NonNegNum] | NonNegNum = Field(0.0, description="std of white noise per axis")
     bias: list[Num] | Num = Field(0.0, description="constant bias per axis")
-    seed: int = Field(0, ge=0, lt=2**63)
+    seed: int = Field(0, ge=0, lt=2**63, description="noise stream")
     wrap_yaw: bool = Field(False, description="report yaw wrapped to [-π, π)")
 
     @model_validator(mode="after")
@@ -445,11 +457,15 @@ class NoiseSpec(_Model):
 class DisturbanceSpec(_Model):
     """``[disturbances]``."""
 
-    current: CurrentSpec | None = None
+    current: CurrentSpec | None = Field(
+        None, description="an ocean current in {G} (omitted: still water)"
+    )
     wrench: list[Num] | None = Field(
         None, min_length=6, max_length=6, description="constant external wrench in {B} (N, N m)"
     )
-    noise: NoiseSpec | None = None
+    noise: NoiseSpec | None = Field(
+        None, description="measurement noise on η (omitted: exact measurement)"
+    )
 
 
 # --- [sensors]: the multi-channel sensor (vfoadr.sensors, SPEC "Sensor models") ---
@@ -501,12 +517,27 @@ class SensorsSpec(_Model):
     seed: int = Field(0, ge=0, lt=2**53, description="noise stream")
     scale: NonNegNum = Field(1.0, description="factor on every noise std and drift intensity")
     wrap_yaw: bool = Field(False, description="report yaw wrapped to [-π, π)")
-    position: SensorChannelSpec | None = None
-    attitude: SensorChannelSpec | None = None
-    depth: SensorChannelSpec | None = None
-    dvl: SensorChannelSpec | None = None
-    gyro: SensorChannelSpec | None = None
-    imu: ImuChannelSpec | None = None
+    position: SensorChannelSpec | None = Field(
+        None, description="changes to the position channel: x, y, z (m); omitted: the suite's"
+    )
+    attitude: SensorChannelSpec | None = Field(
+        None, description="changes to the attitude channel: φ, θ, ψ (rad); omitted: the suite's"
+    )
+    depth: SensorChannelSpec | None = Field(
+        None, description="changes to the depth channel: z only (m); omitted: the suite's"
+    )
+    dvl: SensorChannelSpec | None = Field(
+        None,
+        description="changes to the Doppler velocity log: u, v, w (m/s); omitted: the suite's",
+    )
+    gyro: SensorChannelSpec | None = Field(
+        None, description="changes to the rate gyros: p, q, r (rad/s); omitted: the suite's"
+    )
+    imu: ImuChannelSpec | None = Field(
+        None,
+        description="changes to the IMU (gyros and accelerometers, read by a navigation "
+        "filter); omitted: the suite's",
+    )
 
     @model_validator(mode="after")
     def _known(self) -> SensorsSpec:
@@ -519,7 +550,14 @@ class SensorsSpec(_Model):
         return self
 
     def is_default(self) -> bool:
-        """Whether it asks for exact measurement (``ideal``, no channel: the default sensor)."""
+        """Whether it asks for exact measurement (``ideal``, no channel: the default sensor).
+
+        Returns
+        -------
+        bool
+            True for the ``ideal`` suite without ``wrap_yaw`` and with every channel table
+            absent or disabled.
+        """
         return (
             self.suite == "ideal"
             and not self.wrap_yaw
@@ -530,6 +568,17 @@ class SensorsSpec(_Model):
 
     def build(self, h: float) -> Any:
         """The :class:`~vfoadr.core.sensor_suite_params.SensorSuite` for the step h.
+
+        Parameters
+        ----------
+        h : float
+            Controller step (s), the unit of every channel's period and delay.
+
+        Returns
+        -------
+        SensorSuite
+            The named suite bound to ``h``, with the channel tables' changes applied (a
+            disabled table turns its channel off).
 
         Raises
         ------
@@ -680,9 +729,12 @@ class MetricsSpec(_Model):
 
         Returns
         -------
-        averages : tuple of (t1, t2)
-        sup : (t1, t2)
+        windows : tuple
+            ``(averages, sup)``: the averaging windows, a tuple of ``(t1, t2]`` pairs (s), and
+            the window ``[t1, t2]`` of the ultimate bounds (s); the file's where given, else the
+            paper's scaled to ``t_final``.
         notes : tuple of str
+            What was adapted (the paper's windows scaled to a horizon other than 100 s).
 
         Raises
         ------
@@ -719,9 +771,9 @@ class MetricsSpec(_Model):
 class OutputSpec(_Model):
     """``[output]``: what a CLI run writes."""
 
-    figures: bool = True
-    netcdf: bool = True
-    csv: bool = False
+    figures: bool = Field(True, description="write the figures (PNG files)")
+    netcdf: bool = Field(True, description="write the logged signals to results.nc (NetCDF)")
+    csv: bool = Field(False, description="write the logged signals to results.csv")
 
 
 class Scenario(_Model):
@@ -730,18 +782,38 @@ class Scenario(_Model):
     Build the numeric objects with :meth:`build`; run with :func:`vfoadr.scenarios.run_scenario`.
     """
 
-    name: PathName = "custom"
-    description: str = ""
-    vehicle: VehicleSpec = Field(default_factory=VehicleSpec)
-    path: PathSpec = Field(default_factory=PathSpec)
-    initial: InitialSpec
-    controller: ControllerSpec = Field(default_factory=ControllerSpec)
-    disturbances: DisturbanceSpec = Field(default_factory=DisturbanceSpec)
-    sensors: SensorsSpec | None = None
-    navigation: NavigationSpec | None = None
-    simulation: SimulationSpec = Field(default_factory=SimulationSpec)
-    metrics: MetricsSpec = Field(default_factory=MetricsSpec)
-    output: OutputSpec = Field(default_factory=OutputSpec)
+    name: PathName = Field(
+        "custom",
+        description="scenario name: 1 to 64 ASCII letters, digits, '.', '_' and '-', starting "
+        "with a letter or a digit (it may become part of a file name)",
+    )
+    description: str = Field("", description="free text about the scenario")
+    vehicle: VehicleSpec = Field(
+        default_factory=VehicleSpec, description="the vehicle and its scale factors"
+    )
+    path: PathSpec = Field(default_factory=PathSpec, description="the path to follow")
+    initial: InitialSpec = Field(description="initial configuration η and body velocity ν")
+    controller: ControllerSpec = Field(
+        default_factory=ControllerSpec, description="VFO-ADR gains (defaults: the paper's Table 1)"
+    )
+    disturbances: DisturbanceSpec = Field(
+        default_factory=DisturbanceSpec, description="current, external wrench and noise"
+    )
+    sensors: SensorsSpec | None = Field(
+        None, description="a sensor suite (omitted: exact measurement, or disturbances.noise)"
+    )
+    navigation: NavigationSpec | None = Field(
+        None, description="a navigation filter (omitted: the controller reads the sensors)"
+    )
+    simulation: SimulationSpec = Field(
+        default_factory=SimulationSpec, description="horizon, step and logging decimation"
+    )
+    metrics: MetricsSpec = Field(
+        default_factory=MetricsSpec, description="Table-2 averaging windows and sup window"
+    )
+    output: OutputSpec = Field(
+        default_factory=OutputSpec, description="which files a CLI run writes"
+    )
 
     def build(self) -> BuiltScenario:
         """Validate across fields and build vehicle, path, controller and environment.
@@ -749,6 +821,8 @@ class Scenario(_Model):
         Returns
         -------
         BuiltScenario
+            Vehicle, path, controller parameters, initial state, environment, measurement,
+            windows and sensor objects of the scenario.
 
         Raises
         ------
@@ -948,7 +1022,43 @@ def _measurement(n: NoiseSpec | None) -> Any:
 
 @dataclass(frozen=True)
 class BuiltScenario:
-    """The numeric objects of a validated scenario, ready to simulate."""
+    """The numeric objects of a validated scenario, ready to simulate.
+
+    Built by :meth:`Scenario.build`, not by hand.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The validated scenario it was built from.
+    vehicle : VehicleParams or ActuatedVehicleParams
+        The vehicle, with the file's scale factors and actuator settings applied.
+    path : path object
+        The path to follow (a built-in path, an expression path or a waypoint route).
+    params : ControllerParams
+        The controller's VFO-ADR parameters, with the step ``simulation.h``.
+    eta0 : ndarray, shape (6,)
+        Initial configuration η(0) = [x, y, z, φ, θ, ψ] (m, rad).
+    nu0 : ndarray, shape (6,)
+        Initial body velocity ν(0) = [u, v, w, p, q, r] (m/s, rad/s).
+    t_final : float
+        Horizon (s).
+    env : Environment or None
+        Current and external wrench; ``None`` for still water and no wrench.
+    measurement : tuple or None
+        ``(white_std, bias, seed, wrap_yaw)`` of ``[disturbances.noise]``, bound to the step by
+        :meth:`measurement_model`; ``None`` for exact measurement.
+    windows : Windows
+        Table-2 metric windows and the controller's ``t_off``.
+    decimation : int
+        Log every n-th sample (>= 1).
+    notes : tuple of str
+        What was adapted while building (scaled metric windows).
+    sensors : SensorSuite or None
+        The ``[sensors]`` suite bound to h; ``None``: the default sensor, ``measurement``
+        applies.
+    navigation : NavFilter or None
+        The ``[navigation]`` filter's settings; ``None``: the controller reads the sensors.
+    """
 
     scenario: Scenario
     vehicle: Any
@@ -994,6 +1104,8 @@ class BuiltScenario:
         Returns
         -------
         Case
+            The vehicle, path, parameters, initial state, horizon, environment, windows,
+            measurement model, components and navigation filter of one run.
         """
         from ..engine import Case, Components
 
@@ -1016,8 +1128,14 @@ class BuiltScenario:
         )
 
     def measurement_model(self) -> Any:
-        """The measurement model bound to the step (the ``[sensors]`` suite when given), or
-        ``None`` for exact measurements."""
+        """The measurement model bound to the step (the ``[sensors]`` suite when given).
+
+        Returns
+        -------
+        SensorSuite or MeasurementNoise or None
+            The ``[sensors]`` suite; else the ``[disturbances.noise]`` model at the controller's
+            step; ``None`` for exact measurements.
+        """
         if self.sensors is not None:
             return self.sensors
         if self.measurement is None:
