@@ -335,6 +335,7 @@ def pack(params: AlosParams, sigma: float, gamma: ArrayLike) -> Array:
     Parameters
     ----------
     params : AlosParams
+        The ALOS gains, autopilot gains and the path's parametric twin.
     sigma : float
         The path's direction σ (unused: the twin's arc length gives the direction).
     gamma : array_like, shape (6,)
@@ -343,6 +344,9 @@ def pack(params: AlosParams, sigma: float, gamma: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (ROW.size + 7 n,)
+        The declared fields, Γ, σ, the LOS observer's differentiator time constant T_f, the knot
+        count, the closed flag and the table's offset, then the twin's curve table, 7 floats
+        per knot.
     """
     twin = params.twin
     table = np.ascontiguousarray(twin.table(), dtype=float)

@@ -55,6 +55,43 @@ class AutopilotParams:
     The defaults are :meth:`for_vehicle` of ``remus100(yaw_time_constant=5.0)`` at 1.5 m/s with the
     default bandwidths, rounded to four digits; build the parameters of another vehicle with
     :meth:`for_vehicle`.
+
+    Parameters
+    ----------
+    T_yaw : float
+        Nomoto time constant T = m₆₆/d₆₆ (s), > 0.
+    K_yaw : float
+        Nomoto gain K = 1/d₆₆ (rad/s/(N m)), > 0.
+    lam : float
+        Pole λ of the integral sliding surface (rad/s), > 0.
+    K_d_yaw : float
+        Linear gain K_d of the sliding-mode heading law on σ (rad/s), >= 0.
+    K_sigma : float
+        Switching gain K_σ of the sliding-mode heading law (rad/s), >= 0.
+    phi_b : float
+        Boundary-layer thickness φ_b of sat(σ/φ_b) (rad/s), > 0.
+    ref_model : float
+        1: ψ_d passes through the third-order reference model; 0 (default): used as guided.
+    omega_ref : float
+        Natural frequency ω of the reference model (rad/s), > 0.
+    zeta_ref : float
+        Damping ratio ζ of the reference model, > 0.
+    r_max : float
+        Yaw-rate limit of the reference model, |r_d| <= r_max (rad/s), > 0.
+    Kp_theta : float
+        Proportional gain K_p of the pitch PID (N m/rad), >= 0.
+    Kd_theta : float
+        Derivative gain K_d of the pitch PID, on q − q_d (N m s/rad), >= 0.
+    Ki_theta : float
+        Integral gain K_i of the pitch PID (N m/(rad s)), >= 0.
+    Kp_u : float
+        Proportional gain K_p,u of the surge PI (N s/m), >= 0.
+    Ki_u : float
+        Integral gain K_i,u of the surge PI (N/m), >= 0.
+    Kp_phi : float
+        Proportional gain K_p,φ of the roll PD (N m/rad), >= 0.
+    Kd_phi : float
+        Derivative gain K_d,φ of the roll PD (N m s/rad), >= 0.
     """
 
     T_yaw: float = param(5.0, gt=0, unit="s", doc="Nomoto time constant T = m66/d66")
@@ -111,6 +148,7 @@ class AutopilotParams:
         Parameters
         ----------
         vehicle : VehicleParams
+            The vehicle whose inertia M = M_RB + M_A and linear damping D_l set the gains.
         speed : float
             Design speed U (m/s) of the Munk term.
         omega_theta, zeta_theta : float
@@ -125,6 +163,7 @@ class AutopilotParams:
         Returns
         -------
         AutopilotParams
+            The derived gains, with ``overrides`` applied.
 
         Raises
         ------

@@ -368,5 +368,16 @@ def table_track(T, o, n, closed, P, window, s_out, d_out):  # type: ignore[no-un
 
 
 def flat(table: NDArray[np.float64]) -> NDArray[np.float64]:
-    """A (N, 7) table as the contiguous flat float array the kernels read (offset 0)."""
+    """A (N, 7) table as the contiguous flat float array the kernels read (offset 0).
+
+    Parameters
+    ----------
+    table : ndarray, shape (N, 7)
+        Knots ``[s, x, y, z, tx, ty, tz]`` (m, unit tangent), one per row.
+
+    Returns
+    -------
+    ndarray, shape (7 N,)
+        The knots row after row, float64 and C-contiguous (a view where ``table`` already is).
+    """
     return np.ascontiguousarray(table, dtype=np.float64).reshape(-1)

@@ -99,6 +99,8 @@ def param(
     Returns
     -------
     dataclasses.Field
+        A field with ``default`` whose metadata carries the :class:`Param` (read back by
+        :func:`spec_of`).
     """
     meta = {
         _KEY: Param(
@@ -119,21 +121,25 @@ def param(
 
 
 def group(cls: type, *, optional: bool = False, default_none: bool = False, doc: str = "") -> Any:
-    """A dataclass field holding a nested parameter object.
+    """A dataclass field holding a nested parameter object of the class ``cls``.
+
+    ``cls`` (the first argument, a type) is the nested parameter class; its defaults give the
+    default object.
 
     Parameters
     ----------
-    cls : type
-        The nested parameter class (its defaults give the default object).
     optional : bool
         Whether the field may be None (switched off).
     default_none : bool
         Whether the default is None (off) rather than ``cls()``.
     doc : str
+        One line for the schema and the docs (:attr:`Param.doc`).
 
     Returns
     -------
     dataclasses.Field
+        A field whose default is ``cls()`` (or None with ``default_none``) and whose metadata
+        carries a :class:`Param` with ``nested=cls``.
     """
     meta = {_KEY: Param(doc=doc, nested=cls, optional=optional)}
     if default_none:
@@ -179,11 +185,15 @@ def check_value(name: str, value: Any, p: Param) -> float | tuple[float, ...] | 
     name : str
         Field name for the message.
     value : float or sequence
+        The value given: a number, or for a vector ``p.size`` numbers (one is broadcast).
     p : Param
+        The declaration the value is checked against.
 
     Returns
     -------
-    float or tuple of float
+    float or tuple of float or None
+        The value as a float, or a tuple of ``p.size`` floats for a vector; None for an
+        optional parameter given as None.
 
     Raises
     ------
@@ -237,6 +247,8 @@ def check_fields(obj: Any) -> None:
     Parameters
     ----------
     obj : dataclass instance
+        A frozen parameter dataclass whose fields were declared with :func:`param` or
+        :func:`group`.
     """
     for f in dataclasses.fields(obj):
         p = spec_of(f)
@@ -265,15 +277,13 @@ def check_fields(obj: Any) -> None:
 def row_fields(cls: type) -> list[tuple[str, int]]:
     """The row sections of a parameter class: ``NAME`` per field (size), groups flattened.
 
-    An optional group adds a presence flag ``<GROUP>_ON`` before its fields.
-
-    Parameters
-    ----------
-    cls : dataclass type
+    ``cls`` (a dataclass type) is the parameter class. An optional group adds a presence flag
+    ``<GROUP>_ON`` before its fields; fields declared with ``row=False`` are left out.
 
     Returns
     -------
     list of (str, int)
+        Section name (the field name upper-cased) and size, in declaration order.
     """
     out: list[tuple[str, int]] = []
     for f in dataclasses.fields(cls):
@@ -300,9 +310,11 @@ def pack_fields(obj: Any, layout: Any, row: NDArray[np.float64]) -> None:
     Parameters
     ----------
     obj : dataclass instance
+        A parameter object whose fields were declared with :func:`param` or :func:`group`.
     layout : Layout
         A layout that contains :func:`row_fields` of ``type(obj)``.
     row : ndarray
+        The parameter row written in place (float64, at least ``layout.size`` long).
     """
     for f in dataclasses.fields(obj):
         p = spec_of(f)

@@ -237,6 +237,7 @@ def pack(params: GvfParams, sigma: float, gamma: ArrayLike) -> Array:
     Parameters
     ----------
     params : GvfParams
+        The GVF gains and the autopilot gains.
     sigma : float
         The path's direction σ (±1).
     gamma : array_like, shape (6,)
@@ -245,6 +246,7 @@ def pack(params: GvfParams, sigma: float, gamma: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (ROW.size,)
+        The declared fields, Γ and σ in their sections of :data:`ROW`.
     """
     P = ROW.zeros()
     pack_fields(params, ROW, P)

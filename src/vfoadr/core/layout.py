@@ -57,25 +57,76 @@ class Layout:
         return self.size
 
     def slice(self, name: str) -> slice:
-        """The slice of section ``name``."""
+        """The slice of section ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A section name of the layout.
+
+        Returns
+        -------
+        slice
+            ``slice(offset, offset + size)`` of the section in the row.
+
+        Raises
+        ------
+        KeyError
+            For a name the layout does not have.
+        """
         o = self._offsets[name]
         return slice(o, o + self.sizes[name])
 
     def zeros(self) -> NDArray[np.float64]:
-        """A zero row."""
+        """A zero row.
+
+        Returns
+        -------
+        ndarray, shape (size,)
+            A new float64 row of zeros.
+        """
         return np.zeros(self.size)
 
     def put(self, row: NDArray[np.float64], name: str, value: ArrayLike) -> None:
-        """Write ``value`` (flattened, of the section's size) into section ``name`` of ``row``."""
+        """Write ``value`` (flattened, of the section's size) into section ``name`` of ``row``.
+
+        Parameters
+        ----------
+        row : ndarray
+            The row, written in place.
+        name : str
+            A section name of the layout.
+        value : array_like
+            The section's values, flattened; a single value fills a vector section.
+        """
         v = np.asarray(value, dtype=float).reshape(-1)
         if v.size == 1 and self.sizes[name] > 1:
             v = np.full(self.sizes[name], float(v[0]))
         row[self.slice(name)] = v
 
     def get(self, row: NDArray[np.float64], name: str) -> NDArray[np.float64]:
-        """Section ``name`` of ``row`` (a view)."""
+        """Section ``name`` of ``row`` (a view).
+
+        Parameters
+        ----------
+        row : ndarray
+            A row, or an array of rows along its last axis.
+        name : str
+            A section name of the layout.
+
+        Returns
+        -------
+        ndarray
+            A view of the section's entries along the last axis.
+        """
         return row[..., self.slice(name)]
 
     def describe(self) -> dict[str, tuple[int, int]]:
-        """Name → (offset, size) of every section."""
+        """Name → (offset, size) of every section.
+
+        Returns
+        -------
+        dict of str to (int, int)
+            Offset and size of each section, in order.
+        """
         return {n: (self._offsets[n], s) for n, s in self.fields}

@@ -82,5 +82,11 @@ def raw_block(channel: str) -> int:
     Returns
     -------
     int
+        ``RAW + i RAW_SIZE`` for the i-th entry of :data:`RAW_CHANNELS`.
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`RAW_CHANNELS`.
     """
     return RAW + RAW_CHANNELS.index(channel) * RAW_SIZE

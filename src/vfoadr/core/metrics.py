@@ -84,12 +84,19 @@ def pack(windows: Any, t_off: float) -> NDArray[np.float64]:
     Parameters
     ----------
     windows : Windows
+        1 to :data:`MAX_WINDOWS` averaging windows ``(t1, t2]`` and the sup window (s).
     t_off : float
         Freezes are counted separately after this time (s).
 
     Returns
     -------
     ndarray, shape (ROW.size,)
+        The window count, the windows' bounds, the sup window and ``t_off``.
+
+    Raises
+    ------
+    ParameterError
+        For no averaging window or more than :data:`MAX_WINDOWS`.
     """
     P = ROW.zeros()
     avg = [(float(a), float(b)) for a, b in windows.averages]
@@ -109,7 +116,18 @@ def pack(windows: Any, t_off: float) -> NDArray[np.float64]:
 
 
 def window_label(t1: float, t2: float) -> str:
-    """Label ``"(t1, t2]"`` of an averaging window."""
+    """Label ``"(t1, t2]"`` of an averaging window.
+
+    Parameters
+    ----------
+    t1, t2 : float
+        Start (excluded) and end (included) of the window (s).
+
+    Returns
+    -------
+    str
+        ``"(t1, t2]"`` with both times in ``%g`` format, e.g. ``"(40, 50]"``.
+    """
     return f"({t1:g}, {t2:g}]"
 
 
@@ -119,11 +137,16 @@ def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
     Parameters
     ----------
     m : ndarray, shape (ACC.size,)
+        The accumulator of a run: per window 7 sums and a count, 2 sups, 2 freeze counts.
     windows : Windows
+        The windows the accumulator was packed with (:func:`pack`).
 
     Returns
     -------
     dict
+        ``window_means`` (per window label, the mean of each of :data:`LABELS`), ``sup``
+        (``e_2pi``, ``e_p`` and its ``window`` label), ``freeze_count`` and
+        ``freeze_after_t_off``.
     """
     means = {}
     for wi, (t1, t2) in enumerate(windows.averages):

@@ -757,6 +757,7 @@ def pack(navigation: Any = None) -> NDArray[np.float64]:
     Returns
     -------
     ndarray, shape (ROW.size,)
+        The filter's settings in their sections of :data:`ROW`.
 
     Raises
     ------

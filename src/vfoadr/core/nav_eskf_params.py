@@ -114,7 +114,18 @@ class NavFilter:
             )
 
     def with_(self, **changes: Any) -> NavFilter:
-        """A copy with some fields replaced (validated again)."""
+        """A copy with some fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field names of :class:`NavFilter` and their new values.
+
+        Returns
+        -------
+        NavFilter
+            The copy, checked by its own ``__post_init__``.
+        """
         return dataclasses.replace(self, **changes)
 
     @classmethod
@@ -203,7 +214,9 @@ def check_suite(nav: NavFilter, suite: Any) -> None:
     Parameters
     ----------
     nav : NavFilter
+        The filter's settings (its step ``h`` and gravity ``g`` are compared with the suite's).
     suite : SensorSuite or None
+        The sensor suite the filter would fuse; None is refused.
 
     Raises
     ------

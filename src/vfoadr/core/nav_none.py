@@ -73,6 +73,12 @@ def pack(navigation: Any = None) -> NDArray[np.float64]:
     Returns
     -------
     ndarray, shape (ROW.size,)
+        Zeros.
+
+    Raises
+    ------
+    ParameterError
+        For anything but None.
     """
     if navigation is not None:
         from ..errors import ParameterError

@@ -43,11 +43,14 @@ def extend(name: str, fields: Sequence[tuple[str, int]]) -> Layout:
     Parameters
     ----------
     name : str
+        Name of the layout (of the controller's output).
     fields : sequence of (str, int)
+        The controller's own sections after the common head: names (upper case) and sizes.
 
     Returns
     -------
     Layout
+        The sections ``U``, ``NU_C``, ``E_P``, ``E_O``, ``E_AUX``, ``FLAGS``, then ``fields``.
     """
     return Layout(name, list(COMMON_FIELDS) + list(fields))
 

@@ -358,13 +358,22 @@ def pack(
         The hull (its ``gamma`` is what the controller assumes; the plant applies τ whole) and
         ``vehicle.actuators`` (:class:`~vfoadr.vehicles.actuated.RemusActuators`).
     env : Environment, optional
+        Current and external wrench, as :func:`vfoadr.core.rigid_body.pack` (None: none).
     h, t_final : float
         As :func:`vfoadr.core.rigid_body.pack`.
 
     Returns
     -------
     row : ndarray, shape (ROW.size,)
+        The rigid body's row, then Γ = 1 (the plant applies τ whole) and the propeller, fin
+        and propeller-schedule constants of ``vehicle.actuators``.
     grid : ndarray, shape (n, 6)
+        Sampled current, as :func:`vfoadr.core.rigid_body.pack`.
+
+    Raises
+    ------
+    ParameterError
+        For a vehicle without ``actuators``.
     """
     from ..errors import ParameterError
 

@@ -449,6 +449,7 @@ def pack(
     Parameters
     ----------
     vehicle : VehicleParams
+        The vehicle: inertia, damping, restoring terms, Γ, cross-flow and lift/drag models.
     env : Environment, optional
         Constant, Gauss-Markov or time-function current; constant wrench. A wrench that is a
         user function is written into the row by the caller at every step.
@@ -460,8 +461,17 @@ def pack(
     Returns
     -------
     row : ndarray, shape (ROW.size,)
+        The vehicle's matrices and constants, the current's kind and constant velocity, and the
+        wrench flag and constant wrench, in their sections of :data:`ROW`.
     grid : ndarray, shape (n, 6)
-        Sampled current (one zero row when unused).
+        Sampled current (one zero row when unused): a Gauss-Markov current's velocity (m/s)
+        in columns 0 to 2 at its grid step, or a function's velocity (m/s) and acceleration
+        (m/s²) at every h/2 up to ``t_final``.
+
+    Raises
+    ------
+    ParameterError
+        For a current function that returns a non-finite value.
     """
     from ..environment import ConstantCurrent, ConstantWrench, GaussMarkovCurrent
 

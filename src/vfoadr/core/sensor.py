@@ -100,10 +100,13 @@ def pack(measurement: Any) -> NDArray[np.float64]:
     Parameters
     ----------
     measurement : MeasurementNoise or None
+        White noise, bias, seed and yaw wrapping of η; None: exact measurement.
 
     Returns
     -------
     ndarray, shape (ROW.size,)
+        The noise flag, standard deviations, bias, seed and wrap flag in their sections of
+        :data:`ROW` (zeros for None).
     """
     P = ROW.zeros()
     if measurement is not None:

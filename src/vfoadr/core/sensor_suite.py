@@ -322,6 +322,7 @@ def pack(measurement: Any) -> NDArray[np.float64]:
     Returns
     -------
     ndarray, shape (ROW.size,)
+        Every channel's settings in its sections of :data:`ROW`, with its on flag.
 
     Raises
     ------

@@ -199,12 +199,30 @@ class SensorSuite:
             raise ParameterError("wrap_yaw", f"must be true or false, got {self.wrap_yaw!r}")
 
     def channels(self) -> dict[str, SensorChannel]:
-        """The :class:`SensorChannel` channels that are on, by name, in the order they are applied
-        (the IMU is :attr:`imu`)."""
+        """The :class:`SensorChannel` channels that are on, by name, in the order applied.
+
+        Returns
+        -------
+        dict of str to SensorChannel
+            The channels of :data:`CHANNELS` that are not None, in that order (the IMU is
+            :attr:`imu`, not among them).
+        """
         return {c: getattr(self, c) for c in CHANNELS if getattr(self, c) is not None}
 
     def with_(self, **changes: object) -> SensorSuite:
-        """A copy with some fields replaced (validated again)."""
+        """A copy with some fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field names of :class:`SensorSuite` and their new values (a channel, or None to
+            switch it off).
+
+        Returns
+        -------
+        SensorSuite
+            The copy, checked by its own ``__post_init__``.
+        """
         kw = {f.name: getattr(self, f.name) for f in fields(self)}
         kw.update(changes)
         return SensorSuite(**kw)  # type: ignore[arg-type]

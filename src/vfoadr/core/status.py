@@ -74,6 +74,8 @@ def stop_message(cause: str, t: float) -> str:
     Returns
     -------
     str
+        One line naming the cause and the time of the stop (and, for a known cause, what it
+        means).
     """
     if cause == "pitch-singularity":
         return (

@@ -271,6 +271,12 @@ class ControllerParams:
         Returns
         -------
         ControllerParams
+            The copy, checked by its own ``__post_init__``.
+
+        Raises
+        ------
+        ParameterError
+            For an unknown field name or an invalid value.
         """
         names = {f.name for f in dataclasses.fields(self) if f.init}
         unknown = set(changes) - names
@@ -302,6 +308,7 @@ def pack_params(params: ControllerParams, sigma: float, gamma: ArrayLike) -> Arr
     Parameters
     ----------
     params : ControllerParams
+        The VFO-ADR parameters.
     sigma : float
         The path's direction σ (±1).
     gamma : array_like, shape (6,)
@@ -310,6 +317,13 @@ def pack_params(params: ControllerParams, sigma: float, gamma: ArrayLike) -> Arr
     Returns
     -------
     ndarray, shape (ROW.size,)
+        The declared fields, Γ, σ and the ESO gains L1, L2, L3 in their sections of
+        :data:`ROW`.
+
+    Raises
+    ------
+    ParameterError
+        When the packed row is not finite.
     """
     P = ROW.zeros()
     pack_fields(params, ROW, P)
