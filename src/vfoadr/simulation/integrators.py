@@ -46,11 +46,13 @@ class Plant:
     Parameters
     ----------
     vehicle : VehicleParams
+        The vehicle (packed by :func:`vfoadr.core.rigid_body.pack`).
     env : Environment, optional
+        Current and external wrench (None: still water, no wrench).
     h : float
-        Step, for sampling a current given as a function of time at the RK4 stage times.
+        Step (s), for sampling a current given as a function of time at the RK4 stage times.
     t_final : float
-        Horizon of that sampling.
+        Horizon of that sampling (s).
     """
 
     def __init__(
@@ -68,20 +70,57 @@ class Plant:
         self._u = np.zeros(rigid_body.NU)
 
     def hold(self, t: float, x: Array) -> None:
-        """Sample a user wrench at (t, η, ν) and hold it until the next call."""
+        """Sample a user wrench at (t, η, ν) and hold it until the next call.
+
+        Does nothing for no wrench or a constant one.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        x : ndarray, shape (12,)
+            Plant state [η, ν] (m, rad, m/s, rad/s).
+        """
         if self._wrench is not None:
             w = np.asarray(self._wrench(t, x[:6].copy(), x[6:12].copy()), dtype=float)
             self.row[rigid_body.ROW.slice("WRENCH")] = w.reshape(6)
 
     def rhs(self, t: float, x: ArrayLike, tau: ArrayLike) -> Array:
-        """ẋ = [η̇, ν̇] at (t, x) with the command τ (Γ applied by the plant)."""
+        """ẋ = [η̇, ν̇] at (t, x) with the command τ (Γ applied by the plant).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        x : array_like, shape (12,)
+            Plant state [η, ν] (m, rad, m/s, rad/s).
+        tau : array_like, shape (6,)
+            Commanded generalised force τ (N, N m).
+
+        Returns
+        -------
+        ndarray, shape (12,)
+            The derivative [η̇, ν̇] (a new array).
+        """
         xx = np.ascontiguousarray(x, dtype=float)
         self._u[:] = tau
         rigid_body.rhs(self.row, self.grid, float(t), xx, 0, self._u, self._dx, 0, self._dx)
         return self._dx.copy()
 
     def step(self, t: float, x: Array, tau: ArrayLike, h: float) -> None:
-        """Advance x from t to t + h in place (RK4, τ held)."""
+        """Advance x from t to t + h in place (RK4, τ held).
+
+        Parameters
+        ----------
+        t : float
+            Time at the start of the step (s).
+        x : ndarray, shape (12,)
+            Plant state [η, ν], overwritten with the state at t + h.
+        tau : array_like, shape (6,)
+            Generalised force τ held over the step (N, N m).
+        h : float
+            Step (s).
+        """
         from ..core.loop import rk4_step
 
         self._u[:] = tau
@@ -111,6 +150,7 @@ def plant_rhs(
     Returns
     -------
     ndarray, shape (12,)
+        The derivative ẋ = [η̇, ν̇].
     """
     plant = Plant(params, _at_time(env, t))
     plant.hold(t, np.asarray(x, dtype=float))
@@ -199,14 +239,17 @@ def check_decimation(decimation: Any) -> int:
     Parameters
     ----------
     decimation : int
+        Log every n-th sample; a bool or a non-integer is refused.
 
     Returns
     -------
     int
+        ``decimation`` as a Python int.
 
     Raises
     ------
     ParameterError
+        For anything but an integer >= 1.
     """
     if isinstance(decimation, bool) or not isinstance(decimation, int | np.integer):
         raise ParameterError("decimation", f"must be an integer >= 1, got {decimation!r}")
@@ -228,10 +271,13 @@ def step_count(t_final: float, h: float) -> int:
     Returns
     -------
     int
+        ``round(t_final / h)``.
 
     Raises
     ------
     ParameterError
+        For a step or horizon out of range, too many steps (2⁶² or more), or a horizon that
+        is not a whole number of steps (to 1e-9 relative).
     """
     if not (math.isfinite(h) and h > 0):
         raise ParameterError("h", f"step must be > 0 s, got {h!r}")

@@ -118,7 +118,18 @@ class OutputFormatError(VfoadrError):
 
 
 def ros2_type(name: str) -> str:
-    """The ROS 2 type name ``pkg/msg/Name`` of ``pkg/Name`` (rosbag2's schema names)."""
+    """The ROS 2 type name ``pkg/msg/Name`` of ``pkg/Name`` (rosbag2's schema names).
+
+    Parameters
+    ----------
+    name : str
+        A message type ``pkg/Name``, e.g. ``"geometry_msgs/PoseStamped"``.
+
+    Returns
+    -------
+    str
+        ``pkg/msg/Name``, e.g. ``"geometry_msgs/msg/PoseStamped"``.
+    """
     pkg, _, base = name.partition("/")
     return f"{pkg}/msg/{base}"
 
@@ -165,7 +176,24 @@ def _deps(name: str, seen: list[str]) -> None:
 
 
 def msgdef(name: str) -> str:
-    """The full ROS 2 message definition of ``name`` (with its dependencies), as in bags."""
+    """The full ROS 2 message definition of ``name`` (with its dependencies), as in bags.
+
+    Parameters
+    ----------
+    name : str
+        A message type ``pkg/Name`` of :data:`MSGDEFS`.
+
+    Returns
+    -------
+    str
+        Its definition, then each type it uses after a separator line and ``MSG: pkg/Name``,
+        ending with a newline.
+
+    Raises
+    ------
+    KeyError
+        For a type not in :data:`MSGDEFS`.
+    """
     deps: list[str] = []
     _deps(name, deps)
     parts = [MSGDEFS[name]] + [f"{_SEP}\nMSG: {d}\n{MSGDEFS[d]}" for d in deps]
@@ -313,7 +341,15 @@ class McapLog:
         )
 
     def path_points(self, points: ArrayLike, ns: int = 0) -> None:
-        """The reference path (NED points (N, 3)) on ``/vfoadr/path``."""
+        """The reference path (NED points (N, 3)) on ``/vfoadr/path``.
+
+        Parameters
+        ----------
+        points : array_like, shape (N, 3)
+            Points of the path in {G}, north-east-down (m); written in the log's frames.
+        ns : int
+            Log time and header stamp of the message (ns).
+        """
         fr = self.frames
         hdr = {"stamp": _time(ns), "frame_id": fr.world_frame}
         poses = []
@@ -410,7 +446,15 @@ class McapLog:
                 )
 
     def close(self, ok: bool = True) -> None:
-        """Finish the file and move it into place (``ok=False``: discard it)."""
+        """Finish the file and move it into place (``ok=False``: discard it).
+
+        A second call does nothing.
+
+        Parameters
+        ----------
+        ok : bool
+            True (default): the file replaces ``path``; False: the temporary file is removed.
+        """
         if self._closed:
             return
         self._closed = True
@@ -440,12 +484,15 @@ def reference_points(built: Any, travelled: float | None = None) -> Array:
     Parameters
     ----------
     built : BuiltScenario
+        The built scenario; its path is traced from the initial position ``eta0[:3]``.
     travelled : float, optional
-        Distance the vehicle travelled (default: u_d × horizon).
+        Distance the vehicle travelled (m; default: u_d × horizon).
 
     Returns
     -------
-    ndarray
+    ndarray, shape (N, 3)
+        Points along 1.2 × travelled + 0.5 m of the path (at least 1 m, at most about 2000
+        points); empty (0, 3) when the path cannot be traced from there.
     """
     if travelled is None:
         travelled = abs(float(getattr(built.params, "u_d", 0.1))) * float(built.t_final)
@@ -471,13 +518,16 @@ def write_result_mcap(
     result : SimulationResult
         Needs ``eta``; ``nu`` and every other signal go out too.
     path : path-like
+        The ``.mcap`` file (written beside it, then moved into place).
     reference : array_like (N, 3), optional
         Reference path points (NED) for ``/vfoadr/path``.
     frames : Frames, optional
+        Frames of the geometric messages (default ROS ENU/FLU, ``map``/``base_link``).
 
     Returns
     -------
     Path
+        ``path``.
     """
     _write_log(result, path, reference, frames)
     return Path(path)
@@ -526,6 +576,7 @@ def write_rosbag2(
     Parameters
     ----------
     result : SimulationResult
+        Needs ``eta``; ``nu`` and every other signal go out too.
     folder : path-like
         The bag folder; it must not exist (as ``ros2 bag record`` refuses one that does).
     reference, frames
@@ -562,10 +613,13 @@ def read_mcap_signals(path: str | os.PathLike[str]) -> dict[str, tuple[Array, Ar
     Parameters
     ----------
     path : path-like
+        An MCAP file (as :func:`write_result_mcap` writes).
 
     Returns
     -------
-    dict
+    dict of str to (ndarray, ndarray)
+        Per signal (the topic without ``/vfoadr/signals/``): log times (s), shape (n,), and
+        values, shape (n, components).
     """
     require_mcap()
     from mcap.reader import make_reader
@@ -590,6 +644,7 @@ def write_run_mcap(run: Any, path: str | os.PathLike[str], *, bag: bool = False)
     Parameters
     ----------
     run : ScenarioRun
+        The run; its built scenario gives the reference path over the distance travelled.
     path : path-like
         The ``.mcap`` file, or with ``bag`` the rosbag2 bag folder (:func:`write_rosbag2`).
     bag : bool
@@ -598,6 +653,7 @@ def write_run_mcap(run: Any, path: str | os.PathLike[str], *, bag: bool = False)
     Returns
     -------
     Path
+        The file or the bag folder written.
     """
     p = np.asarray(run.result["eta"])[:, :3]
     travelled = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))) if len(p) > 1 else 0.0

@@ -98,10 +98,13 @@ class Windows:
         t_final : float
             Horizon T (s); 100 s gives the paper's (40, 50], (90, 100], [90, 100].
         t_off : float, optional
+            Remark-8 freezes are counted separately after this time (s); None (default): after
+            the controller's own ``t_off``.
 
         Returns
         -------
         Windows
+            Averages (0.4 T, 0.5 T] and (0.9 T, T], sup window [0.9 T, T].
         """
         T = float(t_final)
         return cls(((0.4 * T, 0.5 * T), (0.9 * T, T)), (0.9 * T, T), t_off)
@@ -112,10 +115,12 @@ class Windows:
         Parameters
         ----------
         t_final : float
+            Horizon (s).
 
         Raises
         ------
         ParameterError
+            Naming the first window with t1 < 0 or t2 <= t1, or that ends after ``t_final``.
         """
         named = [(f"windows.averages[{i}]", w) for i, w in enumerate(self.averages)]
         for name, (t1, t2) in [*named, ("windows.sup", self.sup)]:
@@ -145,6 +150,8 @@ def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> 
     Returns
     -------
     dict
+        As :func:`vfoadr.core.metrics.decode`: ``window_means``, ``sup``, ``freeze_count`` and
+        ``freeze_after_t_off``.
     """
     from ..core import metrics as core
     from ..core.outputs import COMMON
@@ -175,5 +182,6 @@ def distance_to_path(result: SimulationResult, path: Any) -> Array:
     Returns
     -------
     ndarray, shape (N,)
+        Distance of each logged position ``eta[:, :3]`` to the path (m).
     """
     return np.asarray(path.distance_many(result["eta"][:, :3]), dtype=float)

@@ -69,6 +69,7 @@ def twin_for_result(
     Returns
     -------
     ParametricTwin
+        The traced arc-length table of the path around the run, knots ``ds`` apart.
 
     Raises
     ------

@@ -153,6 +153,14 @@ class SimulationResult:
         Returns
         -------
         ndarray, shape (N,)
+            The component's column over the N logged samples (a view).
+
+        Raises
+        ------
+        KeyError
+            For an unknown signal.
+        ValueError
+            For a component label the signal does not have.
         """
         spec = self.specs[name]
         return self.signals[name][:, spec.components.index(component)]
@@ -171,6 +179,13 @@ class SimulationResult:
         Returns
         -------
         xarray.Dataset
+            The signals on the ``time`` coordinate (s), with the result's metadata as
+            attributes.
+
+        Raises
+        ------
+        ValueError
+            For a ``layout`` other than ``"signals"`` or ``"cf"``.
         """
         import xarray as xr
 
@@ -297,6 +312,7 @@ class SimulationResult:
         Parameters
         ----------
         ds : xarray.Dataset
+            A dataset in either layout, with a ``time`` coordinate (s).
 
         Returns
         -------
@@ -374,6 +390,7 @@ class SimulationResult:
         Parameters
         ----------
         path : path-like
+            A NetCDF file written by :meth:`to_netcdf`.
 
         Returns
         -------
@@ -426,7 +443,18 @@ class Recorder:
         self.count = 0
 
     def wants(self, k: int) -> bool:
-        """Whether sample ``k`` is kept."""
+        """Whether sample ``k`` is kept.
+
+        Parameters
+        ----------
+        k : int
+            Sample index, 0 at the start of the run.
+
+        Returns
+        -------
+        bool
+            True when ``k`` is a multiple of the decimation.
+        """
         return k % self.decimation == 0
 
     def record(self, t: float, values: Mapping[str, Any]) -> None:

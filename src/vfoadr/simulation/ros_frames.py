@@ -56,10 +56,12 @@ def quaternion_multiply(a: ArrayLike, b: ArrayLike) -> Array:
     Parameters
     ----------
     a, b : array_like, shape (4,)
+        Quaternions (x, y, z, w), left and right factor.
 
     Returns
     -------
     ndarray, shape (4,)
+        The product (x, y, z, w); a unit quaternion when both factors are.
     """
     ax, ay, az, aw = np.asarray(a, dtype=float)
     bx, by, bz, bw = np.asarray(b, dtype=float)
@@ -84,6 +86,7 @@ def quaternion_from_euler(phi: float, theta: float, psi: float) -> Array:
     Returns
     -------
     ndarray, shape (4,)
+        The unit quaternion (x, y, z, w) of the same rotation (w may be negative).
     """
     cr, sr = math.cos(0.5 * phi), math.sin(0.5 * phi)
     cp, sp = math.cos(0.5 * theta), math.sin(0.5 * theta)
@@ -149,10 +152,12 @@ def world_swap(p: ArrayLike) -> Array:
     Parameters
     ----------
     p : array_like, shape (3,)
+        A vector in the world frame, ENU or NED.
 
     Returns
     -------
     ndarray, shape (3,)
+        The same vector in the other convention, (y, x, −z).
     """
     x, y, z = np.asarray(p, dtype=float).reshape(3)
     return np.array([y, x, -z])
@@ -169,6 +174,7 @@ def body_flip(v: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (6,)
+        A copy with entries 1, 2, 4 and 5 negated.
     """
     a = np.array(v, dtype=float).reshape(6)
     a[[1, 2, 4, 5]] *= -1.0
@@ -212,12 +218,14 @@ class Frames:
         Parameters
         ----------
         position : array_like, shape (3,)
+            Position in the message's world frame (m; ENU for ``enu``, NED for ``ned``).
         orientation : array_like, shape (4,)
             Quaternion (x, y, z, w).
 
         Returns
         -------
         ndarray, shape (6,)
+            η = [x, y, z, φ, θ, ψ] in NED (m) with ZYX Euler angles of the FRD body (rad).
         """
         p = np.asarray(position, dtype=float).reshape(3)
         q = np.asarray(orientation, dtype=float).reshape(4)
@@ -231,12 +239,14 @@ class Frames:
         Parameters
         ----------
         eta : array_like, shape (6,)
+            vfoadr's η = [x, y, z, φ, θ, ψ] (NED, m; ZYX Euler angles, rad).
 
         Returns
         -------
         position : ndarray, shape (3,)
+            Position in the message's world frame (m).
         orientation : ndarray, shape (4,)
-            With w ≥ 0.
+            Quaternion (x, y, z, w) of the message's body frame, with w ≥ 0.
         """
         e = np.asarray(eta, dtype=float).reshape(6)
         p, q = e[:3].copy(), quaternion_from_euler(e[3], e[4], e[5])
@@ -245,9 +255,31 @@ class Frames:
         return p, (q if q[3] >= 0.0 else -q)
 
     def body_to_message(self, v: ArrayLike) -> Array:
-        """A body 6-vector (FRD) as the message carries it (FLU for ``enu``)."""
+        """A body 6-vector (FRD) as the message carries it (FLU for ``enu``).
+
+        Parameters
+        ----------
+        v : array_like, shape (6,)
+            A twist [linear (3), angular (3)] or wrench [force (3), torque (3)] in FRD.
+
+        Returns
+        -------
+        ndarray, shape (6,)
+            The vector in the message's body frame (a copy).
+        """
         return body_flip(v) if self.convention == "enu" else np.array(v, dtype=float).reshape(6)
 
     def body_from_message(self, v: ArrayLike) -> Array:
-        """A body 6-vector of a message as vfoadr's FRD."""
+        """A body 6-vector of a message as vfoadr's FRD.
+
+        Parameters
+        ----------
+        v : array_like, shape (6,)
+            A twist or wrench in the message's body frame (FLU for ``enu``).
+
+        Returns
+        -------
+        ndarray, shape (6,)
+            The vector in FRD (a copy).
+        """
         return self.body_to_message(v)
