@@ -123,7 +123,9 @@ def guidance_tuning(built: Any, twin: Any) -> dict[str, float]:
     Parameters
     ----------
     built : BuiltScenario
+        The scenario; its controller's desired speed ``u_d`` sets the look-ahead.
     twin : ParametricTwin
+        The parametric twin of the path; its curvature bounds the look-ahead.
 
     Returns
     -------
@@ -270,6 +272,7 @@ def baseline_names() -> tuple[str, ...]:
     Returns
     -------
     tuple of str
+        Every name :func:`get_baseline` accepts.
     """
     return tuple(BASELINES)
 
@@ -280,10 +283,12 @@ def get_baseline(name: str) -> Baseline:
     Parameters
     ----------
     name : str
+        One of :func:`baseline_names`.
 
     Returns
     -------
     Baseline
+        Its label, description and the function that makes its components.
 
     Raises
     ------
@@ -304,10 +309,12 @@ def parse_controllers(text: str | None) -> tuple[str, ...]:
     Parameters
     ----------
     text : str or None
+        Comma-separated names (spaces around them ignored), or None for all.
 
     Returns
     -------
     tuple of str
+        The names in the order given (every one of :func:`baseline_names` for None).
 
     Raises
     ------

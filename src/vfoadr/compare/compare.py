@@ -56,11 +56,13 @@ class ControllerRun:
     Attributes
     ----------
     name : str
+        The controller's name (:func:`vfoadr.compare.baselines.baseline_names`).
     result : SimulationResult
         Logged signals (partial when the run stopped).
     metrics : dict
         The common metrics (:data:`COLUMNS`).
     error : SimulationError or None
+        Why the run stopped early; None when it reached the horizon.
     """
 
     name: str
@@ -76,6 +78,7 @@ class Comparison:
     Attributes
     ----------
     built : BuiltScenario
+        The scenario every controller ran.
     twin : ParametricTwin
         The reference curve every distance is measured to.
     window : (float, float)
@@ -83,6 +86,7 @@ class Comparison:
     threshold : float
         Distance below which a run counts as converged (m).
     runs : list of ControllerRun
+        One per controller, in the order run.
     """
 
     built: Any
@@ -97,6 +101,8 @@ class Comparison:
         Returns
         -------
         pandas.DataFrame
+            One row per run, in order, one column per key of :data:`COLUMNS` (None where a
+            metric is missing).
         """
         import pandas as pd
 
@@ -108,6 +114,9 @@ class Comparison:
         Returns
         -------
         str
+            A header row, a separator and one row per controller, ending with a newline;
+            numbers to 4 decimals (or 3 significant digits below 1e-3), ``never`` for a run
+            that did not converge.
         """
         head = [f"{lab} ({u})" if u else lab for lab, u, _ in COLUMNS.values()]
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -121,6 +130,8 @@ class Comparison:
         Returns
         -------
         str
+            Left-aligned columns under a header and a dashed rule, ending with a newline; cells
+            as in :meth:`markdown`.
         """
         head = [lab for lab, _, _ in COLUMNS.values()]
         rows = [[_cell(r.metrics.get(k), k) for k in COLUMNS] for r in self.runs]
@@ -154,6 +165,7 @@ def reference_twin(built: Any, *, ds: float | None = None, length: float | None 
     Parameters
     ----------
     built : BuiltScenario
+        The scenario: its path, initial position, desired speed ``u_d`` and horizon.
     ds : float, optional
         Knot spacing (m); default length / 2000, at most 0.05 m per unit of the radius of
         the trace's scale (see :func:`vfoadr.paths.twin.trace_twin`).
@@ -163,6 +175,7 @@ def reference_twin(built: Any, *, ds: float | None = None, length: float | None 
     Returns
     -------
     ParametricTwin
+        The traced twin, starting at the projection of ``eta0[:3]``.
     """
     from ..paths.twin import trace_twin
 
@@ -356,6 +369,7 @@ class StudyComparison:
     name : str
         The study's name.
     controllers : tuple of str
+        The controllers compared, in order.
     rows : pandas.DataFrame
         One row per (run, controller): ``run``, ``controller`` and the :data:`COLUMNS`.
     """
@@ -371,6 +385,10 @@ class StudyComparison:
         Returns
         -------
         pandas.DataFrame
+            One row per controller: ``controller``, ``runs``, ``stopped``,
+            ``dist_mean_median`` and ``dist_mean_p95`` (m), ``tau_mean_median`` (N, N m) and
+            ``t_conv_median`` (s), the statistics over the runs that completed (NaN when none
+            did).
         """
         import pandas as pd
 
@@ -402,6 +420,7 @@ class StudyComparison:
         Returns
         -------
         str
+            The :meth:`summary` table, units in the header, ending with a newline.
         """
         s = self.summary()
         head = [
@@ -453,6 +472,8 @@ def compare_study(
     Returns
     -------
     StudyComparison
+        The study's name, the controllers and one row per (run, controller) with the common
+        metrics.
     """
     import pandas as pd
 
@@ -529,7 +550,9 @@ def write_comparison(
     Parameters
     ----------
     cmp : Comparison
+        The comparison to write.
     outdir : path-like
+        The output folder (created, or replaced when vfoadr wrote it).
     figures : bool
         Also draw the overlay figures.
     study : StudyComparison, optional

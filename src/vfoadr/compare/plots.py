@@ -66,10 +66,12 @@ def plot_paths(cmp: Comparison) -> Figure:
     Parameters
     ----------
     cmp : Comparison
+        The runs of the controllers on one scenario.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The figure (one 3-D axes; −z drawn upwards, a dot at each start).
     """
     fig = _figure(7.5, 6.0)
     ax: Any = fig.add_subplot(projection="3d")
@@ -133,10 +135,13 @@ def plot_distance(cmp: Comparison) -> Figure:
     Parameters
     ----------
     cmp : Comparison
+        The runs of the controllers on one scenario.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The figure: the distance envelope of each run (m, log scale), the threshold and the
+        metric window shaded.
     """
     fig = _figure(8.0, 4.0)
     ax = fig.add_subplot()
@@ -177,10 +182,12 @@ def plot_commands(cmp: Comparison) -> Figure:
     Parameters
     ----------
     cmp : Comparison
+        The runs of the controllers on one scenario.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The figure: three panels over time, one curve per controller.
     """
     fig = _series_panels(cmp, "nu_c", [0, 4, 5], ["u_c [m/s]", "q_c [rad/s]", "r_c [rad/s]"])
     fig.suptitle(f"{cmp.built.scenario.name}: commanded velocities", fontsize=10)
@@ -193,10 +200,13 @@ def plot_controls(cmp: Comparison) -> Figure:
     Parameters
     ----------
     cmp : Comparison
+        The runs of the controllers on one scenario.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The figure: one panel over time per actuated axis (where Γ is non-zero), one curve
+        per controller.
     """
     gamma = np.asarray(cmp.built.vehicle.gamma)
     comps = [int(j) for j in np.flatnonzero(gamma)]
@@ -212,10 +222,13 @@ def plot_study(study: Any) -> Figure:
     Parameters
     ----------
     study : StudyComparison
+        Every controller over the runs of one study.
 
     Returns
     -------
     matplotlib.figure.Figure
+        The figure: two log-scale box plots (whiskers 5th to 95th percentile) per
+        controller, over the runs that completed.
     """
     from .baselines import get_baseline
 
@@ -246,12 +259,16 @@ def save_comparison_figures(
     Parameters
     ----------
     cmp : Comparison
+        The runs of the controllers on one scenario.
     outdir : path-like
+        The folder (created when missing).
     dpi : int
+        Resolution of the PNG files (dots per inch).
 
     Returns
     -------
     list of pathlib.Path
+        The files written, in the order of :data:`COMPARE_FIGURES`.
     """
     from ..simulation.results import atomic_write
 

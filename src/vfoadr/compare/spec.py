@@ -38,13 +38,33 @@ class ComparisonSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    name: PathName = "comparison"
-    description: str = ""
-    scenario: str
-    controllers: list[str] | None = None
-    threshold: float = Field(0.05, gt=0, le=1e6, allow_inf_nan=False)
-    set: dict[str, Any] = Field(default_factory=dict)
-    tuning: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    name: PathName = Field(
+        "comparison",
+        description="comparison name: 1 to 64 ASCII letters, digits, '.', '_' and '-', "
+        "starting with a letter or a digit",
+    )
+    description: str = Field("", description="free text about the comparison")
+    scenario: str = Field(
+        description="a built-in scenario name, or a .toml file name next to the comparison file"
+    )
+    controllers: list[str] | None = Field(
+        None, description="controllers to run, in table order (omitted: every controller)"
+    )
+    threshold: float = Field(
+        0.05,
+        gt=0,
+        le=1e6,
+        allow_inf_nan=False,
+        description="distance to the path below which a run counts as converged (m)",
+    )
+    set: dict[str, Any] = Field(
+        default_factory=dict,
+        description="overrides of the scenario by dotted key, as with --set",
+    )
+    tuning: dict[str, dict[str, Any]] = Field(
+        default_factory=dict,
+        description="per controller name, parameters replacing its tuning rule's",
+    )
 
     @field_validator("controllers")
     @classmethod
@@ -67,6 +87,7 @@ def builtin_comparisons() -> tuple[str, ...]:
     Returns
     -------
     tuple of str
+        The names, sorted, that :func:`load_comparison` accepts in place of a file.
     """
     root = resources.files("vfoadr.compare") / "builtin"
     return tuple(sorted(p.name[:-5] for p in root.iterdir() if p.name.endswith(".toml")))
@@ -90,6 +111,7 @@ def load_comparison(name: str) -> tuple[ComparisonSpec, str] | None:
     Parameters
     ----------
     name : str
+        A built-in comparison name, or a ``.toml`` file with a string ``scenario`` key.
 
     Returns
     -------
