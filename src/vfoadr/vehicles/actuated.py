@@ -138,6 +138,31 @@ class ActuatedVehicleParams(VehicleParams):
 
     Parameters
     ----------
+    name : str
+        Human-readable name.
+    M_RB : array_like, shape (6, 6)
+        Rigid-body mass matrix (symmetric positive definite).
+    M_A : array_like, shape (6, 6)
+        Added-mass matrix (symmetric positive semi-definite).
+    D_l : array_like, shape (6,) or (6, 6)
+        Linear damping (positive semi-definite); a 6-vector is the diagonal.
+    D_q : array_like, shape (6,)
+        Quadratic damping coefficients, D_q |ν_r| ν_r element-wise (>= 0).
+    W, B : float
+        Weight and buoyancy (N), >= 0.
+    r_g, r_b : array_like, shape (3,)
+        CG and CB in {B} (m).
+    gamma : array_like, shape (6,)
+        Diagonal of Γ (entries 0 or 1): the actuated axes the controller assumes.
+    crossflow : CrossFlowDrag or None
+        Optional strip-theory cross-flow drag.
+    description : str
+        Free text (source of the numbers, caveats).
+    D_l_fade : array_like, shape (6,)
+        Fading rates c_i >= 0 (s/m) of the rows of the linear damping, as
+        :class:`~vfoadr.vehicles.rigid_body.VehicleParams`; zeros: no fading.
+    lift_drag : HullLiftDrag or None
+        Optional lift and drag of the hull at angle of attack.
     actuators : RemusActuators
         Propeller and fins.
     munk_moments : bool
@@ -146,8 +171,6 @@ class ActuatedVehicleParams(VehicleParams):
         [0,5], [5,1], [1,5]). False (default, as Fossen): without fin lift from the angle of
         attack they make the bare hull violently unstable in yaw (an open-loop eigenvalue of
         about +2.9 1/s at 2.4 m/s), more than the fins can hold.
-    (others)
-        As :class:`~vfoadr.vehicles.rigid_body.VehicleParams`.
     """
 
     actuators: RemusActuators = field(default_factory=RemusActuators)
@@ -166,6 +189,8 @@ class ActuatedVehicleParams(VehicleParams):
         Returns
         -------
         ActuatedVehicleParams
+            The copy, validated as a new vehicle, with the given or the current actuators and
+            ``munk_moments``.
         """
         act = changes.pop("actuators", self.actuators)
         munk = changes.pop("munk_moments", self.munk_moments)
@@ -190,6 +215,8 @@ def remus100_actuated(delta_max: float = math.radians(15.0)) -> ActuatedVehicleP
     Returns
     -------
     ActuatedVehicleParams
+        The hull of :func:`~vfoadr.vehicles.remus100` named ``remus100-actuated``, with
+        :class:`RemusActuators` of this fin limit.
     """
     from .catalogue import remus100
 
@@ -209,9 +236,11 @@ def b_hat_of(vehicle: VehicleParams) -> Array:
     Parameters
     ----------
     vehicle : VehicleParams
+        The vehicle; its inertia M = M_RB + M_A.
 
     Returns
     -------
     ndarray, shape (6,)
+        1 / M[i, i] for each axis (1/kg, 1/(kg m²)).
     """
     return 1.0 / np.diag(vehicle.M)

@@ -28,6 +28,7 @@ def paper_ellipsoid() -> VehicleParams:
     Returns
     -------
     VehicleParams
+        The ``paper-ellipsoid`` test body.
     """
     return ellipsoid_vehicle(
         "paper-ellipsoid",
@@ -53,6 +54,7 @@ def paper_airship() -> VehicleParams:
     Returns
     -------
     VehicleParams
+        The ``paper-airship`` blimp.
     """
     BG = 0.002
     base = ellipsoid_vehicle(
@@ -108,6 +110,7 @@ def remus100(yaw_time_constant: float = 1.0) -> VehicleParams:
     Returns
     -------
     VehicleParams
+        The ``remus100`` hull with ideal actuation of surge, pitch and yaw.
     """
     L, D, rho = 1.6, 0.19, 1026.0
     a, b = L / 2, D / 2
@@ -165,6 +168,7 @@ def builtin_vehicles() -> tuple[str, ...]:
     Returns
     -------
     tuple of str
+        The names :func:`get_vehicle` accepts, in catalogue order.
     """
     return tuple(_CATALOGUE)
 
@@ -180,6 +184,8 @@ def get_vehicle(name: str) -> VehicleParams:
     Returns
     -------
     VehicleParams
+        A new instance of the named vehicle (``remus100-actuated`` is an
+        :class:`~vfoadr.vehicles.actuated.ActuatedVehicleParams`).
 
     Raises
     ------

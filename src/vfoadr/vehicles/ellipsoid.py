@@ -50,6 +50,12 @@ def ellipsoid_integrals(a: float, b: float, c: float) -> tuple[float, float, flo
     Returns
     -------
     tuple of float
+        (α₀, β₀, γ₀), dimensionless, from Carlson's R_D.
+
+    Raises
+    ------
+    ParameterError
+        For a semi-axis that is not a finite length > 0.
     """
     _check_axes(a, b, c)
     abc = a * b * c
@@ -252,6 +258,8 @@ def ellipsoid_vehicle(
     Returns
     -------
     VehicleParams
+        The ellipsoid: M_RB of the solid body at the CG ``r_g``, diagonal Lamb/Imlay M_A,
+        weight W = m g and buoyancy B = m_f g (N).
     """
     _check_axes(a, b, c)
     if (rho is None) == (displaced_mass is None):

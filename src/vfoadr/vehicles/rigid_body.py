@@ -331,6 +331,12 @@ class VehicleParams:
         Returns
         -------
         VehicleParams
+            The copy, validated as a new vehicle (M and M⁻¹ derived again).
+
+        Raises
+        ------
+        ParameterError
+            For an unknown field name or an invalid value.
         """
         fields = {
             k: getattr(self, k)
@@ -373,6 +379,7 @@ def kinetic_energy(params: VehicleParams, nu: ArrayLike) -> Array | float:
     Returns
     -------
     float or ndarray
+        The energy (J): a float for one ν, else an array of shape ``nu.shape[:-1]``.
     """
     nu = np.asarray(nu, dtype=float)
     e = 0.5 * np.einsum("...i,ij,...j->...", nu, params.M, nu)
