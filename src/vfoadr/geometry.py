@@ -42,6 +42,7 @@ def skew(a: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+        S(a) = [[0, −a₃, a₂], [a₃, 0, −a₁], [−a₂, a₁, 0]] for each vector.
     """
     a = np.asarray(a, dtype=float)
     S = np.zeros((*a.shape[:-1], 3, 3))
@@ -60,10 +61,12 @@ def cross3(a: Array, b: Array) -> Array:
     Parameters
     ----------
     a, b : ndarray, shape (3,)
+        The vectors, left and right factor.
 
     Returns
     -------
     ndarray, shape (3,)
+        a × b.
     """
     a0, a1, a2 = a
     b0, b1, b2 = b
@@ -81,6 +84,7 @@ def R(phi: ArrayLike, theta: ArrayLike, psi: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+        The rotation matrix (or matrices, broadcast over the angles) from {B} to {G}.
     """
     cphi, sphi = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(theta), np.sin(theta)
@@ -112,6 +116,7 @@ def T(phi: ArrayLike, theta: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+        The matrix (or matrices) T(φ, θ).
     """
     cphi, sphi = np.cos(phi), np.sin(phi)
     cth, tth = np.cos(theta), np.tan(theta)
@@ -138,6 +143,7 @@ def T_inv(phi: ArrayLike, theta: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+        The matrix (or matrices) T⁻¹(φ, θ).
     """
     cphi, sphi = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(theta), np.sin(theta)
@@ -163,6 +169,7 @@ def J(eta: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (6, 6)
+        J(η) with R(φ, θ, ψ) in the upper-left and T(φ, θ) in the lower-right block.
     """
     eta = np.asarray(eta, dtype=float)
     out = np.zeros((6, 6))
@@ -182,6 +189,7 @@ def J_inv(eta: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (6, 6)
+        J⁻¹(η) with Rᵀ in the upper-left and T⁻¹(φ, θ) in the lower-right block.
     """
     eta = np.asarray(eta, dtype=float)
     out = np.zeros((6, 6))
@@ -204,6 +212,7 @@ def Hmtrx(r: ArrayLike) -> Array:
     Returns
     -------
     ndarray, shape (6, 6)
+        [[I₃, S(r)ᵀ], [0, I₃]].
     """
     H = np.eye(6)
     H[:3, 3:] = skew(r).T
@@ -243,6 +252,7 @@ def unwrap_to(angle: float, reference: float) -> float:
     Returns
     -------
     float
+        ``angle + 2πk`` with the integer k that puts it within π of ``reference`` (rad).
     """
     two_pi = 2.0 * math.pi
     return angle + two_pi * math.floor((reference - angle) / two_pi + 0.5)
@@ -264,6 +274,7 @@ def atan2c(y: float, x: float, previous: float | None) -> float:
     Returns
     -------
     float
+        The continuous angle (rad); in [-π, π] when ``previous`` is None.
     """
     a = math.atan2(y, x)
     if previous is None:
@@ -284,6 +295,7 @@ def eta_dot(eta: Array, nu: Array) -> Array:
     Returns
     -------
     ndarray, shape (6,)
+        η̇ = [ẋ, ẏ, ż, φ̇, θ̇, ψ̇] (m/s, rad/s).
     """
     cphi, sphi = math.cos(eta[3]), math.sin(eta[3])
     cth, sth = math.cos(eta[4]), math.sin(eta[4])

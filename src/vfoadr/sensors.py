@@ -149,7 +149,13 @@ SUITES: dict[str, dict[str, dict[str, Any]]] = {
 
 
 def builtin_suites() -> tuple[str, ...]:
-    """Names of the built-in sensor suites (``ideal`` first)."""
+    """Names of the built-in sensor suites (``ideal`` first).
+
+    Returns
+    -------
+    tuple of str
+        The names :func:`suite` accepts, in catalogue order.
+    """
     return tuple(SUITES)
 
 
@@ -179,6 +185,13 @@ def channel_from_physical(
     Returns
     -------
     SensorChannel
+        The channel with its period ``every`` and latency ``delay`` in steps of h.
+
+    Raises
+    ------
+    ParameterError
+        For h, rate or latency out of range, a latency of more than :data:`MAX_DELAY` steps,
+        or a noise figure the channel refuses.
     """
     if not (isinstance(h, int | float) and math.isfinite(h) and h > 0):
         raise ParameterError("h", f"must be > 0, got {h!r}")
@@ -239,6 +252,8 @@ def imu_from_datasheet(
     Returns
     -------
     ImuChannel
+        Per-sample white-noise stds, constant biases and drift intensities per axis, in SI
+        units (rad/s, m/s²), with the period and latency in steps of h.
 
     Raises
     ------
@@ -297,6 +312,7 @@ def suite(
     Returns
     -------
     SensorSuite
+        The suite's channels in steps of ``h`` (none for ``ideal``: exact measurement).
 
     Raises
     ------

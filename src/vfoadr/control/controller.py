@@ -69,7 +69,22 @@ class LevelSurfacePath(Protocol):
     sigma: float
 
     def evaluate(self, p: Array) -> tuple[Array, Array, Array]:
-        """(s (2,), grad (2, 3), hess (2, 3, 3)) at the point p (3,)."""
+        """(s (2,), grad (2, 3), hess (2, 3, 3)) at the point p (3,).
+
+        Parameters
+        ----------
+        p : ndarray, shape (3,)
+            A point in {G} (m).
+
+        Returns
+        -------
+        s : ndarray, shape (2,)
+            Values of the two level surfaces s₁, s₂ at ``p``.
+        grad : ndarray, shape (2, 3)
+            Their gradients ∇s₁, ∇s₂.
+        hess : ndarray, shape (2, 3, 3)
+            Their Hessians.
+        """
         ...
 
 
@@ -157,6 +172,7 @@ def initial_state(eta0: ArrayLike) -> ControllerState:
     Returns
     -------
     ControllerState
+        The state the first :func:`controller_step` takes.
     """
     eta = np.array(eta0, dtype=float).reshape(6)
     cs = np.zeros(_core.STATE.size)
@@ -214,10 +230,12 @@ class StepDiagnostics:
         Parameters
         ----------
         out : ndarray
+            The output array of one core step, laid out as :data:`vfoadr.core.vfo_adr.OUT`.
 
         Returns
         -------
         StepDiagnostics
+            Copies of the output's sections, by name.
         """
         O = _core.OUT
 
@@ -342,6 +360,8 @@ def controller_step(
     Returns
     -------
     StepOutput
+        The applied Γτ, the commanded ν_c, the state for the next step and the step's
+        diagnostics.
 
     Raises
     ------

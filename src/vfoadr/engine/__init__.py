@@ -42,9 +42,19 @@ def simulate_fast(*args, **kwargs):  # type: ignore[no-untyped-def]
     Same arguments and result; raises :class:`~vfoadr.errors.ParameterError` for a case the
     loop cannot compile whole.
 
+    Parameters
+    ----------
+    *args
+        The positional arguments of ``simulate_closed_loop`` (vehicle, path, controller
+        parameters, η(0), ν(0)).
+    **kwargs
+        Its keyword arguments (``t_final``, ``env``, ``measurement``, ...), except ``engine``,
+        which is ``"fast"`` here.
+
     Returns
     -------
     SimulationResult
+        The logged closed-loop run, as ``simulate_closed_loop`` returns it.
     """
     from ..simulation.closed_loop import simulate_closed_loop
 

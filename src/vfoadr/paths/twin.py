@@ -241,6 +241,7 @@ class ParametricTwin:
         Returns
         -------
         ndarray, shape (3,) or s.shape + (3,)
+            Position(s) in {G} (m): on the curve, or on its straight extension past an open end.
         """
         out, _ = self._evaluate(s)
         return np.array(out[..., :3])
@@ -256,6 +257,7 @@ class ParametricTwin:
         Returns
         -------
         ndarray, shape (3,) or s.shape + (3,)
+            Unit tangent(s), along increasing s.
         """
         out, _ = self._evaluate(s)
         return np.array(out[..., 3:])
@@ -283,6 +285,7 @@ class ParametricTwin:
         distance : float
             Distance from ``p`` to the curve (m).
         closest_point : ndarray, shape (3,)
+            The nearest point of the curve in {G} (m).
 
         Raises
         ------
@@ -418,6 +421,8 @@ def trace_twin(
     Returns
     -------
     ParametricTwin
+        The twin: knots ``ds`` apart from the projection of ``start`` (s = 0), closed when
+        the curve closed.
 
     Raises
     ------
