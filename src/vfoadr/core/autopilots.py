@@ -77,7 +77,7 @@ class AutopilotParams:
     zeta_ref : float
         Damping ratio ζ of the reference model, > 0.
     r_max : float
-        Yaw-rate limit of the reference model, |r_d| <= r_max (rad/s), > 0.
+        Yaw-rate limit of the reference model, ``abs(r_d) <= r_max`` (rad/s), > 0.
     Kp_theta : float
         Proportional gain K_p of the pitch PID (N m/rad), >= 0.
     Kd_theta : float

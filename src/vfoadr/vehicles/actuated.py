@@ -147,7 +147,7 @@ class ActuatedVehicleParams(VehicleParams):
     D_l : array_like, shape (6,) or (6, 6)
         Linear damping (positive semi-definite); a 6-vector is the diagonal.
     D_q : array_like, shape (6,)
-        Quadratic damping coefficients, D_q |ν_r| ν_r element-wise (>= 0).
+        Quadratic damping coefficients (>= 0), element-wise ``D_q * abs(ν_r) * ν_r``.
     W, B : float
         Weight and buoyancy (N), >= 0.
     r_g, r_b : array_like, shape (3,)
