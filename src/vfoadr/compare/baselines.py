@@ -11,8 +11,6 @@ for every controller; only the controller differs.
 ``vfo-measured-nu``    the same fed ε from the measured body velocities instead of the ESO's ε̂
                        (ideal velocity sensing; ``measured_nu = 1``), with a low-pass of at least
                        max(50 ms, 2/ω_o) on the ε that feeds δ_p, δ_o (:data:`MEASURED_NU_T_EPS`)
-=====================  ===========================================================================
-
 ``alos``               3-D ALOS guidance on the path's parametric twin with the LOS observer and
                        the autopilots (:mod:`vfoadr.core.alos`, :mod:`vfoadr.core.autopilots`)
 ``gvf``                the 3-D guiding vector field on the two surfaces with the same autopilots

@@ -1,13 +1,13 @@
 """Overlay figures of a comparison: one colour per controller, the same axes for all.
 
-=============================  ==================================================================
-:func:`plot_paths`             3-D trajectories with the reference curve (the twin)
-:func:`plot_distance`          distance to the path against time (log scale)
-:func:`plot_commands`          the commanded velocities u_c, q_c, r_c
-:func:`plot_controls`          the applied generalised forces on the actuated axes
-:func:`plot_study`             distributions over a study's runs (``compare_study.png``)
-:func:`save_comparison_figures`  all four as PNG files (:data:`COMPARE_FIGURES`)
-=============================  ==================================================================
+=================================  ================================================================
+:func:`plot_paths`                 3-D trajectories with the reference curve (the twin)
+:func:`plot_distance`              distance to the path against time (log scale)
+:func:`plot_commands`              the commanded velocities u_c, q_c, r_c
+:func:`plot_controls`              the applied generalised forces on the actuated axes
+:func:`plot_study`                 distributions over a study's runs (``compare_study.png``)
+:func:`save_comparison_figures`    all four as PNG files (:data:`COMPARE_FIGURES`)
+=================================  ================================================================
 
 Like :mod:`vfoadr.plots`, the functions build plain ``Figure`` objects (no pyplot state, no
 window) and draw long series as their min/max envelope.

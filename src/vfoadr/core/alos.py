@@ -86,7 +86,7 @@ class AlosParams:
     gamma_h, gamma_v : float
         Adaptation gains γ_h, γ_v (MSS demo: 0.001).
     M_theta : float
-        Bound M on |β̂|, |α̂| (rad) (MSS: 20°).
+        Bound M on ``|β̂|``, ``|α̂|`` (rad) (MSS: 20°).
     eps_proj : float
         Width ε of the smooth projection's boundary layer, M̂ = M + ε (rad).
     K_f : float
@@ -183,9 +183,9 @@ for _name, _off in ap.ROW.describe().items():
 def smooth_projection(theta_hat, tau, M, eps):  # type: ignore[no-untyped-def]
     """Smooth parameter projection (Krstić, Kanellakopoulos & Kokotović 1995, §4.4).
 
-    Proj(θ̂, τ) = τ where |θ̂| <= M or θ̂ τ <= 0; else (1 − c) τ with
+    Proj(θ̂, τ) = τ where ``|θ̂| <= M`` or θ̂ τ <= 0; else (1 − c) τ with
     c = min(1, (θ̂² − M²)/(M̂² − M²)), M̂ = M + ε: identity inside the bound, Lipschitz, and
-    θ̂̇ = γ Proj(θ̂, τ) keeps |θ̂| <= M̂.
+    θ̂̇ = γ Proj(θ̂, τ) keeps ``|θ̂| <= M̂``.
     """
     if abs(theta_hat) > M and theta_hat * tau > 0.0:
         Mh = M + eps

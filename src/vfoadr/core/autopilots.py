@@ -11,12 +11,15 @@ heading, integral sliding mode on the first-order Nomoto model T ṙ + r = K N
     ṙ_r = a_d − 2λ e_r − λ² e_ψ, r_r = r_d − 2λ e_ψ − λ² ∫e_ψ, σ = r − r_r,
     N = (T ṙ_r + r_r − K_d σ − K_σ sat(σ/φ_b)) / K  (sat = sign outside the boundary layer).
     With an ideal yaw moment the Nomoto model of m₆₆ ṙ + d₆₆ r = N is T = m₆₆/d₆₆, K = 1/d₆₆.
-heading reference (optional), third-order model (Fossen 2021 §12.1; PVS ``lib/guidance.py::
-    refModel3``): j_d = ω³(ψ_ref − ψ_d) − (2ζ+1)ω² r_d − (2ζ+1)ω a_d, forward Euler, |r_d| ≤ r_max.
+heading reference (optional), third-order model
+    (Fossen 2021 §12.1; PVS ``lib/guidance.py::refModel3``):
+    j_d = ω³(ψ_ref − ψ_d) − (2ζ+1)ω² r_d − (2ζ+1)ω a_d, forward Euler, ``|r_d| ≤ r_max``.
 pitch, PID on θ with q (MSS ``CRAFT/AUV/SIMremus100.m``, 2025-10 design):
     M = −K_p ssa(θ − θ_d) − K_d (q − q_d) − K_i ∫ssa(θ − θ_d); MSS passes q_d = 0.
-surge, PI: X = −K_p,u (u − u_d) − K_i,u ∫(u − u_d).
-roll, PD (only where Γ actuates roll): K = −K_p,φ φ − K_d,φ p.
+surge, PI:
+    X = −K_p,u (u − u_d) − K_i,u ∫(u − u_d).
+roll, PD (only where Γ actuates roll):
+    K = −K_p,φ φ − K_d,φ p.
 
 The gains are parameters (:class:`AutopilotParams`); :meth:`AutopilotParams.for_vehicle` derives
 them from a vehicle's inertia and damping and the stated bandwidths. The integrals and the
@@ -238,7 +241,7 @@ def ref_model3(x_d, v_d, a_d, r, omega, zeta, v_max, h):  # type: ignore[no-unty
     """One forward-Euler step of the third-order reference model (PVS ``refModel3``).
 
     j_d = ω³(r − x_d) − (2ζ+1)ω² v_d − (2ζ+1)ω a_d, then x_d += h v_d, v_d += h a_d,
-    a_d += h j_d and |v_d| ≤ v_max: the poles of (s + ω)(s² + 2ζωs + ω²).
+    a_d += h j_d and ``|v_d| ≤ v_max``: the poles of (s + ω)(s² + 2ζωs + ω²).
 
     Returns
     -------

@@ -4,25 +4,31 @@ One float array per loop, written by the sensor (:mod:`vfoadr.core.sensor` contr
 rewritten in place by the navigation (:mod:`vfoadr.core.nav_none` contract), then read by the
 controller:
 
-``[0, 6)``   η = (x, y, z, φ, θ, ψ): measured (or, with a navigation filter, estimated) pose
-``[6, 12)``  ν = (u, v, w, p, q, r): measured (or estimated) body velocities; the true ones
-             where nothing measures them
-``12``       1 when a new η sample arrived at this step (0: the last one is held)
-``13``       age (s) of the oldest η value given
-``14``       1 when a new ν sample arrived at this step
-``15``       spare
+``[0, 6)``
+    η = (x, y, z, φ, θ, ψ): measured (or, with a navigation filter, estimated) pose
+``[6, 12)``
+    ν = (u, v, w, p, q, r): measured (or estimated) body velocities; the true ones where
+    nothing measures them
+``12``
+    1 when a new η sample arrived at this step (0: the last one is held)
+``13``
+    age (s) of the oldest η value given
+``14``
+    1 when a new ν sample arrived at this step
+``15``
+    spare
 ``[16, 16 + N_RAW · RAW_SIZE)``
-             one block per raw sensor channel (:data:`RAW_CHANNELS`), each of :data:`RAW_SIZE`
-             entries: ``ON`` (1 when the suite has this channel, else 0: the block is unused),
-             ``FRESH`` (1 when the channel delivered a sample at this step), ``AGE`` (s since the
-             true state its held sample carries: latency plus the steps since it arrived),
-             ``Y`` (6: the held sample; a channel with fewer axes leaves the rest 0).
+    one block per raw sensor channel (:data:`RAW_CHANNELS`), each of :data:`RAW_SIZE`
+    entries: ``ON`` (1 when the suite has this channel, else 0: the block is unused),
+    ``FRESH`` (1 when the channel delivered a sample at this step), ``AGE`` (s since the
+    true state its held sample carries: latency plus the steps since it arrived),
+    ``Y`` (6: the held sample; a channel with fewer axes leaves the rest 0).
 ``[DELIVERED, DELIVERED + 7)``
-             the generalised force the plant reports as delivered over the previous step
-             (written by the loop after the plant's ``command``, see the plant contract's
-             ``DELIVERED``): ``ON`` (1 once a step has been delivered), then τ (6, {B}, N and
-             N m). Read only by a controller option (``eso_delivered`` of VFO-ADR, SPEC §14.7);
-             a sensor or navigation leaves it alone.
+    the generalised force the plant reports as delivered over the previous step
+    (written by the loop after the plant's ``command``, see the plant contract's
+    ``DELIVERED``): ``ON`` (1 once a step has been delivered), then τ (6, {B}, N and
+    N m). Read only by a controller option (``eso_delivered`` of VFO-ADR, SPEC §14.7);
+    a sensor or navigation leaves it alone.
 
 The first 16 entries are what a controller reads (its faces pass a 16-vector); the raw blocks
 are for a navigation filter, which fuses channels that sample at different rates. A sensor that
@@ -30,12 +36,16 @@ has no channels (the default white-noise sensor) leaves every block's ``ON`` at 
 
 Channel axes, in the block's ``Y``:
 
-``position``  x, y, z (m, NED)                  ``attitude``  φ, θ, ψ (rad, ZYX)
-``depth``     z (m)                              ``dvl``       u, v, w (m/s, body)
+============  ================================================================================
+``position``  x, y, z (m, NED)
+``attitude``  φ, θ, ψ (rad, ZYX)
+``depth``     z (m)
+``dvl``       u, v, w (m/s, body)
 ``gyro``      p, q, r (rad/s, body)
 ``imu``       ω_x, ω_y, ω_z (rad/s), f_x, f_y, f_z (m/s², specific force in body axes:
               the acceleration of the body origin relative to {n} minus gravity, so a vehicle
               at rest and level reads f = (0, 0, −g))
+============  ================================================================================
 """
 
 from __future__ import annotations

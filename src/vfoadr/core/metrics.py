@@ -1,9 +1,9 @@
 """Metrics of the paper's Table 2 (SPEC §6), accumulated over every controller sample.
 
-Window averages are means over the samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖, |e_φ|, |e_θa|,
-|e_ψa|, ‖ν_c‖ and ‖u‖ (the applied Γτ); ultimate bounds are the sup over t ∈ [t₁, t₂] of ‖e_2π‖ =
-‖[e_p; e_o]‖ and ‖e_p‖; Remark-8 freezes are counted, in all and after t_off. The inputs are the
-common head of the controller's output (:mod:`vfoadr.core.outputs`).
+Window averages are means over the samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖, ``|e_φ|``,
+``|e_θa|``, ``|e_ψa|``, ‖ν_c‖ and ‖u‖ (the applied Γτ); ultimate bounds are the sup over
+t ∈ [t₁, t₂] of ‖e_2π‖ = ‖[e_p; e_o]‖ and ‖e_p‖; Remark-8 freezes are counted, in all and after
+t_off. The inputs are the common head of the controller's output (:mod:`vfoadr.core.outputs`).
 """
 
 from __future__ import annotations

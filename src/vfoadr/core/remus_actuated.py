@@ -4,7 +4,7 @@ The hull is the Fossen rigid body of :mod:`vfoadr.core.rigid_body`, called uncha
 this module adds only what the actuators do. State x = [η, ν, n, δ_r, δ_s] (15): propeller
 speed n (rpm), rudder and stern-plane angles (rad), each a first-order lag of its set-point,
 saturated where it acts (Fossen's ``remus100.py``, PythonVehicleSimulator, file revision
-7e1db8e of 2025-01-15, the newest at repository head c717e07):
+7e1db8e of 2025-01-15, the newest at repository head c717e07)::
 
     ṅ = (n_c − n) / T_n,  δ̇ = (δ_c − δ) / T_δ,
     X_prop = ρ D⁴ (K_T0 n|n| + (K_Tmax − K_T0) / J_max · (V_a / D) |n|)   (n in rps, n > 0),

@@ -8,6 +8,7 @@ white noise, constant bias, random-walk drift and dropout probability. A channel
 Channels and the entries of the measured vector they write (η = (x, y, z, φ, θ, ψ),
 ν = (u, v, w, p, q, r)):
 
+============  =================  ================================================================
 ``position``  x, y, z            (η[0:3]; motion capture, acoustic fixes, aided dead reckoning)
 ``attitude``  φ, θ, ψ            (η[3:6]; motion capture, AHRS)
 ``depth``     z only             (η[2], written after ``position``: a pressure sensor)
@@ -15,6 +16,7 @@ Channels and the entries of the measured vector they write (η = (x, y, z, φ, �
 ``gyro``      p, q, r            (ν[3:6]; rate gyros)
 ``imu``       ω (3), f (3)       (its raw block only: an :class:`ImuChannel`, gyros and
                                  accelerometers, read by a navigation filter)
+============  =================  ================================================================
 
 Every vector of a :class:`SensorChannel` has three entries, one per axis; ``depth`` uses entry 0.
 Every channel that is on also writes its raw block of the measured vector

@@ -23,7 +23,7 @@ __all__ = [
     "stop_message",
 ]
 
-#: The run stops when |cos θ| falls below this (SPEC §1, Remark 1 of the paper).
+#: The run stops when ``|cos θ|`` falls below this (SPEC §1, Remark 1 of the paper).
 COS_THETA_MIN = 1e-6
 
 STATUS_OK = 0

@@ -64,7 +64,7 @@ def waypoint_path(
         Waypoint coordinates in {G} (m), in the order of travel, at least two.
     radius : float
         Rounding length r (m) of each kink, > 0; the path passes waypoint k at a distance of
-        about |Δm_k| r / 2 in each dependent coordinate.
+        about ``|Δm_k| r / 2`` in each dependent coordinate.
     name : str
         Label of the path.
 

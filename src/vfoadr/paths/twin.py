@@ -391,7 +391,7 @@ def trace_twin(
     The start is projected onto the curve (:meth:`Path.project`); from there dp/ds = d·ϑ⊥(p)
     (ϑ⊥ = σ ∇s₁×∇s₂/‖∇s₁×∇s₂‖, d = ``direction``) is integrated with classic RK4 in arc length,
     and every new point is returned onto the curve by Gauss-Newton minimum-norm steps (to
-    |s| ~ 1e-13), so the knots lie on the curve, spaced by ``ds``. Knot tangents are the exact
+    ``|s| ~ 1e-13``), so the knots lie on the curve, spaced by ``ds``. Knot tangents are the exact
     d·ϑ⊥ there.
 
     Parameters

@@ -349,7 +349,7 @@ def simulate(
     Raises
     ------
     SingularityError
-        When |cos θ| < 1e-6; ``err.result`` holds what was computed.
+        When ``|cos θ| < 1e-6``; ``err.result`` holds what was computed.
     DivergenceError
         When the state becomes non-finite; ``err.result`` holds what was computed.
     """

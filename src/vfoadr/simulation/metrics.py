@@ -1,10 +1,10 @@
 """Metrics of the paper's Table 2 (SPEC §6) and the offline distance to the path.
 
 Window averages are means over the controller samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖,
-|e_φ|, |e_θa|, |e_ψa|, ‖ν_c‖ and ‖Γτ‖; ultimate bounds are the sup over t ∈ [t₁, t₂] of ‖e_2π‖ =
-‖[e_p; e_o]‖ and ‖e_p‖. The closed loop accumulates them over every sample with
-:func:`vfoadr.core.metrics.add`; :func:`table2_metrics` feeds the same function from a logged
-result.
+``|e_φ|``, ``|e_θa|``, ``|e_ψa|``, ‖ν_c‖ and ‖Γτ‖; ultimate bounds are the sup over
+t ∈ [t₁, t₂] of ‖e_2π‖ = ‖[e_p; e_o]‖ and ‖e_p‖. The closed loop accumulates them over every
+sample with :func:`vfoadr.core.metrics.add`; :func:`table2_metrics` feeds the same function from
+a logged result.
 """
 
 from __future__ import annotations

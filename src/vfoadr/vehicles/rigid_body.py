@@ -109,7 +109,7 @@ class CrossFlowDrag:
     """Cross-flow drag of a slender body of revolution by strip theory (Fossen 2021, §6.5.2).
 
     Each strip at x ∈ [−L/2, L/2] sees the cross-flow velocity (v + x r, w − x q) and feels
-    −½ ρ D C_d |U_cf| (v_cf, w_cf) dx, summed into sway, heave, pitch and yaw.
+    ``−½ ρ D C_d |U_cf| (v_cf, w_cf) dx``, summed into sway, heave, pitch and yaw.
 
     Parameters
     ----------
@@ -224,7 +224,7 @@ class VehicleParams:
     D_l : array_like, shape (6,) or (6, 6)
         Linear damping (positive semi-definite); a 6-vector is the diagonal.
     D_q : array_like, shape (6,)
-        Quadratic damping coefficients, D_q |ν_r| ν_r element-wise (>= 0).
+        Quadratic damping coefficients (>= 0), element-wise ``D_q * abs(ν_r) * ν_r``.
     W, B : float
         Weight and buoyancy (N), >= 0.
     r_g, r_b : array_like, shape (3,)
