@@ -11,8 +11,6 @@ for every controller; only the controller differs.
 ``vfo-measured-nu``    the same fed ε from the measured body velocities instead of the ESO's ε̂
                        (ideal velocity sensing; ``measured_nu = 1``), with a low-pass of at least
                        max(50 ms, 2/ω_o) on the ε that feeds δ_p, δ_o (:data:`MEASURED_NU_T_EPS`)
-=====================  ===========================================================================
-
 ``alos``               3-D ALOS guidance on the path's parametric twin with the LOS observer and
                        the autopilots (:mod:`vfoadr.core.alos`, :mod:`vfoadr.core.autopilots`)
 ``gvf``                the 3-D guiding vector field on the two surfaces with the same autopilots
@@ -123,7 +121,9 @@ def guidance_tuning(built: Any, twin: Any) -> dict[str, float]:
     Parameters
     ----------
     built : BuiltScenario
+        The scenario; its controller's desired speed ``u_d`` sets the look-ahead.
     twin : ParametricTwin
+        The parametric twin of the path; its curvature bounds the look-ahead.
 
     Returns
     -------
@@ -270,6 +270,7 @@ def baseline_names() -> tuple[str, ...]:
     Returns
     -------
     tuple of str
+        Every name :func:`get_baseline` accepts.
     """
     return tuple(BASELINES)
 
@@ -280,10 +281,12 @@ def get_baseline(name: str) -> Baseline:
     Parameters
     ----------
     name : str
+        One of :func:`baseline_names`.
 
     Returns
     -------
     Baseline
+        Its label, description and the function that makes its components.
 
     Raises
     ------
@@ -304,10 +307,12 @@ def parse_controllers(text: str | None) -> tuple[str, ...]:
     Parameters
     ----------
     text : str or None
+        Comma-separated names (spaces around them ignored), or None for all.
 
     Returns
     -------
     tuple of str
+        The names in the order given (every one of :func:`baseline_names` for None).
 
     Raises
     ------
