@@ -32,7 +32,7 @@ def test_cli_page_has_every_command_and_option():
         for sub_name, sub in ref._subcommands(parser):
             stack.append((f"{name} {sub_name}", sub))
             seen += 1
-    assert seen >= 10  # run, check-path, schema, study ..., compare, list, tune, node, sim-node, sil
+    assert seen >= 10  # run, check-path, schema, study ..., compare, list, tune, node, sil
 
 
 def test_scenario_page_has_every_table_and_key():

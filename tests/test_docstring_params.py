@@ -45,8 +45,9 @@ def public_objects() -> list[tuple[str, object]]:
             obj = getattr(mod, attr)
             if not (inspect.isfunction(obj) or inspect.isclass(obj)):
                 continue
-            if getattr(obj, "__module__", "") != name:
-                continue  # re-exported: checked where it is defined
+            home = getattr(obj, "__module__", "")
+            if home != name and not any(part.startswith("_") for part in home.split(".")):
+                continue  # re-exported: checked in the public module that defines it
             if id(obj) in seen:
                 continue
             seen.add(id(obj))
@@ -125,7 +126,8 @@ def test_every_public_parameter_and_return_is_documented():
 def test_the_check_sees_the_api():
     paths = [p for p, _ in public_objects()]
     assert len(paths) > 400
-    assert "vfoadr.engine.batch.run_batch" in paths or any(p.endswith(".run_batch") for p in paths)
+    # names defined in a private module are checked where they are public
+    assert "vfoadr.engine.run_batch" in paths
 
 
 def test_the_check_can_fail():

@@ -14,6 +14,7 @@ def cache_dir() -> Path:
     Returns
     -------
     Path
+        The folder (not created here; see :func:`writable_cache_dir`).
     """
     env = os.environ.get("VFOADR_CACHE_DIR")
     if env:

@@ -75,6 +75,7 @@ class Components:
         Returns
         -------
         module
+            The module named for ``role``, after its contract's names were checked.
 
         Raises
         ------
@@ -98,6 +99,11 @@ class Components:
 
         A module may name, in ``DEPENDS``, further modules whose compiled code it calls; their
         sources join the key, so an edit there also gives a new loop.
+
+        Returns
+        -------
+        str
+            The concatenated sources and in-memory fingerprints of the modules.
         """
         mods = [self.module(r) for r in ROLES]
         for mod in list(mods):

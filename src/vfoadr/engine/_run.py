@@ -61,11 +61,18 @@ class Case:
     Parameters
     ----------
     vehicle : VehicleParams
+        The vehicle's rigid-body, added-mass, damping and restoring parameters (and, for an
+        actuated vehicle, its actuators through ``plant_module``).
     path : Path
         An expression path (compiled) or any path with ``evaluate`` (Python slot).
     params : ControllerParams
-    eta0, nu0 : array_like, shape (6,)
+        The controller's settings (for another controller module: what its ``pack`` takes).
+    eta0 : array_like, shape (6,)
+        Initial pose (x, y, z in m, NED; φ, θ, ψ in rad, ZYX).
+    nu0 : array_like, shape (6,)
+        Initial body velocities (u, v, w in m/s; p, q, r in rad/s); default zero.
     t_final : float
+        Horizon (s), default 100.
     env : Environment, optional
         Currents (constant, Gauss-Markov, a function of time) and an external wrench (constant,
         or a user function sampled at every step).
@@ -206,6 +213,7 @@ def unsupported_reason(
     Returns
     -------
     str or None
+        One line saying what keeps the case from the compiled loop, or None.
     """
     if not getattr(path, "has_expressions", False):
         return "the path is a Python callable (only expression paths are compiled)"
@@ -292,6 +300,8 @@ def prepare(path: Any) -> tuple[float, bool]:
     Parameters
     ----------
     path : ExpressionPath
+        The path whose loop is generated and compiled (an expression path; its symbolic
+        derivatives give the loop's ``path_eval``).
 
     Returns
     -------
@@ -354,6 +364,7 @@ def run_batch(
     Parameters
     ----------
     cases : sequence of Case
+        The independent runs (B of them); compiled cases that share a path run in parallel.
     log : bool
         Keep decimated trajectories (memory grows with B × steps / decimation).
     decimation : int
@@ -364,6 +375,8 @@ def run_batch(
     Returns
     -------
     BatchResult
+        Per-run status, stop time and reason, metrics (true state and the controller's view)
+        and, with ``log``, the decimated trajectories.
 
     Raises
     ------
@@ -488,6 +501,7 @@ def run_case(
     Parameters
     ----------
     case : Case
+        The run: vehicle, path, controller settings, initial state, environment and sensors.
     decimation : int
         Log every ``decimation``-th sample (metrics always use every sample).
     engine : str
@@ -498,6 +512,7 @@ def run_case(
     Returns
     -------
     SimulationResult
+        The labelled signals of the run (decimated) with its metrics in ``attrs``.
 
     Raises
     ------

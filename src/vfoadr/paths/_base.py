@@ -108,8 +108,11 @@ class Path(ABC):
         Returns
         -------
         s : ndarray, shape (N, 2)
+            ``[s1, s2]`` at each point.
         grad : ndarray, shape (N, 2, 3)
+            ``grad[i, j]`` is the gradient of ``s_j`` at point ``i``.
         hess : ndarray, shape (N, 2, 3, 3)
+            ``hess[i, j]`` is the Hessian of ``s_j`` at point ``i``.
         """
         array = as_points(points)
         count = array.shape[0]

@@ -94,8 +94,11 @@ class CallablePath(Path):
         Returns
         -------
         s : ndarray, shape (2,)
+            ``[s1(p), s2(p)]``.
         grad : ndarray, shape (2, 3)
+            Row ``j`` is the gradient of ``s_j`` at ``p``.
         hess : ndarray, shape (2, 3, 3)
+            ``hess[j]`` is the Hessian of ``s_j`` at ``p``.
 
         Raises
         ------

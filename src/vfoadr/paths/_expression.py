@@ -226,6 +226,7 @@ class ExpressionPath(Path):
         Returns
         -------
         s : ndarray, shape (2,)
+            ``[s1(p), s2(p)]``.
         grad : ndarray, shape (2, 3)
             Row ``j`` is ∇s_j.
         hess : ndarray, shape (2, 3, 3)
@@ -261,8 +262,11 @@ class ExpressionPath(Path):
         Returns
         -------
         s : ndarray, shape (N, 2)
+            ``[s1, s2]`` at each point.
         grad : ndarray, shape (N, 2, 3)
+            ``grad[i, j]`` is the gradient of ``s_j`` at point ``i``.
         hess : ndarray, shape (N, 2, 3, 3)
+            ``hess[i, j]`` is the Hessian of ``s_j`` at point ``i``.
         """
         array = as_points(points)
         count = array.shape[0]

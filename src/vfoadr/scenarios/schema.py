@@ -444,7 +444,12 @@ class NoiseSpec(_Model):
 
     white_std: list[NonNegNum] | NonNegNum = Field(0.0, description="std of white noise per axis")
     bias: list[Num] | Num = Field(0.0, description="constant bias per axis")
-    seed: int = Field(0, ge=0, lt=2**63, description="noise stream")
+    seed: int = Field(
+        0,
+        ge=0,
+        lt=2**53,
+        description="noise stream (below 2**53, as every seed of a counter-based stream)",
+    )
     wrap_yaw: bool = Field(False, description="report yaw wrapped to [-π, π)")
 
     @model_validator(mode="after")
