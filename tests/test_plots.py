@@ -435,6 +435,7 @@ def test_path_3d_caps_the_number_of_body_frames():
         plots.plot_path_3d(long, max_frames=0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("magnitude", [None, 1.2e-4, -3.3e5])
 def test_fixed_layout_keeps_every_label_inside_the_figure(result, reference, magnitude):
     """No layout engine (no extra draw per save), and nothing is cut off or overlaps.
@@ -478,6 +479,7 @@ def test_fixed_layout_keeps_every_label_inside_the_figure(result, reference, mag
             assert lower.y1 <= upper.y0 + 1  # panels and their titles do not overlap
 
 
+@pytest.mark.slow
 def test_save_figures_in_two_processes_gives_the_same_files(result, reference, tmp_path):
     one = plots.save_figures(result, tmp_path / "one", reference=reference, dpi=60)
     two = plots.save_figures(result, tmp_path / "two", reference=reference, dpi=60, workers=2)

@@ -253,6 +253,7 @@ def test_path_frame_errors_are_the_rotated_offset():
     assert alos.path_frame_errors(0.0, 1.0, 2.0, 0.0, 0.0) == (0.0, 1.0, 2.0)
 
 
+@pytest.mark.slow
 def test_alos_step_gives_the_guidance_law_on_an_inclined_leg():
     from vfoadr.paths.twin import ParametricTwin
 

@@ -30,6 +30,8 @@ from vfoadr.paths import circle, line
 from vfoadr.paths.twin import ParametricTwin, trace_twin
 from vfoadr.vehicles import paper_airship, remus100
 
+pytestmark = pytest.mark.slow  # closed-loop runs: CI's second step
+
 GVF = Components(controller="vfoadr.core.gvf")
 ALOS = Components(controller="vfoadr.core.alos")
 U_D = 1.5

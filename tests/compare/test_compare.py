@@ -47,6 +47,7 @@ def test_names_are_checked_and_listed():
     assert scen == "paper-helix" and spec.threshold > 0
 
 
+@pytest.mark.slow
 def test_vfo_adr_in_a_comparison_is_the_plain_run(short_comparison):
     _, cmp = short_comparison
     plain = run_scenario(load_scenario("paper-helix", SHORT))
@@ -144,6 +145,7 @@ np.savez(sys.argv[1], **{f"{r.name}.{s}": r.result[s] for r in cmp.runs for s in
 """
 
 
+@pytest.mark.slow
 def test_plain_python_comparison_agrees_with_compiled(tmp_path):
     import os
     import subprocess
@@ -224,6 +226,7 @@ std = 0.3
 """
 
 
+@pytest.mark.slow
 def test_compare_study_runs_the_same_draws_for_every_controller(tmp_path):
     import pandas as pd
 

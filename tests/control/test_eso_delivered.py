@@ -61,6 +61,7 @@ def remus_start():
     return _runs("remus-helix", [{"omega_o": omega}, {"omega_o": omega, "eso_delivered": MN}], 10.0)
 
 
+@pytest.mark.slow
 def test_saturated_fins_leave_the_disturbance_estimate_bounded_and_true(remus_start):
     b, (off, on) = remus_start
     bh = np.asarray(b.params.B_hat)

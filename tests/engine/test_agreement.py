@@ -144,6 +144,7 @@ def test_options_agree(sigma, xi_d, a_max):
     assert np.abs(core["nu_c"][:, 0]).max() > 0.05
 
 
+@pytest.mark.slow
 def test_remark8_freeze_counted_after_a_metrics_t_off_other_than_the_controllers():
     # a vertical line: started 0.1 mm off it, ĥ*_xy² < ε and the auxiliary orientation is held
     path = ExpressionPath("x", "y", name="vertical-line")
@@ -195,6 +196,7 @@ def test_noise_bias_and_wrapped_yaw():
         assert core.attrs["metrics_view"]["window_means"][key]["e_p"] == pytest.approx(view)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["constant+wrench", "gauss-markov"])
 def test_currents_wrench_crossflow_on_a_string_path(kind):
     path = ExpressionPath(
@@ -223,6 +225,7 @@ def test_currents_wrench_crossflow_on_a_string_path(kind):
     assert np.abs(core["tau"]).max() > 0.1
 
 
+@pytest.mark.slow
 def test_stop_at_the_same_singularity_with_the_partial_run():
     from vfoadr.errors import SingularityError
     from vfoadr.scenarios import load_scenario

@@ -10,11 +10,14 @@ import subprocess
 import sys
 import types
 
+import pytest
+
 from vfoadr.core import remus_actuated
 from vfoadr.core.layout import Layout
 from vfoadr.engine._components import loaded_fingerprint
 
 
+@pytest.mark.slow
 def test_fingerprint_is_the_same_in_a_fresh_process():
     # two fresh processes with different hash seeds: no address or hash order enters the key
     # (this process may have loaded other code by now: a long test session patches modules)

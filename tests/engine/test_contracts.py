@@ -22,6 +22,7 @@ LAGGED = Components(plant="contracts.lagged_plant")
 W = Windows(averages=((0.5, 1.0),), sup=(0.5, 1.0))
 
 
+@pytest.mark.slow
 def test_a_second_controller_runs_in_the_unchanged_loop():
     v = paper_ellipsoid()
     p = PdParams(h=1e-3, k_p=2.0, k_d=3.0)

@@ -204,6 +204,7 @@ def _held_case(**changes):
     return Case(b.vehicle, b.path, p, b.eta0, b.nu0, t_final=100.0, measurement=m, components=comp)
 
 
+@pytest.mark.slow
 def test_multirate_eso_on_a_held_delayed_stream_follows_the_paper_scenario():
     cases = [
         _held_case(),
@@ -248,6 +249,7 @@ def test_per_axis_gains_reach_files_the_command_line_and_studies():
         load_scenario("paper-helix", {"controller.multirate": 3})
 
 
+@pytest.mark.slow
 def test_multirate_eso_with_the_mocap_suite_recovers_the_ideal_sensor():
     from vfoadr.sensors import suite
 

@@ -19,6 +19,8 @@ from vfoadr.core.nav_eskf import CHANNEL_NIS
 from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario, parse_overrides
 
+pytestmark = pytest.mark.slow  # closed-loop runs: CI's second step
+
 RUNS = 50
 
 

@@ -30,6 +30,7 @@ def _short(name):
     return load_scenario(name, parse_overrides(sets))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", builtin_scenarios())
 def test_the_node_starts_where_run_starts(name):
     sc = _short(name)

@@ -41,6 +41,7 @@ def test_ideal_reproduces_the_default_runs_bit_for_bit():
         assert r.metrics == ref.metrics
 
 
+@pytest.mark.slow
 def test_a_suite_changes_the_run_and_is_selected_from_python():
     b = built()
     m = suite("mocap", b.params.h, seed=1)

@@ -427,6 +427,7 @@ def _alive(pid):
     return state not in ("Z", "X")  # a zombie has exited (nobody reaped it yet)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc")
 def test_pool_workers_exit_when_their_parent_is_killed(tmp_path):
     parent = subprocess.Popen(
@@ -457,6 +458,7 @@ def test_pool_workers_exit_when_their_parent_is_killed(tmp_path):
 
 
 # -- 6. numba thread shares ---------------------------------------------------------------------
+@pytest.mark.slow
 def test_dask_tasks_and_local_workers_get_their_share_of_numba_threads():
     import numba
     from dask.distributed import Client, LocalCluster

@@ -142,6 +142,7 @@ def test_same_seed_same_results_whatever_the_chunking(serial_outcome, tmp_path):
     assert not np.allclose(t8["e_p_5_10"], table_of(serial_outcome)["e_p_5_10"], equal_nan=True)
 
 
+@pytest.mark.slow
 def test_local_processes_and_dask_give_identical_tables(serial_outcome, tmp_path):
     spec = load_study(write_study(tmp_path))
     plan = plan_study(spec)
@@ -165,6 +166,7 @@ def test_local_processes_and_dask_give_identical_tables(serial_outcome, tmp_path
     pd.testing.assert_frame_equal(t_dask, ref)
 
 
+@pytest.mark.slow
 def test_killed_study_resumes_without_loss_or_duplicates(tmp_path):
     f = write_study(tmp_path, runs=40, chunk=1, t_final=100.0)
     out = tmp_path / "killed"

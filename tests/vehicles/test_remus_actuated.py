@@ -110,6 +110,7 @@ def plant_rhs(v, env=None, t_final=0.0):
     return P, grid, f
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("n", "dr", "ds"),
     [(1525.0, 5 * DEG, 0.0), (1300.0, 0.0, -5 * DEG), (1000.0, -10 * DEG, 8 * DEG)],
