@@ -21,7 +21,7 @@ def test_example_runs(script):
 def test_readme_python_snippet_runs(capsys):
     # the README's Python block, as printed (shortened horizon)
     text = (Path(__file__).parent.parent / "README.md").read_text("utf-8")
-    block = text.split("## From Python\n\n```python\n", 1)[1].split("```", 1)[0]
+    block = text.split("<!-- python-example -->\n```python\n", 1)[1].split("```", 1)[0]
     block = block.replace("t_final=60.0", "t_final=2.0")
     ns: dict = {}
     exec(compile(block, "README.md", "exec"), ns)
