@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    python benchmarks/eso_delivered.py                  # the README's table
+    python benchmarks/eso_delivered.py                  # the table of docs/guide/remus.md
     python benchmarks/eso_delivered.py --omega 2,4,8    # ω_o of the option's rows
 
 Runs ``remus-helix`` (VFO-ADR on REMUS 100 with propeller, rudder and stern planes, SPEC §14)

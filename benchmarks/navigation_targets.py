@@ -1,4 +1,4 @@
-"""The navigation targets, measured on the true state (README "Navigation").
+"""The navigation targets, measured on the true state (docs/guide/sensors-navigation.md).
 
 Usage (from the repository root)::
 

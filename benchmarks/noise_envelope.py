@@ -6,8 +6,8 @@ Usage (from the repository root)::
     python benchmarks/noise_envelope.py --out DIR --workers 2
 
 Runs the built-in studies ``noise-envelope`` (the paper's Table-1 gains) and
-``noise-envelope-tuned`` (the gains ``vfoadr tune`` found for motion-capture-like noise, see the
-README's Tuning section) with local processes, prints the wall time of each, then the median and
+``noise-envelope-tuned`` (the gains ``vfoadr tune`` found for motion-capture-like noise, see
+docs/guide/tuning.md) with local processes, prints the wall time of each, then the median and
 95th percentile of the (90, 100] window means of ‖e_p‖ (of the true state, SPEC §19) and
 ‖Γτ‖ per noise level, and writes
 ``noise_envelope.png`` (both gain sets) into the output folder.

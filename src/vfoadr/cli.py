@@ -754,7 +754,7 @@ def _flushed(out: TextIO, err: TextIO, rc: int) -> int:
     return rc
 
 
-def console() -> None:  # pragma: no cover (exercised as a process by the README tests)
+def console() -> None:  # pragma: no cover (exercised as a process by the page tests)
     """The ``vfoadr`` console script: :func:`main`, then a prompt exit.
 
     Everything is written and closed when :func:`main` returns; tearing down the ~2000 imported

@@ -10,7 +10,7 @@ import pytest
 from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario
 
-#: Weights of the fins' moments (pitch, yaw), the README's recommendation on REMUS.
+#: Weights of the fins' moments (pitch, yaw), the recommendation of docs/guide/remus.md.
 MN = (0.0, 0.0, 0.0, 0.0, 1.0, 1.0)
 
 

@@ -1,8 +1,8 @@
-"""The README's two-terminal software-in-the-loop commands run as printed, side by side.
+"""The robot guide's two-terminal software-in-the-loop commands run as printed, side by side.
 
-``tests/test_readme.py`` runs the README's ``bash`` blocks one after the other; the ``sh`` block
-of "Run it on a robot" is a node that runs until Ctrl-C and a vehicle that needs it, so it runs
-here: both commands at once, as printed, then SIGINT to the node.
+``tests/test_readme.py`` runs the pages' ``bash`` blocks one after the other; the ``sh`` block
+of the robot guide (``docs/guide/robot.md``) is a node that runs until Ctrl-C and a vehicle that
+needs it, so it runs here: both commands at once, as printed, then SIGINT to the node.
 """
 
 from __future__ import annotations
@@ -18,11 +18,11 @@ pytest.importorskip("mcap_ros2")
 
 from _procs import interrupt, kill, spawn
 
-README = (Path(__file__).resolve().parents[2] / "README.md").read_text("utf-8")
+GUIDE = (Path(__file__).resolve().parents[2] / "docs" / "guide" / "robot.md").read_text("utf-8")
 
 
 def _sh_commands() -> list[list[str]]:
-    blocks = [b.split("```", 1)[0] for b in README.split("```sh\n")[1:]]
+    blocks = [b.split("```", 1)[0] for b in GUIDE.split("```sh\n")[1:]]
     return [shlex.split(line) for b in blocks for line in b.splitlines() if line.strip()]
 
 

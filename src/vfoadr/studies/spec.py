@@ -198,7 +198,7 @@ def study_from_dict(
     try:
         spec = StudySpec.model_validate(data)
     except ValidationError as exc:
-        hint = "examples/small-study.toml and the README's study section show the study keys"
+        hint = "examples/small-study.toml and docs/guide/studies.md show the study keys"
         raise ScenarioError(f"{source}:\n{format_validation_error(exc, hint=hint)}") from None
     for v in spec.vary:
         check_param(v.param)
