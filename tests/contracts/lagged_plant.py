@@ -7,6 +7,8 @@ body's followed by T.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from vfoadr.core import rigid_body
@@ -27,6 +29,14 @@ R = ROW.at
 def init(P, grid, x):  # type: ignore[no-untyped-def]
     for i in range(6):
         x[12 + i] = 0.0
+
+
+@kernel
+def reach(P, m, box):  # type: ignore[no-untyped-def]
+    # the lag delays the command but bounds nothing
+    for i in range(6):
+        box[i] = -math.inf
+        box[6 + i] = math.inf
 
 
 @kernel

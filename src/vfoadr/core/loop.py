@@ -30,6 +30,7 @@ import numpy as np
 from vfoadr.core._jit import kernel, parallel_kernel, prange
 from vfoadr.core.measured import DELIVERED as M_DELIVERED
 from vfoadr.core.measured import N_MEASURED
+from vfoadr.core.measured import REACH as M_REACH
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
 from vfoadr.core.metrics import reset as metrics_reset
@@ -45,6 +46,7 @@ from vfoadr.core.rigid_body import NA as PLANT_NA
 from vfoadr.core.rigid_body import NX as PLANT_NX
 from vfoadr.core.rigid_body import command as plant_command
 from vfoadr.core.rigid_body import init as plant_init
+from vfoadr.core.rigid_body import reach as plant_reach
 from vfoadr.core.rigid_body import rhs as plant_rhs
 from vfoadr.core.sensor import STATE as SENSOR_STATE
 from vfoadr.core.sensor import init as sensor_init
@@ -208,6 +210,7 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
     m_view = m[N_ACC : 2 * N_ACC]
     K = np.empty(N_RK)
     ua = np.zeros(PLANT_NA)
+    box = np.zeros(12)
     lg = np.zeros(PLANT_LOGGED)
     plant_init(Pp, grid, x)
     sensor_init(Ps, x, ss)
@@ -229,6 +232,12 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         if k == 0:
             nav_init(Pn, eta, ns)
         nav_step(Pn, k, t, eta, ns)
+        # the box of Γτ the plant can deliver at the velocity the controller reads (measured
+        # vector's REACH block; read only by a controller option)
+        plant_reach(Pp, eta, box)
+        for i in range(12):
+            eta[M_REACH + 1 + i] = box[i]
+        eta[M_REACH] = 1.0
         if k == 0:
             controller_init(Pc, eta, cs)
         status = controller_update(Pc, t, eta, pe, cs, out)

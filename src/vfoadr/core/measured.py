@@ -23,6 +23,12 @@ controller:
              ``DELIVERED``): ``ON`` (1 once a step has been delivered), then τ (6, {B}, N and
              N m). Read only by a controller option (``eso_delivered`` of VFO-ADR, SPEC §14.7);
              a sensor or navigation leaves it alone.
+``[REACH, REACH + 13)``
+             the box of generalised forces the plant's allocation can deliver at the measured
+             (or estimated) body velocity ν above (written by the loop before the controller's
+             step, from the plant contract's ``reach``): ``ON`` (1), then the lower bounds (6)
+             and the upper bounds (6) of Γτ per body axis (±inf where unbounded). Read only by a
+             controller option (``command_limit`` of VFO-ADR, SPEC §14.8).
 
 The first 16 entries are what a controller reads (its faces pass a 16-vector); the raw blocks
 are for a navigation filter, which fuses channels that sample at different rates. A sensor that
@@ -52,6 +58,7 @@ __all__ = [
     "RAW",
     "RAW_CHANNELS",
     "RAW_SIZE",
+    "REACH",
     "Y",
     "raw_block",
 ]
@@ -67,8 +74,10 @@ RAW_SIZE = BLOCK.size
 RAW = 16
 #: Start of the delivered-force block: ON, then τ (6).
 DELIVERED = RAW + N_RAW * RAW_SIZE
+#: Start of the reachable-box block: ON, then the lower (6) and upper (6) bounds of Γτ.
+REACH = DELIVERED + 7
 #: Length of the measured vector.
-N_MEASURED = DELIVERED + 7
+N_MEASURED = REACH + 13
 
 
 def raw_block(channel: str) -> int:

@@ -54,6 +54,7 @@ __all__ = [
     "command",
     "init",
     "pack",
+    "reach",
     "rhs",
 ]
 
@@ -261,6 +262,36 @@ def allocate(P, U, ur, vr, wr, X_c, M_c, N_c):  # type: ignore[no-untyped-def]
     x_fins = -P[R.K_R] * (ur * ur + vr * vr) * dr * dr - P[R.K_S] * (ur * ur + wr * wr) * ds * ds
     n_req = _rpm_for(P, U, (X_c - x_fins) / (1.0 - P[R.T_DED]))
     return _clip(n_req, P[R.N_MAX]), dr, ds, n_req, dr_req, ds_req
+
+
+@kernel
+def reach(P, m, box):  # type: ignore[no-untyped-def]
+    """The box of Γτ the allocation can deliver at the body velocity ``m[6:12]`` (SPEC §14.8).
+
+    The fins' moments from :func:`allocate`'s closed form at δ = ±δ_max, |N| ≤ −x_r k_r U_rh²
+    δ_max and |M| ≤ x_s k_s U_rv² δ_max (−x_s here, x_s < 0), the surge force from the thrust
+    model at n = ±n_max with the fins' drag left out, (1 − t) X_prop(−n_max) ≤ X ≤
+    (1 − t) X_prop(n_max); sway, heave and roll cannot be produced on request (0). The
+    velocity is the one the controller reads, taken as relative to the water: the current is
+    not known to it. With a scheduled propeller the surge request is dropped anyway: unbounded.
+    """
+    u, v, w = m[6], m[7], m[8]
+    U = math.sqrt(u * u + v * v + w * w)
+    dmax = P[R.DELTA_MAX]
+    n_reach = abs(-P[R.X_R] * P[R.K_R] * (u * u + v * v) * dmax)
+    m_reach = abs(P[R.X_S] * P[R.K_S] * (u * u + w * w) * dmax)
+    ns = P[R.N_MAX] / 60.0
+    a, b = _thrust_coefficients(P, U)
+    x_hi = (1.0 - P[R.T_DED]) * (a * ns * ns + b * ns)
+    x_lo = -(1.0 - P[R.T_DED]) * a * ns * ns
+    if P[R.RPM_SCHED + 2] > 0.0:
+        x_lo, x_hi = -math.inf, math.inf
+    box[0], box[6] = x_lo, x_hi
+    for i in (1, 2, 3):
+        box[i] = 0.0
+        box[6 + i] = 0.0
+    box[4], box[10] = -m_reach, m_reach
+    box[5], box[11] = -n_reach, n_reach
 
 
 @kernel

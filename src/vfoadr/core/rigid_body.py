@@ -31,6 +31,13 @@ Plant contract (what :mod:`vfoadr.core.loop` needs of a plant module):
     reports ``u[0:6]``). After ``command`` the loop copies it into the measured vector's
     ``DELIVERED`` block (:mod:`vfoadr.core.measured`), which the controller reads at the next
     step (VFO-ADR's ``eso_delivered``, SPEC §14.7).
+``reach(P, m, box)``
+    Once per step, before the controller's: the per-axis box of the generalised force Γτ the
+    plant can deliver at the body velocity the controller reads (``m[6:12]`` of the measured
+    vector, measured or estimated; the plant's own state is not used), lower bounds into
+    ``box[0:6]``, upper bounds into ``box[6:12]``, ±inf where unbounded. The loop copies it
+    into the measured vector's ``REACH`` block (:mod:`vfoadr.core.measured`), which VFO-ADR's
+    ``command_limit`` reads (SPEC §14.8). Here: unbounded.
 ``init(P, grid, x)``
     Sets the plant's own initial states ``x[12:NX]`` (η and ν are set by the loop).
 ``command(P, grid, t, x, u, ua, lg)``
@@ -75,6 +82,7 @@ __all__ = [
     "hydrodynamics",
     "init",
     "pack",
+    "reach",
     "rhs",
     "rotation",
 ]
@@ -328,6 +336,14 @@ def _current(P, grid, t):  # type: ignore[no-untyped-def]
 def init(P, grid, x):  # type: ignore[no-untyped-def]
     """No states of its own: nothing to set."""
     return
+
+
+@kernel
+def reach(P, m, box):  # type: ignore[no-untyped-def]
+    """The reachable box of Γτ: unbounded (the rigid body applies any command)."""
+    for i in range(6):
+        box[i] = -math.inf
+        box[6 + i] = math.inf
 
 
 @kernel

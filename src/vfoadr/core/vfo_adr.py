@@ -16,7 +16,8 @@ module):
     measured body velocities in ``eta[6:12]`` (see the sensor contract; VFO-ADR reads them
     only with ``measured_nu``), the generalised force the plant delivered over the previous
     step in the measured vector's ``DELIVERED`` block (read only with ``eso_delivered``, and
-    only when ``eta`` is that long), the path values ``pe`` at the measured position (s (2),
+    only when ``eta`` is that long), the box of Γτ the plant can deliver in its ``REACH``
+    block (read only with ``command_limit``, likewise), the path values ``pe`` at the measured position (s (2),
     ∇s (6), Hessians (18), from the generated ``path_eval``), the state ``cs`` updated in
     place, the outputs written to ``out``.
 ``pack(params, sigma, gamma)``
@@ -45,7 +46,7 @@ from numpy.typing import NDArray
 
 from ._jit import kernel
 from .layout import Layout
-from .measured import DELIVERED
+from .measured import DELIVERED, REACH
 from .outputs import extend
 from .rigid_body import rotation
 from .vfo_adr_params import ROW, pack_params
@@ -462,6 +463,11 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
     on = t >= P[R.T_OFF]
     for i in range(6):
         out[O.U + i] = P[R.GAMMA + i] * out[O.TAU + i] if on else 0.0
+    if P[R.COMMAND_LIMIT] != 0.0 and eta.shape[0] >= REACH + 13 and eta[REACH] != 0.0:
+        # command_limit (SPEC §14.8): what the actuators can deliver, applied and booked alike
+        for i in range(6):
+            lo, hi = eta[REACH + 1 + i], eta[REACH + 7 + i]
+            out[O.U + i] = min(hi, max(lo, out[O.U + i]))
 
     # ESO (32)-(33) right-hand side with the state before this step's update; u_in = J B̂ Γτ
     b0 = P[R.B_HAT] * out[O.U]

@@ -175,6 +175,12 @@ class ControllerParams:
         REMUS; the command itself on the rigid body, bit for bit), applied as a correction of
         x̂₂ at the next step (SPEC §14.7). Faces that pass only the 16-entry head get no block
         and run as 0.
+    command_limit : float
+        1: the applied command Γτ is clipped, per body axis, to the box the plant reports it
+        can deliver at the measured (or estimated) body velocity (the measured vector's
+        ``REACH`` block, from the plant contract's ``reach``) before it is applied and before
+        the ESO books it as its known input (SPEC §14.8). 0 (default, the paper): unclipped.
+        Faces that pass only the 16-entry head get no block and run as 0.
     """
 
     h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
@@ -239,6 +245,12 @@ class ControllerParams:
         le=1,
         doc="per body axis (X, Y, Z, K, M, N): weight w of the delivered generalised force in "
         "the ESO's known input, w τ_del + (1 − w) Γτ (0: the command, the paper; SPEC §14.7)",
+    )
+    command_limit: float = param(
+        0.0,
+        choices=(0.0, 1.0),
+        doc="1: clip Γτ to the plant's reachable box at the measured velocity before it is "
+        "applied and booked by the ESO (SPEC §14.8)",
     )
     eso_gains: Array = field(init=False, repr=False, compare=False)
 
