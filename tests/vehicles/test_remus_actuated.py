@@ -257,3 +257,46 @@ def test_the_controller_gets_gamma_without_roll_and_b_hat_from_the_inertia():
     # scaling keeps the actuators; a MSS-like 20° limit is an option
     assert v.with_(W=v.W).actuators == v.actuators
     assert remus100_actuated(delta_max=20 * DEG).actuators.delta_max == pytest.approx(20 * DEG)
+
+
+@pytest.mark.parametrize("nu", [(1.5, 0.0, 0.0), (1.2, 0.3, -0.2), (0.0, 0.0, 0.0), (2.4, -0.1, 0.1)])
+def test_reach_is_the_box_of_fossens_forces_at_the_limits_and_the_allocation_agrees(nu):
+    # the oracle: Fossen's τ at the actuator limits, the measured velocity taken as relative
+    v = remus100_actuated()
+    P, grid = ra.pack(v, None, 0.05, 1.0)
+    m = np.zeros(30)
+    m[6:9] = nu
+    box = np.zeros(12)
+    ra.reach(P, m, box)
+    nu6 = np.r_[nu, 0.0, 0.0, 0.0]
+    fins = fossen_tau(nu6, nu6, 0.0, 15 * DEG, -15 * DEG)  # N > 0 and M > 0 at the limits
+    assert box[11] == pytest.approx(fins[5], rel=1e-12, abs=1e-12)
+    assert box[10] == pytest.approx(fins[4], rel=1e-12, abs=1e-12)
+    assert box[5] == -box[11] and box[4] == -box[10]
+    top = fossen_tau(nu6, nu6, 1525.0, 0.0, 0.0)[0]
+    bottom = fossen_tau(nu6, nu6, -1525.0, 0.0, 0.0)[0]
+    assert box[6] == pytest.approx(top, rel=1e-12) and box[0] == pytest.approx(bottom, rel=1e-12)
+    np.testing.assert_array_equal(box[[1, 2, 3, 7, 8, 9]], 0.0)
+    if nu[0] == 0.0:
+        return
+    # the allocation at the box's corners asks exactly for the limits (to rounding), inside
+    # it for less
+    x = np.zeros(15)
+    x[6:9] = nu
+    u = np.zeros(40)
+    ua, lg = np.zeros(ra.NA), np.zeros(ra.LOGGED)
+    u[0], u[4], u[5] = box[6], box[10], box[11]
+    ra.command(P, grid, 0.0, x, u, ua, lg)
+    assert lg[7] == pytest.approx(15 * DEG, rel=1e-12)
+    assert lg[8] == pytest.approx(-15 * DEG, rel=1e-12)
+    u[0], u[4], u[5] = 0.999 * box[6], 0.999 * box[10], 0.999 * box[11]
+    ra.command(P, grid, 0.0, x, u, ua, lg)
+    assert np.all(lg[[18, 19]] == 0.0) and abs(lg[7]) < 15 * DEG
+
+
+def test_rigid_body_reach_is_unbounded():
+    from vfoadr.core import rigid_body
+
+    box = np.zeros(12)
+    rigid_body.reach(np.zeros(rigid_body.ROW.size), np.zeros(30), box)
+    assert np.all(box[:6] == -np.inf) and np.all(box[6:] == np.inf)
