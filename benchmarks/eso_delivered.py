@@ -1,40 +1,107 @@
-"""The ESO fed the delivered generalised force (``eso_delivered``) on the actuated REMUS 100.
+"""Actuator-aware ADR on the actuated REMUS 100: ``eso_delivered`` and ``command_limit``.
 
 Usage (from the repository root)::
 
-    python benchmarks/eso_delivered.py                  # the README's table
-    python benchmarks/eso_delivered.py --omega 2,4,8    # ω_o of the option's rows
+    python benchmarks/eso_delivered.py                       # the three tables below
+    python benchmarks/eso_delivered.py --scenarios helix     # remus-helix only
 
-Runs ``remus-helix`` (VFO-ADR on REMUS 100 with propeller, rudder and stern planes, SPEC §14)
-three ways: today's ESO (known input: the commanded Γτ), ``eso_delivered = 1`` (known input: the
-plant's ``tau_act``, SPEC §14.7) at the scenario's ω_o = 2 rad/s, and the option at higher ω_o.
-Prints, from the true state: the convergence time (true distance to the helix below 0.5 m for
-good), the fraction of the first 60 s with a fin (rudder or stern planes) saturated, the mean
-true distance and mean ‖Γτ‖ over (200, 300] s. Deterministic (no noise); the wall time is the
-machine's.
+Runs VFO-ADR on REMUS 100 with propeller, rudder and stern planes (SPEC §14) several ways
+(:data:`ROWS`): today's ESO (known input: the commanded Γτ), the option ``eso_delivered`` on the
+fins' moments (known input: the plant's ``tau_act`` in M and N, SPEC §14.7) alone, with the
+command limit ``command_limit`` (Γτ clipped to the box the allocation can deliver at the measured
+speed, SPEC §14.8), at the higher attitude ω_o they make possible, the limit alone, and the
+recommended settings (:data:`RECOMMENDED`, found by sweeps over k_p, t_switch, ω_o, K, k_θ, k_ψ).
+Prints, from the true state, on ``remus-helix`` and ``remus-waypoints``: the convergence time
+(true distance to the path below 0.5 m for good), the fraction of the first 60 s with a fin
+(rudder or stern planes) saturated, the mean true distance and mean ‖Γτ‖ over the scenario's
+last metrics window ((200, 300] s on the helix); on ``remus-compare`` (the helix, logged as
+``vfoadr compare`` logs it, every 0.5 s) VFO-ADR's row of each setting beside ALOS and the GVF
+with their comparison tuning. Deterministic (no noise); the wall time is the machine's.
+
+Measured (this benchmark, a shared 2-core machine; the waypoint route's mean distance is below
+a millimetre in every row that does not diverge)::
+
+    settings                        remus-helix                     remus-     remus-compare
+                                    t conv  fins sat  mean d  |Gt|  waypoints  t conv (s)
+                                    (s)     0-60 s    (m)           fins sat
+    today's ESO (omega_o 2)         142.4   49.3 %    0.101   13.70 16.0 %     142.5
+    option (MN), omega_o 2          155.7   17.1 %    0.101   13.70  4.7 %     156.0
+    option + limit, omega_o 2       155.7   17.1 %    0.101   13.70  4.7 %     156.0
+    option + limit, omega_o 2/8     140.5    6.2 %    0.099   13.66  2.3 %     140.5
+    option + limit, omega_o 2/16    139.3    5.2 %    0.099   13.66  2.1 %     139.5
+    today's ESO, omega_o 2/8        124.5   95.1 %    0.100   13.68 diverges   125.0
+    limit alone, omega_o 2/8        140.4    6.4 %    0.099   13.66  2.7 %     140.5
+    today's ESO, recommended gains  diverges (98.5 % saturated)     diverges   diverges
+    recommended                      31.9   13.8 %    0.032   13.73  4.4 %      32.0
+    ALOS / GVF (remus-compare tuning)                                          57.5 / 79.5
+
+(the full table, with remus-waypoints and remus-compare, is what ``main`` prints). What limits the
+convergence is the guidance, not the observer: with k_p = 0.2 the VFO field closes a 3 m offset
+at about 0.06 m/s, and before δ_p ramps in at t_switch = 20 s the turn's sideslip carries the
+vehicle out to 6.8 m. A larger k_p and an earlier t_switch converge faster but turn harder, and
+the fins saturate more: the option and the limit are what keep a faster attitude ESO (ω_o = 16
+rad/s, with k_ψ = 2) stable under that saturation. A faster position ESO (ω_o = 4 rad/s) diverges
+with every setting tried: the propeller's 1 s lag stays in the surge channel's d̂.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
+from typing import Any
 
 import numpy as np
 
+from vfoadr.compare import compare, load_comparison
 from vfoadr.compare.compare import reference_twin
 from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario
 from vfoadr.simulation.path_metrics import common_metrics
 
-#: ``eso_delivered`` weights per body axis (X, Y, Z, K, M, N): none (today's ESO); all six; the
-#: fins' axes (their side forces Y, Z and moments M, N; the propeller's X and K stay commanded);
-#: M and N only.
-WEIGHTS = {
-    "command": (0.0,) * 6,
-    "all": (1.0,) * 6,
-    "fins": (0.0, 1.0, 1.0, 0.0, 1.0, 1.0),
-    "MN": (0.0, 0.0, 0.0, 0.0, 1.0, 1.0),
+#: ``eso_delivered`` weights per body axis (X, Y, Z, K, M, N): none (today's ESO); the fins'
+#: moments M and N (the propeller's X stays commanded: its 1 s lag must stay in d̂).
+NONE = (0.0,) * 6
+MN = (0.0, 0.0, 0.0, 0.0, 1.0, 1.0)
+
+
+def _omega(attitude: float) -> tuple[float, ...]:
+    return (2.0,) * 3 + (attitude,) * 3
+
+
+#: The recommended settings on top of a scenario's: the option on M, N with the limit, attitude
+#: ω_o = 16 rad/s, k_p = 0.7, k_ψ = 2, δ_p switched on at 10 s (the schedule's other fields kept).
+RECOMMENDED: dict[str, Any] = {
+    "eso_delivered": MN,
+    "command_limit": 1.0,
+    "omega_o": _omega(16.0),
+    "k_p": 0.7,
+    "k_psi": 2.0,
+    "t_switch": 10.0,
 }
+
+#: (label, controller changes); ``t_switch`` stands for the schedule's field.
+ROWS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("today's ESO (omega_o 2)", {}),
+    ("option (MN), omega_o 2", {"eso_delivered": MN}),
+    ("option + limit, omega_o 2", {"eso_delivered": MN, "command_limit": 1.0}),
+    ("option, omega_o 2/8", {"eso_delivered": MN, "omega_o": _omega(8.0)}),
+    (
+        "option + limit, omega_o 2/8",
+        {"eso_delivered": MN, "command_limit": 1.0, "omega_o": _omega(8.0)},
+    ),
+    (
+        "option + limit, omega_o 2/16",
+        {"eso_delivered": MN, "command_limit": 1.0, "omega_o": _omega(16.0)},
+    ),
+    ("today's ESO, omega_o 2/8", {"omega_o": _omega(8.0)}),
+    ("limit alone, omega_o 2/8", {"command_limit": 1.0, "omega_o": _omega(8.0)}),
+    (
+        "today's ESO, recommended gains",
+        {**RECOMMENDED, "eso_delivered": NONE, "command_limit": 0.0, "omega_o": _omega(2.0)},
+    ),
+    ("recommended", RECOMMENDED),
+)
 
 
 def fin_saturated_fraction(t: np.ndarray, alloc: np.ndarray, t1: float = 60.0) -> float:
@@ -44,45 +111,87 @@ def fin_saturated_fraction(t: np.ndarray, alloc: np.ndarray, t1: float = 60.0) -
     return float(np.mean(sat))
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--omega", default="2,4,8", help="attitude ω_o (rad/s) of the option's rows")
-    ap.add_argument("--omega-p", type=float, default=2.0, help="position ω_o (rad/s), all rows")
-    ap.add_argument("--weights", default="command,all,fins,MN", help="rows of WEIGHTS to run")
-    ap.add_argument("--threshold", type=float, default=0.5, help="convergence threshold (m)")
-    args = ap.parse_args()
-    b = load_scenario("remus-helix").build()
-    rows: list[tuple[str, dict[str, object]]] = [("today's ESO (omega_o 2)", {})]
-    for wname, weights in WEIGHTS.items():
-        if wname not in args.weights.split(","):
-            continue
-        for w in (float(v) for v in args.omega.split(",")):
-            ch = {"eso_delivered": weights, "omega_o": (args.omega_p,) * 3 + (w,) * 3}
-            rows.append((f"{wname}, omega_o {args.omega_p:g}/{w:g}", ch))
-    cases = []
-    for _, ch in rows:
-        p = b.params.with_(**ch)
-        cases.append(b.case(p))
+def controller_changes(params: Any, changes: dict[str, Any]) -> dict[str, Any]:
+    """The ``with_`` changes of a row: ``t_switch`` replaces the schedule's field."""
+    ch = dict(changes)
+    if "t_switch" in ch:
+        ch["schedule"] = dataclasses.replace(params.schedule, t_switch=ch.pop("t_switch"))
+    return ch
+
+
+def scenario_table(name: str, threshold: float) -> tuple[list[str], float]:
+    """The rows of one scenario run in one batch; the lines to print and the wall time."""
+    b = load_scenario(name).build()
+    cases = [b.case(b.params.with_(**controller_changes(b.params, ch))) for _, ch in ROWS]
     t0 = time.perf_counter()
     res = run_batch(cases, log=True, decimation=1)
     wall = time.perf_counter() - t0
     twin = reference_twin(b)
+    last = b.windows.averages[-1]
+    window = (float(last[0]), float(last[1]))
     assert res.results is not None
-    print("remus-helix, true state; distance to the helix by projection onto its twin")
-    head = f"{'ESO':<28} {'t conv (s)':>10} {'fins sat 0-60 s':>16} {'mean d (m)':>11} {'|Gt|':>7}"
-    print(head)
-    for (name, _), st, r in zip(rows, res.status, res.results, strict=True):
+    lines = [
+        f"{name}, true state; window ({window[0]:g}, {window[1]:g}] s",
+        f"{'settings':<32} {'t conv (s)':>10} {'fins sat 0-60 s':>16} {'mean d (m)':>11} "
+        f"{'|Gt|':>7}",
+    ]
+    for (label, _), st, r in zip(ROWS, res.status, res.results, strict=True):
         if st != "completed":
-            print(f"{name:<28} stopped: {st}")
+            lines.append(f"{label:<32} stopped: {st}")
             continue
-        m = common_metrics(r, twin, window=(200.0, 300.0), threshold=args.threshold)
+        m = common_metrics(r, twin, window=window, threshold=threshold)
         sat = fin_saturated_fraction(np.asarray(r.t), np.asarray(r["alloc"]))
-        tc = m["convergence_time"]
-        print(
-            f"{name:<28} {tc:>10.1f} {100.0 * sat:>15.1f}% "
-            f"{m['distance_mean']:>11.3f} {m['tau_mean']:>7.2f}"
+        lines.append(
+            f"{label:<32} {m['convergence_time']:>10.1f} {100.0 * sat:>15.1f}% "
+            f"{m['distance_mean']:>11.4f} {m['tau_mean']:>7.2f}"
         )
-    print(f"{len(cases)} runs in {wall:.1f} s (compile included)")
+    return lines, wall
+
+
+def compare_table() -> tuple[list[str], float]:
+    """``remus-compare``: VFO-ADR's row of each setting beside ALOS and the GVF."""
+    got = load_comparison("remus-compare")
+    assert got is not None
+    spec, scen = got
+    b = load_scenario(scen, dict(spec.set)).build()
+    t0 = time.perf_counter()
+    base = compare(b, "alos,gvf", threshold=spec.threshold, tuning=spec.tuning)
+    lines = [
+        f"remus-compare (threshold {spec.threshold:g} m), true state",
+        f"{'controller':<40} {'t conv (s)':>10} {'mean d (m)':>11} {'saturated (s)':>14}",
+    ]
+    rows: list[tuple[str, dict[str, Any]]] = [
+        (f"{run.name} (comparison tuning)", run.metrics) for run in base.runs
+    ]
+    for label, ch in ROWS:
+        tuning = {**spec.tuning, "vfo-adr": controller_changes(b.params, ch)}
+        cmp = compare(b, "vfo-adr", threshold=spec.threshold, tuning=tuning)
+        rows.append((f"vfo-adr, {label}", cmp.runs[0].metrics))
+    for label, m in rows:
+        lines.append(
+            f"{label:<40} {m['convergence_time']:>10.1f} {m['distance_mean']:>11.3f} "
+            f"{m['saturated_time']:>14.1f}"
+        )
+    return lines, time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
+    ap.add_argument(
+        "--scenarios", default="helix,waypoints,compare", help="tables to print, comma-separated"
+    )
+    ap.add_argument("--threshold", type=float, default=0.5, help="convergence threshold (m)")
+    args = ap.parse_args()
+    wanted = args.scenarios.split(",")
+    for key, name in (("helix", "remus-helix"), ("waypoints", "remus-waypoints")):
+        if key in wanted:
+            lines, wall = scenario_table(name, args.threshold)
+            print("\n".join(lines))
+            print(f"{len(ROWS)} runs in {wall:.1f} s (compile included)\n")
+    if "compare" in wanted:
+        lines, wall = compare_table()
+        print("\n".join(lines))
+        print(f"{2 + len(ROWS)} runs in {wall:.1f} s")
 
 
 if __name__ == "__main__":

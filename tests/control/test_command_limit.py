@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from control.test_eso_delivered import _runs, _yaw_channel
 
 #: Attitude ω_o 8 rad/s: today's ESO winds up at it on REMUS (fins saturated all the time).
@@ -19,7 +20,9 @@ def test_rigid_body_never_saturates_so_the_limit_changes_nothing_bit_for_bit():
 
 @pytest.fixture(scope="module")
 def remus_start():
-    return _runs("remus-helix", [{"omega_o": OMEGA}, {"omega_o": OMEGA, "command_limit": 1.0}], 10.0)
+    return _runs(
+        "remus-helix", [{"omega_o": OMEGA}, {"omega_o": OMEGA, "command_limit": 1.0}], 10.0
+    )
 
 
 def test_the_applied_command_stays_in_the_box_the_plant_can_deliver(remus_start):
@@ -35,7 +38,9 @@ def test_the_applied_command_stays_in_the_box_the_plant_can_deliver(remus_start)
     # against tens of N m of what today's command asks beyond them
     m = np.asarray(on.t) > 2.0
     gap_on = np.sqrt(np.mean((tau[m, 5] - act[m, 5]) ** 2))
-    gap_off = np.sqrt(np.mean((np.asarray(off["tau"])[m, 5] - np.asarray(off["tau_act"])[m, 5]) ** 2))
+    gap_off = np.sqrt(
+        np.mean((np.asarray(off["tau"])[m, 5] - np.asarray(off["tau_act"])[m, 5]) ** 2)
+    )
     assert gap_on < 0.15
     assert gap_off > 20.0
 

@@ -259,7 +259,9 @@ def test_the_controller_gets_gamma_without_roll_and_b_hat_from_the_inertia():
     assert remus100_actuated(delta_max=20 * DEG).actuators.delta_max == pytest.approx(20 * DEG)
 
 
-@pytest.mark.parametrize("nu", [(1.5, 0.0, 0.0), (1.2, 0.3, -0.2), (0.0, 0.0, 0.0), (2.4, -0.1, 0.1)])
+@pytest.mark.parametrize(
+    "nu", [(1.5, 0.0, 0.0), (1.2, 0.3, -0.2), (0.0, 0.0, 0.0), (2.4, -0.1, 0.1)]
+)
 def test_reach_is_the_box_of_fossens_forces_at_the_limits_and_the_allocation_agrees(nu):
     # the oracle: Fossen's τ at the actuator limits, the measured velocity taken as relative
     v = remus100_actuated()

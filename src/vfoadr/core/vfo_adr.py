@@ -17,9 +17,9 @@ module):
     only with ``measured_nu``), the generalised force the plant delivered over the previous
     step in the measured vector's ``DELIVERED`` block (read only with ``eso_delivered``, and
     only when ``eta`` is that long), the box of Γτ the plant can deliver in its ``REACH``
-    block (read only with ``command_limit``, likewise), the path values ``pe`` at the measured position (s (2),
-    ∇s (6), Hessians (18), from the generated ``path_eval``), the state ``cs`` updated in
-    place, the outputs written to ``out``.
+    block (read only with ``command_limit``, likewise), the path values ``pe`` at the
+    measured position (s (2), ∇s (6), Hessians (18), from the generated ``path_eval``), the
+    state ``cs`` updated in place, the outputs written to ``out``.
 ``pack(params, sigma, gamma)``
     The parameter row (Python), from the declarations in :mod:`vfoadr.core.vfo_adr_params`.
     The parameter object has ``h`` (the loop's step) and may have ``t_off`` (freezes are
