@@ -32,10 +32,13 @@ a millimetre in every row that does not diverge)::
     today's ESO, omega_o 2/8        124.5   95.1 %    0.100   13.68 diverges   125.0
     limit alone, omega_o 2/8        140.4    6.4 %    0.099   13.66  2.7 %     140.5
     today's ESO, recommended gains  diverges (98.5 % saturated)     diverges   diverges
+    limit alone, recommended gains   31.9   14.1 %    0.032   13.70  4.7 %      32.0
     recommended                      31.9   13.8 %    0.032   13.73  4.4 %      32.0
     ALOS / GVF (remus-compare tuning)                                          57.5 / 79.5
 
-(the full table, with remus-waypoints and remus-compare, is what ``main`` prints). What limits the
+(the full tables are what ``main`` prints; with the recommended settings the rudder still sits at
+its limit 4.5 % of (200, 300] s on the helix, the limit alone at those gains 0 %: the box is taken
+at the measured velocity, without the current). What limits the
 convergence is the guidance, not the observer: with k_p = 0.2 the VFO field closes a 3 m offset
 at about 0.06 m/s, and before δ_p ramps in at t_switch = 20 s the turn's sideslip carries the
 vehicle out to 6.8 m. A larger k_p and an earlier t_switch converge faster but turn harder, and
@@ -100,6 +103,7 @@ ROWS: tuple[tuple[str, dict[str, Any]], ...] = (
         "today's ESO, recommended gains",
         {**RECOMMENDED, "eso_delivered": NONE, "command_limit": 0.0, "omega_o": _omega(2.0)},
     ),
+    ("limit alone, recommended gains", {**RECOMMENDED, "eso_delivered": NONE}),
     ("recommended", RECOMMENDED),
 )
 
