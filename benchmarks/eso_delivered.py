@@ -42,8 +42,11 @@ at the measured velocity, without the current). What limits the
 convergence is the guidance, not the observer: with k_p = 0.2 the VFO field closes a 3 m offset
 at about 0.06 m/s, and before δ_p ramps in at t_switch = 20 s the turn's sideslip carries the
 vehicle out to 6.8 m. A larger k_p and an earlier t_switch converge faster but turn harder, and
-the fins saturate more: the option and the limit are what keep a faster attitude ESO (ω_o = 16
-rad/s, with k_ψ = 2) stable under that saturation. A faster position ESO (ω_o = 4 rad/s) diverges
+the fins saturate more: today's ESO with the recommended gains diverges (at attitude ω_o = 2 and
+16 rad/s alike), the option or the limit keeps them stable under that saturation (k_p = 0.5 with
+t_switch = 0 converges in 37.1 s even at attitude ω_o = 2 rad/s, with the fins saturated 20.7 %
+of the first 60 s; ω_o = 16 rad/s and k_ψ = 2 are what bring the saturation under 20 % at k_p =
+0.7). A faster position ESO (ω_o = 4 rad/s) diverges
 with every setting tried: the propeller's 1 s lag stays in the surge channel's d̂.
 """
 
