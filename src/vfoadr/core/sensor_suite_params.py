@@ -8,6 +8,7 @@ white noise, constant bias, random-walk drift and dropout probability. A channel
 Channels and the entries of the measured vector they write (η = (x, y, z, φ, θ, ψ),
 ν = (u, v, w, p, q, r)):
 
+============  =================  ================================================================
 ``position``  x, y, z            (η[0:3]; motion capture, acoustic fixes, aided dead reckoning)
 ``attitude``  φ, θ, ψ            (η[3:6]; motion capture, AHRS)
 ``depth``     z only             (η[2], written after ``position``: a pressure sensor)
@@ -15,6 +16,7 @@ Channels and the entries of the measured vector they write (η = (x, y, z, φ, �
 ``gyro``      p, q, r            (ν[3:6]; rate gyros)
 ``imu``       ω (3), f (3)       (its raw block only: an :class:`ImuChannel`, gyros and
                                  accelerometers, read by a navigation filter)
+============  =================  ================================================================
 
 Every vector of a :class:`SensorChannel` has three entries, one per axis; ``depth`` uses entry 0.
 Every channel that is on also writes its raw block of the measured vector
@@ -199,12 +201,30 @@ class SensorSuite:
             raise ParameterError("wrap_yaw", f"must be true or false, got {self.wrap_yaw!r}")
 
     def channels(self) -> dict[str, SensorChannel]:
-        """The :class:`SensorChannel` channels that are on, by name, in the order they are applied
-        (the IMU is :attr:`imu`)."""
+        """The :class:`SensorChannel` channels that are on, by name, in the order applied.
+
+        Returns
+        -------
+        dict of str to SensorChannel
+            The channels of :data:`CHANNELS` that are not None, in that order (the IMU is
+            :attr:`imu`, not among them).
+        """
         return {c: getattr(self, c) for c in CHANNELS if getattr(self, c) is not None}
 
     def with_(self, **changes: object) -> SensorSuite:
-        """A copy with some fields replaced (validated again)."""
+        """A copy with some fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field names of :class:`SensorSuite` and their new values (a channel, or None to
+            switch it off).
+
+        Returns
+        -------
+        SensorSuite
+            The copy, checked by its own ``__post_init__``.
+        """
         kw = {f.name: getattr(self, f.name) for f in fields(self)}
         kw.update(changes)
         return SensorSuite(**kw)  # type: ignore[arg-type]

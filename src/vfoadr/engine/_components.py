@@ -76,6 +76,7 @@ class Components:
         Returns
         -------
         module
+            The module named for ``role``, after its contract's names were checked.
 
         Raises
         ------
@@ -99,6 +100,11 @@ class Components:
 
         A module may name, in ``DEPENDS``, further modules whose compiled code it calls; their
         sources join the key, so an edit there also gives a new loop.
+
+        Returns
+        -------
+        str
+            The concatenated sources and in-memory fingerprints of the modules.
         """
         mods = [self.module(r) for r in ROLES]
         for mod in list(mods):

@@ -109,7 +109,7 @@ class CrossFlowDrag:
     """Cross-flow drag of a slender body of revolution by strip theory (Fossen 2021, §6.5.2).
 
     Each strip at x ∈ [−L/2, L/2] sees the cross-flow velocity (v + x r, w − x q) and feels
-    −½ ρ D C_d |U_cf| (v_cf, w_cf) dx, summed into sway, heave, pitch and yaw.
+    ``−½ ρ D C_d |U_cf| (v_cf, w_cf) dx``, summed into sway, heave, pitch and yaw.
 
     Parameters
     ----------
@@ -224,7 +224,7 @@ class VehicleParams:
     D_l : array_like, shape (6,) or (6, 6)
         Linear damping (positive semi-definite); a 6-vector is the diagonal.
     D_q : array_like, shape (6,)
-        Quadratic damping coefficients, D_q |ν_r| ν_r element-wise (>= 0).
+        Quadratic damping coefficients (>= 0), element-wise ``D_q * abs(ν_r) * ν_r``.
     W, B : float
         Weight and buoyancy (N), >= 0.
     r_g, r_b : array_like, shape (3,)
@@ -331,6 +331,12 @@ class VehicleParams:
         Returns
         -------
         VehicleParams
+            The copy, validated as a new vehicle (M and M⁻¹ derived again).
+
+        Raises
+        ------
+        ParameterError
+            For an unknown field name or an invalid value.
         """
         fields = {
             k: getattr(self, k)
@@ -373,6 +379,7 @@ def kinetic_energy(params: VehicleParams, nu: ArrayLike) -> Array | float:
     Returns
     -------
     float or ndarray
+        The energy (J): a float for one ν, else an array of shape ``nu.shape[:-1]``.
     """
     nu = np.asarray(nu, dtype=float)
     e = 0.5 * np.einsum("...i,ij,...j->...", nu, params.M, nu)
