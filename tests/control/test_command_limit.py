@@ -45,6 +45,7 @@ def test_the_applied_command_stays_in_the_box_the_plant_can_deliver(remus_start)
     assert gap_off > 20.0
 
 
+@pytest.mark.slow
 def test_saturated_fins_leave_the_disturbance_estimate_bounded_and_true(remus_start):
     b, (off, on) = remus_start
     bh = np.asarray(b.params.B_hat)
