@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    python benchmarks/eso_delivered.py                       # the three tables below (docs/guide/remus.md)
+    python benchmarks/eso_delivered.py                   # the tables of docs/guide/remus.md
     python benchmarks/eso_delivered.py --scenarios helix     # remus-helix only
 
 Runs VFO-ADR on REMUS 100 with propeller, rudder and stern planes (SPEC §14) several ways
