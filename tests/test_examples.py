@@ -5,7 +5,13 @@ from pathlib import Path
 
 import pytest
 
-EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.py"))
+# The tutorials (examples/tutorial_*.py) are executed by the docs build (sphinx-gallery), which
+# fails on an error in any of them; the other example scripts run here.
+EXAMPLES = sorted(
+    p
+    for p in (Path(__file__).parent.parent / "examples").glob("*.py")
+    if not p.name.startswith("tutorial_")
+)
 
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)

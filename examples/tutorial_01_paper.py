@@ -1,0 +1,75 @@
+"""
+Reproduce the paper: the helix, Table 2 and Fig. 3
+=================================================
+
+The built-in scenario ``paper-helix`` is the paper's simulation: the VFO-ADR cascade on the
+indoor airship, following a helix given as the intersection of two level surfaces, 100 s at
+h = 1 ms, with the transversal-drift compensation (δ_p, δ_o) switched on at 50 s. This tutorial
+runs it from Python, prints its Table 2 (the table ``vfoadr run paper-helix`` prints) and draws
+the five panels of the paper's Fig. 3.
+
+Cost here: about 12 s on the project's 2-core machine (warm numba cache; the very first run
+also compiles the loop for this path, about a minute more).
+"""
+
+# %%
+# Load and run the scenario
+# -------------------------
+# :func:`vfoadr.scenarios.load_scenario` takes a built-in name or a TOML file;
+# :func:`vfoadr.scenarios.run_scenario` builds it (vehicle, path, gains, initial state) and
+# runs the compiled closed loop. A run that stops early is returned with its ``error``, not
+# raised.
+
+from vfoadr.cli import format_metrics_table
+from vfoadr.plots import (
+    plot_auxiliary_errors,
+    plot_commands,
+    plot_controls,
+    plot_errors,
+    plot_path_3d,
+)
+from vfoadr.scenarios import load_scenario, run_scenario
+
+scenario = load_scenario("paper-helix")
+run = run_scenario(scenario)
+built = run.built
+print(f"{built.vehicle.name} on {built.path.name}: {built.t_final:g} s at h = {built.params.h:g} s")
+print(f"completed: {run.completed}, engine: {run.engine}, {len(run.result.t)} logged samples")
+
+# %%
+# Table 2
+# -------
+# The metrics are window means of the true state's errors and commands over (40, 50] s (before
+# the drift compensation) and (90, 100] s (after it), beside the paper's values. The paper's
+# vehicle is not published, so the digits are not expected to match. What to look for: ‖e_p‖
+# falls about tenfold from the first window to the second (the "drop" line), and ‖ν_c‖ and
+# ‖Γτ‖ fall too.
+
+print(format_metrics_table(run.metrics, paper=True))
+
+# %%
+# Fig. 3
+# ------
+# Each function of :mod:`vfoadr.plots` takes the run's :class:`~vfoadr.simulation.results.
+# SimulationResult` and returns a matplotlib Figure. (a) the trajectory with body frames and the
+# reference curve, traced from the path's level surfaces:
+
+reference = built.path.trace(built.eta0[:3], 12.0, step=0.01)
+fig_a = plot_path_3d(run.result, reference=reference)
+
+# %%
+# (b) the path-following errors ‖e_p‖ and ‖e_o‖ (log scale; the dashed line marks where the
+# drift compensation switches on):
+
+fig_b = plot_errors(run.result)
+
+# %%
+# (c) the auxiliary (orientation) errors of the VFO:
+
+fig_c = plot_auxiliary_errors(run.result)
+
+# %%
+# (d) the velocity commands ν_c and (e) the controls Γτ:
+
+fig_d = plot_commands(run.result)
+fig_e = plot_controls(run.result)
