@@ -63,7 +63,8 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "abort_on_example_error": True,
     "matplotlib_animations": False,
-    "image_scrapers": ("matplotlib",),
+    # vfoadr's figures are pyplot-free: its own scraper finds them among the tutorial's globals
+    "image_scrapers": ("vfoadr_gallery.figure_scraper", "matplotlib"),
 }
 
 html_theme = "alabaster"

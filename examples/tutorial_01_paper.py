@@ -1,6 +1,6 @@
 """
 Reproduce the paper: the helix, Table 2 and Fig. 3
-=================================================
+===================================================
 
 The built-in scenario ``paper-helix`` is the paper's simulation: the VFO-ADR cascade on the
 indoor airship, following a helix given as the intersection of two level surfaces, 100 s at
