@@ -23,6 +23,8 @@ Cost here: about 15 s on the project's 2-core machine (warm numba cache).
 import tempfile
 from pathlib import Path
 
+from dask.distributed import LocalCluster
+
 from vfoadr.studies import (
     estimate_study,
     format_summary,
@@ -70,8 +72,6 @@ print(f"{len(plan.runs)} runs drawn from seed {spec.study.seed}; estimate: {esti
 # script again, so a script that does that needs an ``if __name__ == "__main__":`` guard. Run
 # *i* draws the same inputs whatever executes it: the table is the same on one core, on local
 # processes and on a cluster.
-
-from dask.distributed import LocalCluster
 
 tmp = tempfile.TemporaryDirectory()  # the study folder: runs/, study.json, runs.parquet, ...
 with LocalCluster(
