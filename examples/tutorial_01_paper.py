@@ -8,8 +8,9 @@ h = 1 ms, with the transversal-drift compensation (δ_p, δ_o) switched on at 50
 runs it from Python, prints its Table 2 (the table ``vfoadr run paper-helix`` prints) and draws
 the five panels of the paper's Fig. 3.
 
-Cost here: about 12 s on the project's 2-core machine (warm numba cache; the very first run
-also compiles the loop for this path, about a minute more).
+Cost here: about 7 s on the project's 2-core machine (``python examples/tutorial_01_paper.py``
+with a warm numba cache: 5-9 s measured on the shared machine); the very first run also
+compiles the closed loop, which took 84 s here.
 """
 
 # %%

@@ -10,7 +10,8 @@ matrix Γ (which body axes are actuated). This tutorial makes one in two ways, f
 inertia) and from matrices written by hand, and runs each, beside the built-in airship, on the
 paper's helix with the paper's gains.
 
-Cost here: about 10 s on the project's 2-core machine (warm numba cache).
+Cost here: about 6 s on the project's 2-core machine (warm numba cache: 4-10 s measured on the
+shared machine).
 """
 
 # %%

@@ -10,7 +10,8 @@ built-in ``paper-robustness`` study (8 draws instead of 200, 60 s instead of 100
 Dask cluster of two workers. It needs the ``study`` extra
 (``pip install 'vfoadr[study]'``: Dask and pyarrow).
 
-Cost here: about 15 s on the project's 2-core machine (warm numba cache).
+Cost here: about 10 s on the project's 2-core machine (warm numba cache: 7-14 s measured on
+the shared machine).
 """
 
 # %%

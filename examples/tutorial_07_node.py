@@ -12,8 +12,9 @@ Cyclone DDS is installed (``pip install 'vfoadr[robot]'``), as two processes ove
 (:func:`vfoadr.robot.sil.run_sil`, what ``vfoadr sil`` does), and shows that each equals the
 in-process closed loop of ``vfoadr run``.
 
-Cost here: about 10 s on the project's 2-core machine (warm numba cache), most of it the node
-process of the DDS run starting and loading its compiled controller.
+Cost here: about 17 s on the project's 2-core machine (warm numba cache: 17-20 s measured on
+the shared machine), most of it the DDS run: the node process starting and loading its
+compiled controller, and 3001 round trips.
 """
 
 # %%
@@ -72,7 +73,8 @@ print(
 # :func:`~vfoadr.robot.sil.run_sil` starts ``vfoadr node`` as a child process, runs the
 # simulated vehicle here on the DDS transport (lock-step: publish sample k, wait for the command
 # stamped k, integrate), stops the node and compares with the in-process run. The DDS domain is
-# picked from this process id, so that concurrent runs on one machine do not meet; loopback
+# picked from this process id, so that concurrent runs on one machine are unlikely to share one;
+# loopback
 # keeps the traffic on this machine. From the command line:
 # ``vfoadr sil paper-helix --set simulation.t_final=3``.
 
