@@ -74,8 +74,7 @@ print(
 # simulated vehicle here on the DDS transport (lock-step: publish sample k, wait for the command
 # stamped k, integrate), stops the node and compares with the in-process run. The DDS domain is
 # picked from this process id, so that concurrent runs on one machine are unlikely to share one;
-# loopback
-# keeps the traffic on this machine. From the command line:
+# loopback keeps the traffic on this machine. From the command line:
 # ``vfoadr sil paper-helix --set simulation.t_final=3``.
 
 if importlib.util.find_spec("cyclonedds") is not None:
