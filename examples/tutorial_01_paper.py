@@ -59,8 +59,8 @@ reference = built.path.trace(built.eta0[:3], 12.0, step=0.01)
 fig_a = plot_path_3d(run.result, reference=reference)
 
 # %%
-# (b) the path-following errors ‖e_p‖ and ‖e_o‖ (log scale; the dashed line marks where the
-# drift compensation switches on):
+# (b) the path-following errors: e_p = (s₁, s₂), its norm on a log scale, and the orientation
+# errors e_o (the dotted line marks where the drift compensation switches on):
 
 fig_b = plot_errors(run.result)
 

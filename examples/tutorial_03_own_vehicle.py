@@ -132,7 +132,7 @@ for name, result in runs.items():
 
 # %%
 # What to look for: in the table, each vehicle's ‖e_p‖ in the last window against the first (the
-# drift compensation switches on at 50 s, inside the last window) and its effort ‖Γτ‖; in the
+# drift compensation switches on at 50 s, between the two windows) and its effort ‖Γτ‖; in the
 # figure, how fast each approaches the helix (the Euclidean distance, by projection onto the
 # curve) with the same K, ω_o and VFO gains.
 
