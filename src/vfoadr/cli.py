@@ -51,11 +51,14 @@ def format_metrics_table(metrics: dict, *, paper: bool = True) -> str:
     metrics : dict
         As in ``result.attrs["metrics"]``.
     paper : bool
-        Show the paper's columns.
+        Show the paper's columns (default True): each window's run value is followed by the
+        paper's Table 2 value.
 
     Returns
     -------
     str
+        One header line and one line per signal of ``METRIC_LABELS``, a column per averaging
+        window (and its paper value).
     """
     from .simulation.metrics import METRIC_LABELS, PAPER_TABLE2
 
@@ -751,7 +754,7 @@ def _flushed(out: TextIO, err: TextIO, rc: int) -> int:
     return rc
 
 
-def console() -> None:  # pragma: no cover (exercised as a process by the README tests)
+def console() -> None:  # pragma: no cover (exercised as a process by the page tests)
     """The ``vfoadr`` console script: :func:`main`, then a prompt exit.
 
     Everything is written and closed when :func:`main` returns; tearing down the ~2000 imported

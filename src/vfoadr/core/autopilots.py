@@ -11,12 +11,15 @@ heading, integral sliding mode on the first-order Nomoto model T ṙ + r = K N
     ṙ_r = a_d − 2λ e_r − λ² e_ψ, r_r = r_d − 2λ e_ψ − λ² ∫e_ψ, σ = r − r_r,
     N = (T ṙ_r + r_r − K_d σ − K_σ sat(σ/φ_b)) / K  (sat = sign outside the boundary layer).
     With an ideal yaw moment the Nomoto model of m₆₆ ṙ + d₆₆ r = N is T = m₆₆/d₆₆, K = 1/d₆₆.
-heading reference (optional), third-order model (Fossen 2021 §12.1; PVS ``lib/guidance.py::
-    refModel3``): j_d = ω³(ψ_ref − ψ_d) − (2ζ+1)ω² r_d − (2ζ+1)ω a_d, forward Euler, |r_d| ≤ r_max.
+heading reference (optional), third-order model
+    (Fossen 2021 §12.1; PVS ``lib/guidance.py::refModel3``):
+    j_d = ω³(ψ_ref − ψ_d) − (2ζ+1)ω² r_d − (2ζ+1)ω a_d, forward Euler, ``|r_d| ≤ r_max``.
 pitch, PID on θ with q (MSS ``CRAFT/AUV/SIMremus100.m``, 2025-10 design):
     M = −K_p ssa(θ − θ_d) − K_d (q − q_d) − K_i ∫ssa(θ − θ_d); MSS passes q_d = 0.
-surge, PI: X = −K_p,u (u − u_d) − K_i,u ∫(u − u_d).
-roll, PD (only where Γ actuates roll): K = −K_p,φ φ − K_d,φ p.
+surge, PI:
+    X = −K_p,u (u − u_d) − K_i,u ∫(u − u_d).
+roll, PD (only where Γ actuates roll):
+    K = −K_p,φ φ − K_d,φ p.
 
 The gains are parameters (:class:`AutopilotParams`); :meth:`AutopilotParams.for_vehicle` derives
 them from a vehicle's inertia and damping and the stated bandwidths. The integrals and the
@@ -55,6 +58,43 @@ class AutopilotParams:
     The defaults are :meth:`for_vehicle` of ``remus100(yaw_time_constant=5.0)`` at 1.5 m/s with the
     default bandwidths, rounded to four digits; build the parameters of another vehicle with
     :meth:`for_vehicle`.
+
+    Parameters
+    ----------
+    T_yaw : float
+        Nomoto time constant T = m₆₆/d₆₆ (s), > 0.
+    K_yaw : float
+        Nomoto gain K = 1/d₆₆ (rad/s/(N m)), > 0.
+    lam : float
+        Pole λ of the integral sliding surface (rad/s), > 0.
+    K_d_yaw : float
+        Linear gain K_d of the sliding-mode heading law on σ (rad/s), >= 0.
+    K_sigma : float
+        Switching gain K_σ of the sliding-mode heading law (rad/s), >= 0.
+    phi_b : float
+        Boundary-layer thickness φ_b of sat(σ/φ_b) (rad/s), > 0.
+    ref_model : float
+        1: ψ_d passes through the third-order reference model; 0 (default): used as guided.
+    omega_ref : float
+        Natural frequency ω of the reference model (rad/s), > 0.
+    zeta_ref : float
+        Damping ratio ζ of the reference model, > 0.
+    r_max : float
+        Yaw-rate limit of the reference model, ``abs(r_d) <= r_max`` (rad/s), > 0.
+    Kp_theta : float
+        Proportional gain K_p of the pitch PID (N m/rad), >= 0.
+    Kd_theta : float
+        Derivative gain K_d of the pitch PID, on q − q_d (N m s/rad), >= 0.
+    Ki_theta : float
+        Integral gain K_i of the pitch PID (N m/(rad s)), >= 0.
+    Kp_u : float
+        Proportional gain K_p,u of the surge PI (N s/m), >= 0.
+    Ki_u : float
+        Integral gain K_i,u of the surge PI (N/m), >= 0.
+    Kp_phi : float
+        Proportional gain K_p,φ of the roll PD (N m/rad), >= 0.
+    Kd_phi : float
+        Derivative gain K_d,φ of the roll PD (N m s/rad), >= 0.
     """
 
     T_yaw: float = param(5.0, gt=0, unit="s", doc="Nomoto time constant T = m66/d66")
@@ -111,6 +151,7 @@ class AutopilotParams:
         Parameters
         ----------
         vehicle : VehicleParams
+            The vehicle whose inertia M = M_RB + M_A and linear damping D_l set the gains.
         speed : float
             Design speed U (m/s) of the Munk term.
         omega_theta, zeta_theta : float
@@ -125,6 +166,7 @@ class AutopilotParams:
         Returns
         -------
         AutopilotParams
+            The derived gains, with ``overrides`` applied.
 
         Raises
         ------
@@ -199,7 +241,7 @@ def ref_model3(x_d, v_d, a_d, r, omega, zeta, v_max, h):  # type: ignore[no-unty
     """One forward-Euler step of the third-order reference model (PVS ``refModel3``).
 
     j_d = ω³(r − x_d) − (2ζ+1)ω² v_d − (2ζ+1)ω a_d, then x_d += h v_d, v_d += h a_d,
-    a_d += h j_d and |v_d| ≤ v_max: the poles of (s + ω)(s² + 2ζωs + ω²).
+    a_d += h j_d and ``|v_d| ≤ v_max``: the poles of (s + ω)(s² + 2ζωs + ω²).
 
     Returns
     -------

@@ -4,7 +4,7 @@ The hull is the Fossen rigid body of :mod:`vfoadr.core.rigid_body`, called uncha
 this module adds only what the actuators do. State x = [η, ν, n, δ_r, δ_s] (15): propeller
 speed n (rpm), rudder and stern-plane angles (rad), each a first-order lag of its set-point,
 saturated where it acts (Fossen's ``remus100.py``, PythonVehicleSimulator, file revision
-7e1db8e of 2025-01-15, the newest at repository head c717e07):
+7e1db8e of 2025-01-15, the newest at repository head c717e07)::
 
     ṅ = (n_c − n) / T_n,  δ̇ = (δ_c − δ) / T_δ,
     X_prop = ρ D⁴ (K_T0 n|n| + (K_Tmax − K_T0) / J_max · (V_a / D) |n|)   (n in rps, n > 0),
@@ -358,13 +358,22 @@ def pack(
         The hull (its ``gamma`` is what the controller assumes; the plant applies τ whole) and
         ``vehicle.actuators`` (:class:`~vfoadr.vehicles.actuated.RemusActuators`).
     env : Environment, optional
+        Current and external wrench, as :func:`vfoadr.core.rigid_body.pack` (None: none).
     h, t_final : float
         As :func:`vfoadr.core.rigid_body.pack`.
 
     Returns
     -------
     row : ndarray, shape (ROW.size,)
+        The rigid body's row, then Γ = 1 (the plant applies τ whole) and the propeller, fin
+        and propeller-schedule constants of ``vehicle.actuators``.
     grid : ndarray, shape (n, 6)
+        Sampled current, as :func:`vfoadr.core.rigid_body.pack`.
+
+    Raises
+    ------
+    ParameterError
+        For a vehicle without ``actuators``.
     """
     from ..errors import ParameterError
 

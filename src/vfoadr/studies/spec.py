@@ -1,21 +1,21 @@
 """Study definitions: a base scenario and what varies across runs (TOML, validated by pydantic).
 
-```toml
-[study]
-name = "my-study"
-base = "paper-helix"          # built-in scenario or a TOML file (relative to this file)
-runs = 100
-seed = 2024                   # master seed: every draw of every run derives from it
+.. code-block:: toml
 
-[overrides]                   # fixed changes to the base scenario (dotted keys)
-"disturbances.current.speed" = 0.05
+    [study]
+    name = "my-study"
+    base = "paper-helix"          # built-in scenario or a TOML file (relative to this file)
+    runs = 100
+    seed = 2024                   # master seed: every draw of every run derives from it
 
-[[vary]]
-param = "vehicle.mass_scale"  # any numeric scenario key; ".N" picks a list element
-dist = "uniform"              # normal | uniform | log-uniform | list | sobol | lhs
-low = 0.5
-high = 1.5
-```
+    [overrides]                   # fixed changes to the base scenario (dotted keys)
+    "disturbances.current.speed" = 0.05
+
+    [[vary]]
+    param = "vehicle.mass_scale"  # any numeric scenario key; ".N" picks a list element
+    dist = "uniform"              # normal | uniform | log-uniform | list | sobol | lhs
+    low = 0.5
+    high = 1.5
 
 ``mode = "scale"`` multiplies the base value (element-wise for vectors) instead of setting it.
 ``sobol`` and ``lhs`` draw all such parameters jointly as one scrambled quasi-random design over
@@ -49,11 +49,24 @@ class VarySpec(_Model):
     """One varied parameter (``[[vary]]``)."""
 
     param: str = Field(description="dotted scenario key, e.g. vehicle.mass_scale or initial.eta.5")
-    dist: Literal["normal", "uniform", "log-uniform", "list", "sobol", "lhs"]
-    low: Num | None = None
-    high: Num | None = None
-    mean: Num | None = None
-    std: Num | None = None
+    dist: Literal["normal", "uniform", "log-uniform", "list", "sobol", "lhs"] = Field(
+        description="distribution of the drawn value: normal (mean, std), uniform, log-uniform "
+        "(low > 0), sobol or lhs (joint quasi-random design) on [low, high], or list (values)"
+    )
+    low: Num | None = Field(
+        None,
+        description="lower end of the range (uniform, log-uniform, sobol, lhs: required, "
+        "finite, < high); for normal an optional clip bound",
+    )
+    high: Num | None = Field(
+        None,
+        description="upper end of the range (uniform, log-uniform, sobol, lhs: required, "
+        "finite, > low); for normal an optional clip bound",
+    )
+    mean: Num | None = Field(None, description="normal: the mean (required, finite)")
+    std: Num | None = Field(
+        None, description="normal: the standard deviation (required, finite, >= 0)"
+    )
     values: list[Any] | None = Field(None, description="for dist = 'list'")
     cycle: bool = Field(True, description="list: run i takes values[i % n] (else random)")
     mode: Literal["set", "scale"] = Field("set", description="set the value or scale the base")
@@ -109,9 +122,14 @@ class StudyHeader(_Model):
 class StudySpec(_Model):
     """A complete study file."""
 
-    study: StudyHeader
-    overrides: dict[str, Any] = Field(default_factory=dict)
-    vary: list[VarySpec] = Field(default_factory=list)
+    study: StudyHeader = Field(description="the [study] table: name, base scenario, runs, seed")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict,
+        description="fixed changes to the base scenario, dotted key -> value, applied to every run",
+    )
+    vary: list[VarySpec] = Field(
+        default_factory=list, description="the varied parameters, one [[vary]] table each"
+    )
 
 
 def _unwrap(tp: Any) -> Any:
@@ -158,6 +176,8 @@ def study_from_dict(
     Parameters
     ----------
     data : dict
+        The study's tables (``study``, optionally ``overrides`` and ``vary``), as parsed from
+        TOML.
     source : str
         For messages.
     folder : Path, optional
@@ -166,11 +186,19 @@ def study_from_dict(
     Returns
     -------
     StudySpec
+        The validated study; a relative ``base`` that names a file in ``folder`` is made
+        absolute.
+
+    Raises
+    ------
+    ScenarioError
+        For an invalid table or value, or a varied or indexed key that is not a numeric
+        scenario key.
     """
     try:
         spec = StudySpec.model_validate(data)
     except ValidationError as exc:
-        hint = "examples/small-study.toml and the README's study section show the study keys"
+        hint = "examples/small-study.toml and docs/guide/studies.md show the study keys"
         raise ScenarioError(f"{source}:\n{format_validation_error(exc, hint=hint)}") from None
     for v in spec.vary:
         check_param(v.param)
@@ -190,10 +218,19 @@ def load_study(spec: str | Path) -> StudySpec:
     Parameters
     ----------
     spec : str or Path
+        The name of a built-in study (a name is never read as a path into the package), else
+        the path of a TOML study file.
 
     Returns
     -------
     StudySpec
+        The validated study.
+
+    Raises
+    ------
+    ScenarioError
+        When ``spec`` is neither a built-in study nor a readable file, or the file is not a
+        valid study.
     """
     from importlib import resources
 
