@@ -9,7 +9,7 @@ Hessians by sympy), checks it against the paper's Assumptions 5-7 and Remark 3
 (:func:`vfoadr.paths.check_path`), shows what the checker says of a path that breaks them, then
 follows the good one with the paper's ellipsoid and plots the run.
 
-Cost here: about 8 s on the project's 2-core machine (warm numba cache: 7-9 s measured on the
+Cost here: about 7 s on the project's 2-core machine (warm numba cache: 6-9 s measured on the
 shared machine); the very first run of a new path also generates and compiles its loop.
 """
 

@@ -8,7 +8,7 @@ yardstick: the Euclidean distance to the path, measured on the path's parametric
 s₁ = s₂ = 0 traced and fitted by arc length), not by each controller's own error signal. This
 tutorial compares all five on the paper's helix, as ``vfoadr compare paper-compare`` does.
 
-Cost here: about 15 s on the project's 2-core machine (warm numba cache: 11-21 s measured on
+Cost here: about 12 s on the project's 2-core machine (warm numba cache: 10-21 s measured on
 the shared machine); the very first run also compiles the baselines' loops, which took about
 two minutes here.
 """

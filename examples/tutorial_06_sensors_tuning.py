@@ -15,7 +15,7 @@ Every reported metric is of the **true** state (the plant's pose), whatever the 
 believed; the controller's own view is logged beside it (``metrics_view``, ``e_p_view``,
 ``eta_view``), and ``nav_error`` is what the controller read minus the truth.
 
-Cost here: about 15 s on the project's 2-core machine (warm numba cache: 14-18 s measured on
+Cost here: about 12 s on the project's 2-core machine (warm numba cache: 10-18 s measured on
 the shared machine); the very first run also compiles the loops of the sensor suites, the
 filter and the tuner's batch, which took about two minutes here.
 """

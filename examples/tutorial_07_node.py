@@ -12,7 +12,7 @@ Cyclone DDS is installed (``pip install 'vfoadr[robot]'``), as two processes ove
 (:func:`vfoadr.robot.sil.run_sil`, what ``vfoadr sil`` does), and shows that each equals the
 in-process closed loop of ``vfoadr run``.
 
-Cost here: about 17 s on the project's 2-core machine (warm numba cache: 17-20 s measured on
+Cost here: about 13 s on the project's 2-core machine (warm numba cache: 10-20 s measured on
 the shared machine), most of it the DDS run: the node process starting and loading its
 compiled controller, and 3001 round trips.
 """
