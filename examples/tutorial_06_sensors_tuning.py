@@ -30,12 +30,12 @@ filter and the tuner's batch, which took about two minutes here.
 # ``vfoadr list`` names every suite.
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from vfoadr.plots import plot_errors
 from vfoadr.plots_navigation import plot_navigation_error
 from vfoadr.scenarios import load_scenario, run_scenario
 from vfoadr.tune import tune
-from vfoadr.tune.outputs import plot_convergence
 
 runs = {
     "ideal": run_scenario(load_scenario("paper-helix")),
@@ -107,6 +107,16 @@ for label, score in (("before", result.before), ("best", result.best)):
     print(f"{label:>6}: J = {score.value:.4g} (‖e_p‖ {score.e_p:.4g}, ‖Γτ‖ {score.tau:.4g})")
 
 # %%
-# The objective per generation (best so far and the generation's median):
+# The objective per generation, from ``result.history`` (best so far and the generation's
+# median; ``vfoadr tune`` writes this figure as ``convergence.png``):
 
-fig_conv = plot_convergence(result)
+fig_conv = Figure(figsize=(6.4, 3.2), layout="constrained")
+ax = fig_conv.subplots()
+generations = [h["generation"] for h in result.history]
+ax.semilogy(generations, [h["best"] for h in result.history], "o-", label="best so far")
+ax.semilogy(generations, [h["median"] for h in result.history], "s--", label="median")
+ax.axhline(result.before.value, color="0.5", ls=":", label="before (the scenario's gains)")
+ax.set_xlabel("generation")
+ax.set_ylabel("objective J")
+ax.legend()
+ax.grid(True, which="both", alpha=0.3)
