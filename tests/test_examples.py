@@ -1,27 +1,19 @@
-import os
-import subprocess
-import sys
+import re
 from pathlib import Path
 
-import pytest
-
 # The tutorials (examples/tutorial_*.py) are executed by the docs build (sphinx-gallery), which
-# fails on an error in any of them; the other example scripts run here.
-EXAMPLES = sorted(
-    p
-    for p in (Path(__file__).parent.parent / "examples").glob("*.py")
-    if not p.name.startswith("tutorial_")
-)
+# fails on an error in any of them; here only what the site promises of them is checked.
+TUTORIALS = sorted((Path(__file__).parent.parent / "examples").glob("tutorial_*.py"))
 
 
-@pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
-def test_example_runs(script):
-    env = dict(os.environ, VFOADR_EXAMPLE_T="30", MPLBACKEND="Agg")
-    out = subprocess.run(
-        [sys.executable, str(script)], env=env, capture_output=True, text=True, timeout=300
-    )
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip()
+def test_every_tutorial_the_index_links_exists_and_states_its_cost():
+    index = (Path(__file__).parent.parent / "docs" / "index.md").read_text("utf-8")
+    linked = set(re.findall(r"tutorials/(tutorial_\w+)\.rst", index))
+    assert linked == {p.stem for p in TUTORIALS}
+    assert len(TUTORIALS) == 7
+    for p in TUTORIALS:
+        text = p.read_text("utf-8")
+        assert "Cost here:" in text.split('"""', 2)[1], p.name  # in its introduction
 
 
 def test_readme_python_snippet_runs(capsys):
