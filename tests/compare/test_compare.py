@@ -54,6 +54,7 @@ def test_vfo_adr_in_a_comparison_is_the_plain_run(short_comparison):
     np.testing.assert_array_equal(cmp.runs[0].result["tau"], plain.result["tau"])
 
 
+@pytest.mark.slow
 def test_ablations_run_the_law_they_name(short_comparison):
     _, cmp = short_comparison
     full, vfo, mnu = cmp.runs

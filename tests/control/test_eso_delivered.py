@@ -25,6 +25,7 @@ def _runs(name, changes, t_final):
     return b, res.results
 
 
+@pytest.mark.slow
 def test_rigid_body_delivers_the_command_so_the_option_changes_nothing_bit_for_bit():
     # the rigid body's actuators never saturate: delivered = commanded, every signal identical
     _, (off, on) = _runs("paper-helix", [{}, {"eso_delivered": (1.0,) * 6}], 20.0)
@@ -81,6 +82,7 @@ def test_saturated_fins_leave_the_disturbance_estimate_bounded_and_true(remus_st
     assert np.sqrt(np.mean((dh_on[m] - d_on[m]) ** 2)) < 0.3
 
 
+@pytest.mark.slow
 def test_zero_weights_are_off_bit_for_bit_on_the_actuated_plant(remus_start):
     _, (off, _) = remus_start
     ch = {"omega_o": (2.0,) * 3 + (8.0,) * 3, "eso_delivered": 0.0}

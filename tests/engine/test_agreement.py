@@ -127,6 +127,7 @@ def test_paper_vehicle_with_scaling_and_acceleration_limit():
     assert core["flags"][:, 1].max() > 2.0  # the scaling acted
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("sigma", "xi_d", "a_max"),
     [(-1, 1.0, (0.2, 0.5, 0.5)), (1, -1.0, None), (1, 1.0, None)],

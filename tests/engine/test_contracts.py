@@ -44,6 +44,7 @@ def test_a_second_controller_runs_in_the_unchanged_loop():
     np.testing.assert_allclose(slow.results[0]["eta"], r["eta"], rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_a_plant_with_actuator_states_runs_in_the_unchanged_loop():
     from vfoadr.scenarios import load_scenario
 
@@ -89,6 +90,7 @@ def test_components_are_checked_before_anything_runs():
         run_batch([case])
 
 
+@pytest.mark.slow
 def test_a_sensor_with_its_own_rate_and_delay_runs_in_the_unchanged_loop():
     from contracts.held_sensor import HeldParams
 

@@ -99,6 +99,7 @@ def monte_carlo() -> dict[str, np.ndarray]:
     return out
 
 
+@pytest.mark.slow
 def test_average_nees_inside_the_chi2_bounds(monte_carlo: dict[str, np.ndarray]) -> None:
     avg = monte_carlo["nees"].mean(axis=0)
     ok = _inside(avg, 9, RUNS)

@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from vfoadr.cli import main
 from vfoadr.plots_navigation import has_navigation_error, plot_navigation_error
@@ -11,6 +12,7 @@ from vfoadr.scenarios import load_scenario, parse_overrides, run_scenario
 SHORT = ["--set", "simulation.t_final=1", "--set", "simulation.decimation=20"]
 
 
+@pytest.mark.slow
 def test_a_filter_run_writes_its_navigation_figure_and_both_metrics(tmp_path, capsys):
     out = tmp_path / "nav"
     assert main(["run", "paper-helix-mocap", *SHORT, "-o", str(out)]) == 0

@@ -72,6 +72,7 @@ def test_the_default_sensor_refuses_a_suite_and_the_suite_a_noise_model():
         run_batch([c])
 
 
+@pytest.mark.slow
 def test_a_batch_of_suites_runs_as_the_runs_alone_and_as_the_python_loop():
     b = built(**{"simulation.t_final": 1.0})
     cases = [

@@ -103,6 +103,7 @@ def test_vehicle_delta_max_is_an_option_of_actuated_vehicles_only():
         scenario_from_dict(d).build()
 
 
+@pytest.mark.slow
 def test_cli_run_writes_the_actuator_figures(tmp_path):
     from vfoadr.cli import main
 
