@@ -4,7 +4,9 @@ The step itself (SPEC §5) is :func:`vfoadr.core.vfo_adr.step`. :func:`controlle
 pure face ``(params, path, state, η_k, t_k) -> StepOutput`` (applied τ, ν_c, new state,
 diagnostics); :class:`VfoAdrController` is the stateful face for a vehicle loop
 (``update(eta, t) -> tau``), calling the same compiled step as the simulation loop through
-preallocated arrays. The controller sees only the measured configuration η (output feedback).
+preallocated arrays. The controller sees only the measured configuration η (output feedback);
+the actuator-aware options (SPEC §14.7-§14.8) read, in addition, what the vehicle's actuators
+delivered and can deliver (``update``'s ``delivered`` and ``reach``).
 
 State (:class:`ControllerState`, a view of the core's state array)
 ------------------------------------------------------------------
@@ -34,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import vfo_adr as _core
+from ..core.measured import DELIVERED, N_MEASURED, REACH
 from ..core.status import STATUS_CONTROLLER, STATUS_NAMES, STATUS_OK, stop_message
 from ..core.vfo_adr_params import ControllerParams
 from ..errors import DivergenceError, ParameterError
@@ -317,6 +320,21 @@ def _raise_if_stopped(out: Array, t: float) -> None:
         raise _stop(t)
 
 
+def _put_block(e: Array, at: int, value: ArrayLike | None, size: int, name: str) -> None:
+    # a block of the measured vector: ON, then its numbers (ON = 0 and zeros when not given)
+    if value is None:
+        e[at : at + 1 + size] = 0.0
+        return
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(name, f"must be {size} numbers, got {value!r}") from None
+    if v.shape != (size,):
+        raise ParameterError(name, f"must be {size} numbers (shape ({size},)), got {v.shape}")
+    e[at] = 1.0
+    e[at + 1 : at + 1 + size] = v
+
+
 def _measured(params: ControllerParams, eta: ArrayLike, nu: ArrayLike | None) -> Array:
     # the loop's measured vector: η at [0, 6), ν at [6, 12), flags: a new sample, age 0
     y = np.zeros(16)
@@ -423,7 +441,9 @@ class VfoAdrController:
         self._update = loop.module.controller_update
         self._P = _core.pack(params, float(path.sigma), self.gamma)
         self._cs = np.array(initial_state(eta0).array)
-        self._eta = np.zeros(16)
+        # the loop's whole measured vector: the 16-entry head, and the DELIVERED and REACH
+        # blocks that update's ``delivered`` and ``reach`` fill (left off without them)
+        self._eta = np.zeros(N_MEASURED)
         self._eta[12] = self._eta[14] = 1.0  # every update is a new sample, taken now
         self._pe = np.zeros(26)
         self._out = np.zeros(_core.OUT.size)
@@ -444,7 +464,15 @@ class VfoAdrController:
             StepDiagnostics.from_output(self._out),
         )
 
-    def update(self, eta: ArrayLike, t: float, nu: ArrayLike | None = None) -> Array:
+    def update(
+        self,
+        eta: ArrayLike,
+        t: float,
+        nu: ArrayLike | None = None,
+        *,
+        delivered: ArrayLike | None = None,
+        reach: ArrayLike | None = None,
+    ) -> Array:
         """Advance one sample and return the input to apply until the next one.
 
         Parameters
@@ -455,6 +483,15 @@ class VfoAdrController:
             Sample time (s); call at t = k h.
         nu : array_like, shape (6,), optional
             Measured body velocities; needed only with ``params.measured_nu = 1``.
+        delivered : array_like, shape (6,), optional
+            The generalised force (FRD; N, N m) delivered over the previous step, τ_del of
+            SPEC §14.7 (the measured vector's ``DELIVERED`` block): read by the option
+            ``params.eso_delivered``. None: the block is off for this step (the ESO books
+            the command, as without the option).
+        reach : array_like, shape (12,), optional
+            The box of Γτ the vehicle can deliver now, lower bounds (6) then upper bounds (6)
+            per body axis (±inf where unbounded; SPEC §14.8, the ``REACH`` block): read by
+            the option ``params.command_limit``. None: off for this step (no limit).
 
         Returns
         -------
@@ -472,6 +509,8 @@ class VfoAdrController:
             e[6:12] = _six_vector(nu, "nu")
         elif self.params.measured_nu:
             raise ParameterError("nu", "is needed at every update when measured_nu = 1")
+        _put_block(e, DELIVERED, delivered, 6, "delivered")
+        _put_block(e, REACH, reach, 12, "reach")
         if self._update(self._P, t, e, self._pe, self._cs, self._out) != STATUS_OK:
             raise _stop(t)
         return self._out[:6].copy()

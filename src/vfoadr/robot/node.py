@@ -43,14 +43,17 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError, SimulationError
 
-__all__ = ["ActuatorAllocator", "Command", "ControllerNode", "PlantAllocator", "Sample"]
+__all__ = [
+    "ActuatorAllocator",
+    "ActuatorModel",
+    "Command", "ControllerNode", "PlantAllocator", "Sample"]
 
 Array = NDArray[np.float64]
 LOG = logging.getLogger("vfoadr.robot")
@@ -136,8 +139,65 @@ class ActuatorAllocator(Protocol):
         ...
 
 
+@runtime_checkable
+class ActuatorModel(ActuatorAllocator, Protocol):
+    """An allocator that also models the actuators, for the actuator-aware options.
+
+    Around each controller step the node calls :meth:`observe` (before: the delivered force
+    and the reachable box, the measured vector's ``DELIVERED`` and ``REACH`` blocks) and
+    :meth:`commit` (after: the set-points of the new command).
+    """
+
+    def observe(self, eta: Array, nu: Array | None, t: float) -> tuple[Array | None, Array]:
+        """τ_del of the previous step (None before the first) and the box of Γτ (12,) now.
+
+        Parameters
+        ----------
+        eta : ndarray, shape (6,)
+            Measured configuration of this sample (NED, ZYX Euler angles).
+        nu : ndarray, shape (6,) or None
+            The last good measured body velocity (FRD), or None.
+        t : float
+            Controller time of this sample (s).
+
+        Returns
+        -------
+        delivered : ndarray, shape (6,) or None
+            The generalised force (FRD) the actuators delivered over the previous step.
+        box : ndarray, shape (12,)
+            Lower (6) then upper (6) bounds of Γτ per body axis.
+        """
+        ...
+
+    def commit(self, tau: Array, t: float) -> Array:
+        """The set-points (len(names),) of the command τ (6,) answered at time t (s).
+
+        Parameters
+        ----------
+        tau : ndarray, shape (6,)
+            The controller's Γτ (FRD).
+        t : float
+            Controller time of the sample it answers (s).
+
+        Returns
+        -------
+        ndarray, shape (len(names),)
+            The set-points, in the order of ``names``.
+        """
+        ...
+
+
 class PlantAllocator:
-    """The allocation of an actuated vehicle's plant module, for the node.
+    """The allocation of an actuated vehicle's plant module, and its actuator model, for the node.
+
+    The node runs the plant module's own functions (SPEC §14.7-§14.8, node side): the
+    allocation (``command``, with its saturation and a scheduled propeller), the actuator lags
+    integrated over each step as the plant integrates them (classic RK4 of the module's ``rhs``
+    with the set-points held, :func:`vfoadr.simulation.integrators.module_rk4_step`), the
+    actuators' generalised force at the model's states (``command``'s logged ``tau_act``, the
+    module's ``DELIVERED``) and the reachable box (``reach``). Every velocity is the measured
+    body velocity, taken as the velocity through the water (the node knows no current): the
+    module is packed without an environment.
 
     Parameters
     ----------
@@ -145,19 +205,40 @@ class PlantAllocator:
         A vehicle with ``plant_module`` (``vfoadr.core.remus_actuated``) and actuators.
     speed : float
         Surge speed (m/s) assumed while no measured velocity has arrived.
+    h : float, optional
+        The controller's sample period (s): the step of the actuator model. Without it the
+        allocator only allocates (:meth:`observe` and :meth:`commit` refuse).
     """
 
     names = ("n_rpm", "delta_r", "delta_s")
 
-    def __init__(self, vehicle: Any, speed: float) -> None:
+    def __init__(self, vehicle: Any, speed: float, h: float | None = None) -> None:
         import importlib
 
         self.plant = importlib.import_module(vehicle.plant_module)
-        self.P, _ = self.plant.pack(vehicle)
+        self.P, self.grid = self.plant.pack(vehicle)
         self.speed = float(speed)
+        self.h = None if h is None else float(h)
+        #: the model's state [η, ν (measured), actuator states (modelled)]; None before a sample
+        self.x: Array | None = None
+        self._t: float | None = None  # the time of the model's state
+        self._ua = np.zeros(self.plant.NA)  # the set-points the vehicle holds (the last sent)
+        self._lg = np.zeros(self.plant.LOGGED)
+        self._delivered: Array | None = None
+
+    def _velocity(self, nu: Array | None) -> Array:
+        v = np.zeros(6)
+        if nu is None:
+            v[0] = self.speed
+        else:
+            v[:] = nu
+        return v
 
     def allocate(self, tau: Array, nu: Array | None) -> Array:
         """[n (rpm), δ_r (rad), δ_s (rad)], saturated as the plant saturates them.
+
+        The vehicle holds them from now on: the actuator model integrates them until the next
+        set-points.
 
         Parameters
         ----------
@@ -173,10 +254,89 @@ class PlantAllocator:
         ndarray, shape (3,)
             Propeller speed n (rpm), rudder angle δ_r (rad) and stern-plane angle δ_s (rad).
         """
-        u, v, w = (self.speed, 0.0, 0.0) if nu is None else (float(x) for x in nu[:3])
+        u, v, w = (float(x) for x in self._velocity(nu)[:3])
         U = math.sqrt(u * u + v * v + w * w)
         got = self.plant.allocate(self.P, U, u, v, w, float(tau[0]), float(tau[4]), float(tau[5]))
+        self._ua[:] = got[:3]
         return np.array(got[:3], dtype=float)
+
+    def observe(self, eta: Array, nu: Array | None, t: float) -> tuple[Array | None, Array]:
+        """Before the controller's step at t: the model brought to t, τ_del and the box.
+
+        On the first call the actuator states start as the plant's ``init`` starts them (fins
+        at zero, the propeller at the trim rpm of the measured surge speed); later the held
+        set-points are integrated from the previous sample's time to t in steps of ``h``
+        (round((t − t_prev) / h) steps, at least one), the measured η, ν of the previous sample
+        held over them (they do not enter the lags).
+
+        Parameters
+        ----------
+        eta : ndarray, shape (6,)
+            Measured configuration (NED position, ZYX Euler angles).
+        nu : ndarray, shape (6,) or None
+            The last good measured body velocity (FRD); None: (``speed``, 0, 0, 0, 0, 0).
+        t : float
+            Controller time of the sample (s).
+
+        Returns
+        -------
+        delivered : ndarray, shape (6,) or None
+            The actuators' generalised force (FRD) at the model's states and the measured
+            velocity of the previous step (the plant's ``tau_act`` there), None before the
+            first :meth:`commit`.
+        box : ndarray, shape (12,)
+            The plant's ``reach`` at the measured velocity: lower (6), upper (6) bounds of Γτ.
+
+        Raises
+        ------
+        ParameterError
+            For an allocator made without ``h``.
+        """
+        if self.h is None:
+            raise ParameterError("h", "the actuator model needs the sample period h (s)")
+        if self.x is None:
+            self.x = np.zeros(self.plant.NX)
+            self.x[:6] = eta
+            self.x[6:12] = self._velocity(nu)
+            self.plant.init(self.P, self.grid, self.x)
+        else:
+            from ..simulation.integrators import module_rk4_step
+
+            assert self._t is not None
+            steps = max(1, round((t - self._t) / self.h))
+            for i in range(steps):
+                module_rk4_step(
+                    self.plant, self.P, self.grid, self._t + i * self.h, self.h, self.x, self._ua
+                )
+            self.x[:6] = eta
+            self.x[6:12] = self._velocity(nu)
+        self._t = float(t)
+        box = np.zeros(12)
+        self.plant.reach(self.P, self.x, box)
+        return self._delivered, box
+
+    def commit(self, tau: Array, t: float) -> Array:
+        """After the controller's step at t: the plant's ``command`` on the model's state.
+
+        Parameters
+        ----------
+        tau : ndarray, shape (6,)
+            The controller's Γτ (FRD).
+        t : float
+            Controller time of the sample (s), as given to :meth:`observe`.
+
+        Returns
+        -------
+        ndarray, shape (3,)
+            The saturated set-points [n (rpm), δ_r (rad), δ_s (rad)], held by the vehicle
+            (and integrated by the model) from now on.
+        """
+        assert self.x is not None, "observe comes first"
+        u = np.ascontiguousarray(tau, dtype=float).reshape(6)
+        self.plant.command(self.P, self.grid, float(t), self.x, u, self._ua, self._lg)
+        d = self.plant.DELIVERED
+        self._delivered = np.array(self._lg[d : d + 6])
+        return self._ua.copy()
 
 
 @dataclass
@@ -280,7 +440,9 @@ class ControllerNode:
             The node, its :attr:`start_eta` set to the scenario's start pose.
         """
         if "actuators" not in kwargs and getattr(built.vehicle, "plant_module", None):
-            kwargs["actuators"] = PlantAllocator(built.vehicle, built.params.u_d)
+            kwargs["actuators"] = PlantAllocator(
+                built.vehicle, built.params.u_d, float(built.params.h)
+            )
         node = cls(built.params, built.path, built.vehicle.gamma, **kwargs)
         node.start_eta = np.array(built.eta0, dtype=float).reshape(6)
         return node
@@ -404,8 +566,12 @@ class ControllerNode:
         if sample.nu is not None:
             self._nu = np.asarray(sample.nu, dtype=float).reshape(6)
         t = (stamp - (self._stamp0 or 0)) / 1e9
+        model = self.actuators if isinstance(self.actuators, ActuatorModel) else None
+        delivered = reach = None
+        if model is not None:
+            delivered, reach = model.observe(eta, self._nu, t)
         try:
-            tau = self._ctrl.update(eta, t)
+            tau = self._ctrl.update(eta, t, delivered=delivered, reach=reach)
             status = "ok"
         except SimulationError as exc:
             st.failed += 1
@@ -414,7 +580,10 @@ class ControllerNode:
         from ..core.vfo_adr import LOGGED
 
         logged = np.array(self._ctrl._out[:LOGGED]) if status == "ok" else None
-        act = None if self.actuators is None else self._allocate(tau)
+        if model is not None:
+            act: Array | None = np.asarray(model.commit(tau, t), dtype=float)
+        else:
+            act = None if self.actuators is None else self._allocate(tau)
         st.steps += 1
         self._last = self._emit(Command(stamp, tau, status, t, logged, act))
         return self._last

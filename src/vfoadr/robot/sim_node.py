@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..core import rigid_body, sensor
 from ..core.measured import N_MEASURED
 from ..core.status import STATUS_NAMES, STATUS_OK, state_status, stop_message
-from ..simulation.integrators import Plant
+from ..simulation.integrators import Plant, module_rk4_step
 from ..simulation.results import ETA, NU, TAU, SimulationResult
 from .node import Sample
 
@@ -156,16 +156,7 @@ class SimVehicle:
         mod.command(P, grid, t, self.x, u, ua, lg)  # allocation at t_k, as the loop's
         self.plant.hold(t, self.x)  # a user wrench, into this plant's row (the same slice)
         P[rigid_body.ROW.slice("WRENCH")] = self.plant.row[rigid_body.ROW.slice("WRENCH")]
-        n, h, x = mod.NX, self.h, self.x
-        K = np.empty((4, n))
-        work = np.empty(5 * n)
-        for s in range(4):
-            c = 0.0 if s == 0 else (1.0 if s == 3 else 0.5)
-            src = x if s == 0 else x + c * h * K[s - 1]
-            d = np.empty(n)
-            mod.rhs(P, grid, t + c * h, np.ascontiguousarray(src), 0, ua, d, 0, work)
-            K[s] = d
-        x[:] = x + (h / 6.0) * (K[0] + 2.0 * K[1] + 2.0 * K[2] + K[3])
+        module_rk4_step(mod, P, grid, t, self.h, self.x, ua)
 
     def result(self, attrs: dict[str, Any] | None = None) -> SimulationResult:
         """The logged samples (every ``decimation``-th and the last) as a result.

@@ -30,6 +30,7 @@ __all__ = [
     "TauLaw",
     "check_decimation",
     "check_state",
+    "module_rk4_step",
     "plant_rhs",
     "simulate",
     "simulate_adaptive",
@@ -125,6 +126,42 @@ class Plant:
 
         self._u[:] = tau
         rk4_step(self.row, self.grid, float(t), float(h), x, self._u, self._K)
+
+
+def module_rk4_step(
+    module: Any, P: Array, grid: Array, t: float, h: float, x: Array, ua: Array
+) -> None:
+    """Advance x from t to t + h in place: one classic RK4 step of a plant module's ``rhs``.
+
+    The arithmetic of :func:`vfoadr.core.loop.rk4_step` (stage states x + c h k, c = ½, ½, 1,
+    then x + h/6 (k₁ + 2k₂ + 2k₃ + k₄)), for any module of the plant contract called from
+    Python (the simulated vehicle of software-in-the-loop runs, the node's actuator model).
+
+    Parameters
+    ----------
+    module : module
+        A plant module (``NX``, ``rhs``), e.g. :mod:`vfoadr.core.remus_actuated`.
+    P, grid : ndarray
+        Its parameter row and environment grid (its ``pack``).
+    t : float
+        Time at the start of the step (s).
+    h : float
+        Step (s).
+    x : ndarray, shape (module.NX,)
+        The state, overwritten with the state at t + h.
+    ua : ndarray
+        The plant's held input (its ``command``'s set-points), held over the step.
+    """
+    n = module.NX
+    K = np.empty((4, n))
+    work = np.empty(5 * n)
+    for s in range(4):
+        c = 0.0 if s == 0 else (1.0 if s == 3 else 0.5)
+        src = x if s == 0 else x + c * h * K[s - 1]
+        d = np.empty(n)
+        module.rhs(P, grid, t + c * h, np.ascontiguousarray(src), 0, ua, d, 0, work)
+        K[s] = d
+    x[:] = x + (h / 6.0) * (K[0] + 2.0 * K[1] + 2.0 * K[2] + K[3])
 
 
 def plant_rhs(
