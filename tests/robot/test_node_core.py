@@ -211,3 +211,113 @@ def test_actuated_vehicle_gets_the_plants_allocation():
         np.testing.assert_array_equal(c.tau, r.result["tau"][k])
         np.testing.assert_allclose(c.actuators, r.result["setpoints"][k], rtol=1e-12, atol=1e-12)
     assert np.ptp(r.result["setpoints"][:1000, 1]) > 0.01  # the rudder moved: not a trivial check
+
+
+#: The recommended actuator-aware settings of ``benchmarks/eso_delivered.py`` (RECOMMENDED) as
+#: ``--set`` overrides: ``eso_delivered`` on M and N, ``command_limit``, attitude ω_o = 16 rad/s.
+RECOMMENDED = [
+    "controller.eso_delivered=[0, 0, 0, 0, 1, 1]",
+    "controller.command_limit=1",
+    "controller.omega_o=[2, 2, 2, 16, 16, 16]",
+    "controller.k_p=0.7",
+    "controller.k_psi=2",
+    "controller.schedule.t_switch=10",
+]
+SHORT = [
+    "simulation.t_final=20",
+    "simulation.decimation=1",
+    "metrics.windows=[[5, 10], [10, 20]]",
+    "metrics.sup=[10, 20]",
+]
+
+
+def _remus(current: float):
+    sets = [*RECOMMENDED, *SHORT, f"disturbances.current.speed={current}"]
+    sc = load_scenario("remus-helix", parse_overrides(sets))
+    b = sc.build()
+    return b, run_scenario(sc, built=b).result
+
+
+def _lockstep(b, **kwargs):
+    node = ControllerNode.from_built(b, **kwargs)
+    sim = SimVehicle(b)
+    while not sim.done:
+        sim.apply(node.on_sample(sim.measure()).tau)
+    return node, sim.result()
+
+
+@pytest.mark.slow
+def test_actuator_model_reproduces_the_plants_actuators_in_calm_water():
+    """Fed the simulation's samples, the node's model gives the plant's actuator states at every
+    step (its lags integrated as the plant's RK4 integrates them), ``tau_act`` of the step before
+    as τ_del and the plant's ``reach`` at the measured velocity; the loop's compiled run is the
+    oracle (its logs), the node runs the plant module's functions from Python."""
+    from vfoadr.core import remus_actuated
+    from vfoadr.robot.node import PlantAllocator
+
+    b, ref = _remus(0.0)
+    node = ControllerNode.from_built(b, clock=Clock())
+    model = node.actuators
+    assert isinstance(model, PlantAllocator)
+    P, _ = remus_actuated.pack(b.vehicle)
+    for k in range(len(ref.t)):
+        stamp = round(float(ref.t[k]) * 1e9)
+        eta, nu = ref["eta"][k], ref["nu"][k]
+        c = node.on_sample(Sample(stamp, eta, nu))
+        assert model.x is not None
+        np.testing.assert_allclose(model.x[12:], ref["actuators"][k], rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(c.actuators, ref["setpoints"][k], rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(c.tau, ref["tau"][k], rtol=1e-12, atol=1e-9)
+        if k:
+            np.testing.assert_allclose(
+                model.delivered, ref["tau_act"][k - 1], rtol=1e-12, atol=1e-9
+            )
+        box = np.zeros(12)
+        remus_actuated.reach(P, np.concatenate([eta, nu]), box)
+        np.testing.assert_array_equal(model.box, box)
+    # not a trivial check: the fins saturated and lagged their set-points
+    assert np.abs(ref["actuators"][:, 1]).max() >= b.vehicle.actuators.delta_max - 1e-9
+    assert np.abs(ref["actuators"][:, 1] - ref["setpoints"][:, 1]).max() > 0.05
+
+
+@pytest.mark.slow
+def test_node_with_the_options_on_gives_the_simulations_commands():
+    """Lock-step node + simulated vehicle against the in-process run, the recommended
+    ``eso_delivered`` and ``command_limit`` on (SPEC §14.7, §14.8 node side).
+
+    Without a current the node's actuator model sees the plant's own relative velocity: equal
+    to 1e-9 (measured 1.6e-12 in Γτ, 4e-15 m; only t = stamp/10⁹ against k h differs). With the
+    scenario's 0.1 m/s current the plant's ``tau_act`` is at its true velocity through the water
+    and its allocation too, the node's at the measured velocity over ground: a bounded estimate,
+    measured 0.012 m and 0.77 in Γτ over these 20 s (0.055 m over the full 300 s, SPEC §14.8).
+    A node without the blocks (the options off in effect) is metres away: the test can fail.
+    """
+    b, ref = _remus(0.0)
+    _, res = _lockstep(b)
+    assert res.status == "completed" and np.array_equal(res.t, ref.t)
+    assert np.abs(res["eta"] - ref["eta"]).max() < 1e-9
+    assert np.abs(res["tau"] - ref["tau"]).max() < 1e-9
+
+    # a plain allocator (no actuator model): the controller gets no DELIVERED/REACH block
+    from vfoadr.robot.node import PlantAllocator
+
+    plain = PlantAllocator(b.vehicle, b.params.u_d)
+    _, off = _lockstep(b, actuators=_PlainOnly(plain))
+    assert np.abs(off["eta"][:, :3] - ref["eta"][:, :3]).max() > 1.0
+
+    bc, refc = _remus(0.1)
+    _, resc = _lockstep(bc)
+    gap = np.abs(resc["eta"][:, :3] - refc["eta"][:, :3]).max()
+    assert 1e-6 < gap < 0.02  # the current enters the plant's τ_del only (measured 0.0123 m)
+    assert np.abs(resc["tau"] - refc["tau"]).max() < 1.5  # measured 0.77
+
+
+class _PlainOnly:
+    """An allocator that only allocates (the ActuatorModel protocol not met)."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.names = inner.names
+
+    def allocate(self, tau, nu):
+        return self.inner.allocate(tau, nu)

@@ -224,7 +224,10 @@ class PlantAllocator:
         self._t: float | None = None  # the time of the model's state
         self._ua = np.zeros(self.plant.NA)  # the set-points the vehicle holds (the last sent)
         self._lg = np.zeros(self.plant.LOGGED)
-        self._delivered: Array | None = None
+        self._next: Array | None = None  # τ_del of the last commit, for the next step
+        #: τ_del (6,) and the box (12,) the last :meth:`observe` gave (None before one)
+        self.delivered: Array | None = None
+        self.box: Array | None = None
 
     def _velocity(self, nu: Array | None) -> Array:
         v = np.zeros(6)
@@ -313,7 +316,8 @@ class PlantAllocator:
         self._t = float(t)
         box = np.zeros(12)
         self.plant.reach(self.P, self.x, box)
-        return self._delivered, box
+        self.delivered, self.box = self._next, box
+        return self._next, box
 
     def commit(self, tau: Array, t: float) -> Array:
         """After the controller's step at t: the plant's ``command`` on the model's state.
@@ -335,7 +339,7 @@ class PlantAllocator:
         u = np.ascontiguousarray(tau, dtype=float).reshape(6)
         self.plant.command(self.P, self.grid, float(t), self.x, u, self._ua, self._lg)
         d = self.plant.DELIVERED
-        self._delivered = np.array(self._lg[d : d + 6])
+        self._next = np.array(self._lg[d : d + 6])
         return self._ua.copy()
 
 
