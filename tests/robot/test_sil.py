@@ -72,3 +72,35 @@ def test_two_process_sil_converges_and_matches_in_process(tmp_path):
     rows = np.searchsorted(t, sil.t - 1e-7)
     assert np.array_equal(tau[rows], sil["tau"])
     assert np.allclose(sig["e_p"][1][rows], ref["e_p"], atol=1e-9)
+
+
+@pytest.mark.slow
+def test_sil_with_the_actuator_aware_options_matches_in_process_in_calm_water():
+    """``vfoadr sil``'s run (``run_sil``: the node a child process over loopback DDS) of
+    ``remus-helix`` with the recommended ``eso_delivered`` and ``command_limit`` (10 s, current
+    off) equals the in-process run: the node's actuator model (SPEC §14.7-§14.8, node side)
+    gives the controller the DELIVERED and REACH blocks the loop gives it, the measured velocity
+    being the plant's velocity through the water. Measured: 1.8e-14 m, 1.1e-12 in Γτ over 20 s.
+    With the current on the node's τ_del is an estimate at the velocity over ground; that bound
+    is measured and asserted in ``test_node_core.py`` (same numbers, without the transport)."""
+    from test_node_core import RECOMMENDED
+
+    from vfoadr.robot.dds import DdsSettings
+    from vfoadr.robot.sil import run_sil
+
+    sets = [
+        *RECOMMENDED,
+        "simulation.t_final=10",
+        "metrics.windows=[[2, 5], [5, 10]]",
+        "metrics.sup=[5, 10]",
+        "disturbances.current.speed=0.0",
+    ]
+    sc = load_scenario("remus-helix", parse_overrides(sets))
+    o = run_sil(sc, "remus-helix", sets, DdsSettings(domain_id=domain()), wait=60.0)
+    assert o.result.status == "completed" and o.reference is not None
+    assert o.comparison["samples"] == len(o.reference.t) > 10
+    assert o.comparison["position_m"] < TOLERANCE
+    assert o.comparison["attitude_rad"] < TOLERANCE
+    assert o.comparison["tau"] < TOLERANCE
+    stats = json.loads(o.node_stats.splitlines()[-1])
+    assert stats["steps"] == 501 and stats["rejected_nonfinite"] == 0
