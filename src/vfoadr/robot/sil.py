@@ -4,7 +4,9 @@
 (:class:`vfoadr.robot.sim_node.SimVehicle` on :func:`vfoadr.robot.dds.run_sim`) in this one,
 stops the node with SIGINT, and compares the trajectory with the in-process run of the same
 scenario. In lock-step the two differ only by the rounding of the frame conversions (quaternion
-↔ Euler, ENU ↔ NED) and of the nanosecond timestamps; in real time the transport's delay and
+↔ Euler, ENU ↔ NED) and of the nanosecond timestamps (except for an actuated vehicle with the
+actuator-aware options in a current: the node's actuator model takes the measured velocity as the
+velocity through the water, the plant its true one; SPEC §14.9); in real time the transport's delay and
 jitter enter the loop (a command that misses its step is applied one step late).
 """
 
