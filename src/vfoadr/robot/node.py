@@ -34,6 +34,16 @@ actuated vehicle (``remus100-actuated``) its own, :class:`PlantAllocator`: the p
 (:func:`vfoadr.core.remus_actuated.allocate`, the one the simulation runs) at the measured body
 velocity of the sample (the velocity through the water is taken as the measured one: the node
 knows no current).
+
+Actuator-aware options
+----------------------
+``PlantAllocator`` is also an :class:`ActuatorModel`: it runs the plant module's actuator model
+(its ``init``, ``command``, ``rhs`` and ``reach``) beside the controller, so that the options
+``eso_delivered`` and ``command_limit`` get the measured vector's ``DELIVERED`` block (τ_del
+estimated from the set-points sent, the lags integrated as the plant integrates them, the forces
+at the measured velocity) and its ``REACH`` block (the plant's ``reach`` at the measured
+velocity), as the simulation loop gives them (SPEC §14.9). Without a current the lock-step node
+gives the in-process commands; with one, τ_del is an estimate (the node knows no current).
 """
 
 from __future__ import annotations
@@ -53,7 +63,11 @@ from ..errors import ParameterError, SimulationError
 __all__ = [
     "ActuatorAllocator",
     "ActuatorModel",
-    "Command", "ControllerNode", "PlantAllocator", "Sample"]
+    "Command",
+    "ControllerNode",
+    "PlantAllocator",
+    "Sample",
+]
 
 Array = NDArray[np.float64]
 LOG = logging.getLogger("vfoadr.robot")
@@ -73,8 +87,8 @@ class Sample:
     eta : ndarray, shape (6,)
         Measured configuration in vfoadr's frames (NED position, ZYX Euler angles of FRD).
     nu : ndarray, shape (6,) or None
-        Body velocity (FRD) when the message carries one (logged only: the controller is
-        output-feedback).
+        Body velocity (FRD) when the message carries one: read by the controller only with
+        ``measured_nu``, by an actuated vehicle's allocation and actuator model always.
     """
 
     stamp_ns: int

@@ -6,8 +6,8 @@ stops the node with SIGINT, and compares the trajectory with the in-process run 
 scenario. In lock-step the two differ only by the rounding of the frame conversions (quaternion
 ↔ Euler, ENU ↔ NED) and of the nanosecond timestamps (except for an actuated vehicle with the
 actuator-aware options in a current: the node's actuator model takes the measured velocity as the
-velocity through the water, the plant its true one; SPEC §14.9); in real time the transport's delay and
-jitter enter the loop (a command that misses its step is applied one step late).
+velocity through the water, the plant its true one; SPEC §14.9); in real time the transport's
+delay and jitter enter the loop (a command that misses its step is applied one step late).
 """
 
 from __future__ import annotations
