@@ -321,3 +321,27 @@ class _PlainOnly:
 
     def allocate(self, tau, nu):
         return self.inner.allocate(tau, nu)
+
+
+def test_actuator_model_after_a_long_gap_settles_in_bounded_work():
+    # 1000 s without a sample: the model integrates 20 lag time constants (not 50 000 steps)
+    # and its actuators sit at the held set-points; the first sample starts them at trim
+    from vfoadr.core import remus_actuated
+    from vfoadr.robot.node import PlantAllocator
+
+    b = load_scenario("remus-helix").build()
+    model = PlantAllocator(b.vehicle, b.params.u_d, float(b.params.h))
+    eta, nu = np.array(b.eta0, dtype=float), np.array(b.nu0, dtype=float)
+    delivered, box = model.observe(eta, nu, 0.0)
+    assert delivered is None and box[10] > 0.0 > box[4]
+    x0 = np.r_[eta, nu, np.zeros(3)]
+    P, grid = remus_actuated.pack(b.vehicle)
+    remus_actuated.init(P, grid, x0)
+    assert model.x is not None and np.array_equal(model.x[12:], x0[12:])
+    sp = model.commit(np.array([40.0, 0, 0, 0, 30.0, -30.0]), 0.0)
+    assert model._max_steps == 50 * 20  # T_n = 1 s, h = 0.02 s
+    delivered, _ = model.observe(eta, nu, 1000.0)
+    assert delivered is not None and np.isfinite(delivered).all()
+    np.testing.assert_allclose(model.x[12:], sp, rtol=1e-8, atol=1e-8)
+    with pytest.raises(ParameterError, match="h"):
+        PlantAllocator(b.vehicle, b.params.u_d).observe(eta, nu, 0.0)

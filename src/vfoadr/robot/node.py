@@ -238,6 +238,10 @@ class PlantAllocator:
         self._t: float | None = None  # the time of the model's state
         self._ua = np.zeros(self.plant.NA)  # the set-points the vehicle holds (the last sent)
         self._lg = np.zeros(self.plant.LOGGED)
+        # a gap of more than 20 time constants of the slowest lag is integrated over those 20
+        # only (the lags have settled to e⁻²⁰ of the step): a long outage costs bounded time
+        lag = max(self.P[self.plant.ROW.at.T_N], self.P[self.plant.ROW.at.T_DELTA])
+        self._max_steps = max(1, math.ceil(20.0 * lag / self.h)) if self.h else 1
         self._next: Array | None = None  # τ_del of the last commit, for the next step
         #: τ_del (6,) and the box (12,) the last :meth:`observe` gave (None before one)
         self.delivered: Array | None = None
@@ -283,8 +287,9 @@ class PlantAllocator:
         On the first call the actuator states start as the plant's ``init`` starts them (fins
         at zero, the propeller at the trim rpm of the measured surge speed); later the held
         set-points are integrated from the previous sample's time to t in steps of ``h``
-        (round((t − t_prev) / h) steps, at least one), the measured η, ν of the previous sample
-        held over them (they do not enter the lags).
+        (round((t − t_prev) / h) steps, at least one, at most those of 20 time constants of the
+        slowest lag), the measured η, ν of the previous sample held over them (they do not enter
+        the lags).
 
         Parameters
         ----------
@@ -320,7 +325,7 @@ class PlantAllocator:
             from ..simulation.integrators import module_rk4_step
 
             assert self._t is not None
-            steps = max(1, round((t - self._t) / self.h))
+            steps = min(max(1, round((t - self._t) / self.h)), self._max_steps)
             for i in range(steps):
                 module_rk4_step(
                     self.plant, self.P, self.grid, self._t + i * self.h, self.h, self.x, self._ua
