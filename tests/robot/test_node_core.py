@@ -345,3 +345,6 @@ def test_actuator_model_after_a_long_gap_settles_in_bounded_work():
     np.testing.assert_allclose(model.x[12:], sp, rtol=1e-8, atol=1e-8)
     with pytest.raises(ParameterError, match="h"):
         PlantAllocator(b.vehicle, b.params.u_d).observe(eta, nu, 0.0)
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ParameterError, match="h"):
+            PlantAllocator(b.vehicle, b.params.u_d, bad)

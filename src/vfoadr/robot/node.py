@@ -222,6 +222,11 @@ class PlantAllocator:
     h : float, optional
         The controller's sample period (s): the step of the actuator model. Without it the
         allocator only allocates (:meth:`observe` and :meth:`commit` refuse).
+
+    Raises
+    ------
+    ParameterError
+        When ``h`` is given and is not a finite number > 0.
     """
 
     names = ("n_rpm", "delta_r", "delta_s")
@@ -232,6 +237,8 @@ class PlantAllocator:
         self.plant = importlib.import_module(vehicle.plant_module)
         self.P, self.grid = self.plant.pack(vehicle)
         self.speed = float(speed)
+        if h is not None and not (isinstance(h, int | float) and math.isfinite(h) and h > 0):
+            raise ParameterError("h", f"must be a positive number of seconds, got {h}")
         self.h = None if h is None else float(h)
         #: the model's state [η, ν (measured), actuator states (modelled)]; None before a sample
         self.x: Array | None = None
