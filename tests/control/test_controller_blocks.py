@@ -75,3 +75,24 @@ def test_blocks_off_by_default_and_checked():
         a.update(eta0, 0.04, nu, reach=np.zeros(6))
     with pytest.raises(ParameterError, match="delivered"):
         a.update(eta0, 0.04, nu, delivered="x")
+
+
+def test_the_pure_face_takes_the_blocks_as_the_stateful_one():
+    from vfoadr.control import controller_step, initial_state
+
+    sc = load_scenario("remus-helix", parse_overrides(RECOMMENDED))
+    b = sc.build()
+    eta0, nu = np.array(b.eta0, dtype=float), np.array(b.nu0, dtype=float)
+    ctrl = VfoAdrController(b.params, b.path, b.vehicle.gamma, eta0)
+    state = initial_state(eta0)
+    box = np.r_[np.full(6, -5.0), np.full(6, 5.0)]
+    for k, d in enumerate((None, np.full(6, 3.0), np.zeros(6))):
+        eta = eta0 + k * np.array([0.0, 0.5, 0.3, 0.0, 0.05, 0.1])
+        tau = ctrl.update(eta, 0.02 * k, nu, delivered=d, reach=box)
+        out = controller_step(
+            b.params, b.path, b.vehicle.gamma, state, eta, 0.02 * k, nu, delivered=d, reach=box
+        )
+        state = out.state
+        assert out.tau_applied.tobytes() == tau.tobytes()
+        assert np.abs(tau).max() <= 5.0
+    assert np.abs(tau).max() > 1.0

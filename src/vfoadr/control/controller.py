@@ -355,6 +355,9 @@ def controller_step(
     eta_meas: ArrayLike,
     t: float,
     nu_meas: ArrayLike | None = None,
+    *,
+    delivered: ArrayLike | None = None,
+    reach: ArrayLike | None = None,
 ) -> StepOutput:
     """One VFO-ADR step at sample time t_k (SPEC §5), as a pure function.
 
@@ -374,6 +377,12 @@ def controller_step(
         Sample time t_k = k h (s).
     nu_meas : array_like, shape (6,), optional
         Measured body velocities; needed only with ``params.measured_nu = 1``.
+    delivered : array_like, shape (6,), optional
+        τ_del of the previous step, read by ``params.eso_delivered`` (as
+        :meth:`VfoAdrController.update`; None: off).
+    reach : array_like, shape (12,), optional
+        The box of Γτ (lower, upper bounds), read by ``params.command_limit`` (as
+        :meth:`VfoAdrController.update`; None: off).
 
     Returns
     -------
@@ -389,7 +398,10 @@ def controller_step(
     """
     P = _core.pack(params, float(path.sigma), gamma)
     cs = np.array(state.array)
-    eta = _measured(params, eta_meas, nu_meas)
+    eta = np.zeros(N_MEASURED)
+    eta[:16] = _measured(params, eta_meas, nu_meas)
+    _put_block(eta, DELIVERED, delivered, 6, "delivered")
+    _put_block(eta, REACH, reach, 12, "reach")
     pe = np.zeros(26)
     out = np.zeros(_core.OUT.size)
     _path_eval(path)(eta[0], eta[1], eta[2], pe)
