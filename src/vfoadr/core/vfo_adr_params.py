@@ -173,14 +173,15 @@ class ControllerParams:
         generalised force the plant reports as delivered over the step (the measured vector's
         ``DELIVERED`` block: the actuators' saturated, lagged ``tau_act`` on the actuated
         REMUS; the command itself on the rigid body, bit for bit), applied as a correction of
-        x̂₂ at the next step (SPEC §14.7). Faces that pass only the 16-entry head get no block
-        and run as 0.
+        x̂₂ at the next step (SPEC §14.7). The faces take the block as ``delivered`` (None:
+        no block, run as 0); the node estimates it from its actuator model (SPEC §14.9).
     command_limit : float
         1: the applied command Γτ is clipped, per body axis, to the box the plant reports it
         can deliver at the measured (or estimated) body velocity (the measured vector's
         ``REACH`` block, from the plant contract's ``reach``) before it is applied and before
         the ESO books it as its known input (SPEC §14.8). 0 (default, the paper): unclipped.
-        Faces that pass only the 16-entry head get no block and run as 0.
+        The faces take the box as ``reach`` (None: no block, run as 0); the node gives it from
+        the plant's ``reach`` (SPEC §14.9).
     """
 
     h: float = param(1e-3, gt=0, unit="s", doc="sample time of the controller (and plant step)")
