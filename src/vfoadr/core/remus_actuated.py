@@ -268,8 +268,9 @@ def allocate(P, U, ur, vr, wr, X_c, M_c, N_c):  # type: ignore[no-untyped-def]
 def reach(P, m, box):  # type: ignore[no-untyped-def]
     """The box of Γτ the allocation can deliver at the body velocity ``m[6:12]`` (SPEC §14.8).
 
-    The fins' moments from :func:`allocate`'s closed form at δ = ±δ_max, |N| ≤ −x_r k_r U_rh²
-    δ_max and |M| ≤ x_s k_s U_rv² δ_max (−x_s here, x_s < 0), the surge force from the thrust
+    The fins' moments from :func:`allocate`'s closed form at δ = ±δ_max,
+    ``|N| ≤ −x_r k_r U_rh² δ_max`` and ``|M| ≤ x_s k_s U_rv² δ_max`` (−x_s here, x_s < 0), the
+    surge force from the thrust
     model at n = ±n_max with the fins' drag left out, (1 − t) X_prop(−n_max) ≤ X ≤
     (1 − t) X_prop(n_max); sway, heave and roll cannot be produced on request (0). The
     velocity is the one the controller reads, taken as relative to the water: the current is
