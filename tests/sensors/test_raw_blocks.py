@@ -163,6 +163,8 @@ def test_the_imu_block_follows_its_rate_latency_and_dropouts(every, delay, p_dro
     mean_p = 0.5e-3 * (np.maximum(k_s, 0) + np.maximum(k_s - 1, 0))
     np.testing.assert_allclose(y[:, 0], mean_p, rtol=0, atol=1e-15)
     np.testing.assert_allclose(age, (k - k_s) * H, rtol=0, atol=1e-12)
-    # the IMU writes only its block: the head stays the loop's (true ν, flags 1, 0, 1, 0)
-    np.testing.assert_array_equal(m[:, 6:12], xs[:, 6:12])
-    np.testing.assert_array_equal(m[:, 12:16], np.tile([1.0, 0.0, 1.0, 0.0], (n, 1)))
+    # the IMU writes only its block: no ν in the head (0, never the true ν the loop handed in:
+    # the IMU measures rates and specific force, a filter's input), η exact, no ν sample
+    assert np.any(xs[:, 6:12] != 0.0)
+    np.testing.assert_array_equal(m[:, 6:12], 0.0)
+    np.testing.assert_array_equal(m[:, 12:16], np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)))

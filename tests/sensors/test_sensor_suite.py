@@ -41,13 +41,19 @@ def test_each_channel_samples_every_n_steps_and_flags_its_arrivals(name):
     last = (k // n_every) * n_every  # the step of the last sample
     np.testing.assert_array_equal(m[:, first : first + nax], xs[last, first : first + nax])
     np.testing.assert_array_equal(m[:, flag], (k % n_every == 0).astype(float))
-    other = 14 if flag == 12 else 12
-    np.testing.assert_array_equal(m[:, other], 1.0)  # the other group keeps its default
     if flag == 12:
+        # no ν channel: no ν sample ever arrives (the flag 0, never the loop's default 1)
+        np.testing.assert_array_equal(m[:, 14], 0.0)
         np.testing.assert_allclose(m[:, 13], (k - last) * H, rtol=0, atol=1e-15)
-    # entries no channel writes are exact
-    rest = [i for i in range(12) if not first <= i < first + nax]
+    else:
+        np.testing.assert_array_equal(m[:, 12], 1.0)  # η exact: a new η at every step
+    # η entries no channel writes are exact; ν entries no channel measured are 0, never the
+    # true ν the loop handed in (SPEC §19.6)
+    rest = [i for i in range(6) if not first <= i < first + nax]
     np.testing.assert_array_equal(m[:, rest], xs[:, rest])
+    unmeasured = [i for i in range(6, 12) if not first <= i < first + nax]
+    np.testing.assert_array_equal(m[:, unmeasured], 0.0)
+    assert np.all(xs[:, unmeasured] != 0.0)  # the ramp's true ν: a leak would show
 
 
 @pytest.mark.parametrize("name", list(WRITES))

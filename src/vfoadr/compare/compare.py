@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..engine import run_case
+from ..engine import check_velocity_source, run_case
 from ..errors import ParameterError, SimulationError
 from ..progress import ProgressMeter
 from .baselines import get_baseline, parse_controllers
@@ -249,9 +249,11 @@ def compare(
     tuning = _check_tuning(tuning, names)
     made = [(b, *_make(b, built, twin, tuning)) for b in baselines]  # every parameter first
     check_tuning_tables(built, tuning, twin=twin)
+    cases = [built.case(params, components) for _, components, params in made]
+    for case in cases:  # a controller the sensing cannot serve is refused before any run
+        check_velocity_source(case)
     cmp = Comparison(built, twin, window, float(threshold))
-    for b, components, params in made:
-        case = built.case(params, components)
+    for (b, _, _), case in zip(made, cases, strict=True):
         error: SimulationError | None = None
         result: Any
         try:
@@ -500,13 +502,18 @@ def compare_study(
             twins[key] = reference_twin(b)
         return twins[key]
 
-    rows = []
+    made: dict[str, list[Any]] = {}
     for name in names:
         base = get_baseline(name)
-        cases = []
+        made[name] = []
         for b in built:
             comp, params = _make(base, b, twin_of(b), tuning)
-            cases.append(b.case(params, comp))
+            made[name].append(b.case(params, comp))
+        for case in made[name]:  # refused before any controller runs
+            check_velocity_source(case)
+    rows = []
+    for name in names:
+        cases = made[name]
         if progress is not None:
             progress.start(len(cases))
         # the study's sampling of series (0.1 s by default) keeps B runs' logs small

@@ -57,6 +57,7 @@ __all__ = [
     "init",
     "los_observer",
     "pack",
+    "reads_nu",
     "path_frame_errors",
     "smooth_projection",
     "step",
@@ -364,3 +365,19 @@ def pack(params: AlosParams, sigma: float, gamma: ArrayLike) -> Array:
     if not np.all(np.isfinite(P)):
         raise ParameterError("twin", "the curve table is not finite")
     return P
+
+
+def reads_nu(params: Any) -> bool:
+    """Whether this controller reads the body velocities ``eta[6:12]`` (run preflight).
+
+    Parameters
+    ----------
+    params : object
+        Its parameters (unused: it always reads them).
+
+    Returns
+    -------
+    bool
+        True: the autopilots read u, p, q, r (``eta[6]``, ``eta[9:12]``).
+    """
+    return True

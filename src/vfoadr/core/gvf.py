@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -51,6 +52,7 @@ __all__ = [
     "field_angles",
     "init",
     "pack",
+    "reads_nu",
     "step",
 ]
 
@@ -253,3 +255,19 @@ def pack(params: GvfParams, sigma: float, gamma: ArrayLike) -> Array:
     ROW.put(P, "GAMMA", gamma)
     P[R.SIGMA] = float(sigma)
     return P
+
+
+def reads_nu(params: Any) -> bool:
+    """Whether this controller reads the body velocities ``eta[6:12]`` (run preflight).
+
+    Parameters
+    ----------
+    params : object
+        Its parameters (unused: it always reads them).
+
+    Returns
+    -------
+    bool
+        True: the field reads u, v, w and the autopilots u, p, q, r.
+    """
+    return True

@@ -35,7 +35,11 @@ depth) delivered a sample at this step, else 0 (1 at every step when no η chann
 ``eta[13]`` = the age (s) of the oldest η value given, over the η channels that are on:
 (k − k_s) h, where k_s = k_a − D_c is the step whose true state the held sample of arrival step
 k_a carries (latency plus the steps since it arrived); ``eta[14]`` = 1 when a ν channel that is
-on (DVL, gyro) delivered a sample at this step. Channels that are off are exact at every step.
+on (DVL, gyro) delivered a sample at this step (0 at every step for a suite with a channel on
+but no ν channel). Where no channel is on (ideal sensing) η and ν are exact at every step; in a
+suite with any channel on, η axes of a channel that is off are exact, but the ν entries of a ν
+channel that is off are 0, never the true ν the loop handed in (SPEC §19.6): the DVL's
+``eta[6:9]``, the gyro's ``eta[9:12]``.
 
 Every random number is a pure function of (seed, k, stream): n_c and w_c from
 :func:`vfoadr.core.sensor.normal_at` (streams 16 c + axis and 16 c + 4 + axis), u_c from the
@@ -307,6 +311,15 @@ def measure(P, k, t, x, ss, eta):  # type: ignore[no-untyped-def]
         eta[13] = age
     if nu_on:
         eta[14] = 1.0 if nu_new else 0.0
+    if eta_on or nu_on or P[R.IMU + I_ON] != 0.0:
+        # a real suite: the ν the loop handed in is the truth; what no channel measured is 0,
+        # never the true ν (only a suite with no channel on, ideal sensing, passes it through)
+        for c in range(3, N_CH):
+            if P[R.CH + c * C_SIZE + C_ON] == 0.0:
+                for a in range(3):
+                    eta[CH_OFFSET[c] + a] = 0.0
+        if not nu_on:
+            eta[14] = 0.0
     if wrap:
         eta[5] = wrap_pi(eta[5])
 

@@ -40,6 +40,7 @@ after the η_c update (the filter's prediction).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,7 +52,7 @@ from .outputs import extend
 from .rigid_body import rotation
 from .vfo_adr_params import ROW, pack_params
 
-__all__ = ["LOGGED", "OUT", "ROW", "SIGNALS", "STATE", "init", "pack", "step"]
+__all__ = ["LOGGED", "OUT", "ROW", "SIGNALS", "STATE", "init", "pack", "reads_nu", "step"]
 
 Array = NDArray[np.float64]
 
@@ -734,3 +735,19 @@ def step(P, t, eta, pe, cs, out):  # type: ignore[no-untyped-def]
 
 #: The parameter row of a :class:`~vfoadr.core.vfo_adr_params.ControllerParams`.
 pack = pack_params
+
+
+def reads_nu(params: Any) -> bool:
+    """Whether VFO-ADR reads the body velocities ``eta[6:12]`` (run preflight).
+
+    Parameters
+    ----------
+    params : VfoAdrParams
+        Its parameters.
+
+    Returns
+    -------
+    bool
+        True with ``measured_nu`` (ε from the measured ν), else False: the cascade reads η only.
+    """
+    return bool(getattr(params, "measured_nu", 0.0))

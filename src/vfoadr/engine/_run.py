@@ -41,6 +41,7 @@ __all__ = [
     "ENGINES",
     "BatchResult",
     "Case",
+    "check_velocity_source",
     "prepare",
     "run_batch",
     "run_case",
@@ -233,6 +234,43 @@ class _Packed:
     t_off: float
 
 
+def check_velocity_source(case: Case) -> None:
+    """Refuse, before the run, a controller that reads ν where nothing measures or estimates it.
+
+    A controller module says it reads the body velocities of the measured vector (``eta[6:12]``)
+    with ``reads_nu(params)`` (the baselines' autopilots, VFO-ADR's ``measured_nu``). Under a
+    sensor suite with a channel on, that block holds only what the DVL and the gyros measured
+    (0 where a channel is off, never the true ν) or a filter's ν̂ (SPEC §19.6), so such a
+    controller needs a suite with a ``dvl`` and a ``gyro``, or a navigation filter. Ideal sensing
+    (no suite, or one with no channel on) and the default sensor pass the true ν and are accepted.
+
+    Parameters
+    ----------
+    case : Case
+
+    Raises
+    ------
+    ParameterError
+        One line naming the controller and what to add.
+    """
+    meas = case.measurement
+    if not isinstance(meas, SensorSuite) or not (meas.channels() or meas.imu is not None):
+        return
+    comp = components_of(case)
+    if comp.navigation != DEFAULT.navigation or (meas.dvl is not None and meas.gyro is not None):
+        return
+    reads = getattr(comp.module("controller"), "reads_nu", None)
+    if reads is None or not reads(case.params):
+        return
+    missing = " and no ".join(n for n in ("dvl", "gyro") if getattr(meas, n) is None)
+    raise ParameterError(
+        "navigation.filter",
+        f"the controller ({comp.controller}) reads the body velocities ν, but the sensor suite "
+        f"has no {missing} and no filter estimates them: add [navigation] filter = \"eskf\" "
+        "(with an imu, or a dvl and a gyro) or use a suite with a dvl and a gyro ('auv-nav')",
+    )
+
+
 def _pack(c: Case) -> _Packed:
     eta0, nu0, n = _check_common(c.eta0, c.nu0, c.t_final, c.params.h)
     h = c.params.h
@@ -268,6 +306,7 @@ def _pack(c: Case) -> _Packed:
         check = getattr(nav, "check_suite", None)
         if check is not None:
             check(c.navigation, meas)
+    check_velocity_source(c)
     Pn = nav.pack(c.navigation)
     Pm = core_metrics.pack(windows, t_off)
     Pr = np.zeros(14)
