@@ -57,8 +57,8 @@ __all__ = [
     "init",
     "los_observer",
     "pack",
-    "reads_nu",
     "path_frame_errors",
+    "reads_nu",
     "smooth_projection",
     "step",
 ]

@@ -266,7 +266,7 @@ def check_velocity_source(case: Case) -> None:
     raise ParameterError(
         "navigation.filter",
         f"the controller ({comp.controller}) reads the body velocities ν, but the sensor suite "
-        f"has no {missing} and no filter estimates them: add [navigation] filter = \"eskf\" "
+        f'has no {missing} and no filter estimates them: add [navigation] filter = "eskf" '
         "(with an imu, or a dvl and a gyro) or use a suite with a dvl and a gyro ('auv-nav')",
     )
 
