@@ -426,7 +426,7 @@ def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .compare import compare, compare_study, load_comparison, parse_controllers
-    from .compare.compare import check_tuning_tables, write_comparison
+    from .compare.compare import check_tuning_tables, sensing_of, write_comparison
     from .edges import default_output
     from .scenarios import load_scenario, parse_overrides
     from .scenarios.preflight import check_output_dir, check_size, run_estimate
@@ -464,7 +464,7 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     check_tuning_tables(b, spec.tuning if spec else None)
     say(
         f"compare {name}: {', '.join(names)} on {b.vehicle.name}, {b.path.name}, "
-        f"{b.t_final:g} s at h = {b.params.h:g} s"
+        f"{b.t_final:g} s at h = {b.params.h:g} s; {sensing_of(b)}"
     )
     if replacing:
         say(f"note: replacing the earlier vfoadr output in {outdir}/")

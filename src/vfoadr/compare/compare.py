@@ -24,12 +24,14 @@ from .baselines import get_baseline, parse_controllers
 
 __all__ = [
     "COLUMNS",
+    "NAV_COLUMNS",
     "Comparison",
     "ControllerRun",
     "StudyComparison",
     "compare",
     "compare_study",
     "reference_twin",
+    "sensing_of",
     "write_comparison",
 ]
 
@@ -46,6 +48,15 @@ COLUMNS: dict[str, tuple[str, str, str]] = {
     "tau_sq_integral": ("∫‖Γτ‖²dt", "N² s", "control energy over the window"),
     "saturated_time": ("t sat", "s", "time with a saturated actuator in the window"),
     "e_p_mean": ("mean ‖e_p‖", "-", "the paper's surface-value error over the window"),
+}
+#: The column a comparison adds when a navigation filter runs: the floor the path errors sit on.
+NAV_COLUMNS: dict[str, tuple[str, str, str]] = {
+    "nav_position_rms": (
+        "RMS nav δp",
+        "m",
+        "RMS of the position the controller read minus the true one (logged nav_error) over "
+        "the window: the navigation's error floor",
+    ),
 }
 
 
@@ -95,18 +106,39 @@ class Comparison:
     threshold: float
     runs: list[ControllerRun] = field(default_factory=list)
 
+    def columns(self) -> dict[str, tuple[str, str, str]]:
+        """The columns of the table: :data:`COLUMNS`, then :data:`NAV_COLUMNS` with a filter.
+
+        Returns
+        -------
+        dict
+            Name → (label, unit, description).
+        """
+        return {**COLUMNS, **NAV_COLUMNS} if self.built.navigation is not None else dict(COLUMNS)
+
+    def sensing(self) -> str:
+        """What every controller read: the sensor suite and the navigation filter.
+
+        Returns
+        -------
+        str
+            ``sensors: <suite>; navigation filter: <filter>`` (:func:`sensing_of`).
+        """
+        return sensing_of(self.built)
+
     def table(self) -> Any:
-        """A tidy table: one row per controller, the :data:`COLUMNS`.
+        """A tidy table: one row per controller, the :meth:`columns`.
 
         Returns
         -------
         pandas.DataFrame
-            One row per run, in order, one column per key of :data:`COLUMNS` (None where a
+            One row per run, in order, one column per key of :meth:`columns` (None where a
             metric is missing).
         """
         import pandas as pd
 
-        return pd.DataFrame([{k: r.metrics.get(k) for k in COLUMNS} for r in self.runs])
+        cols = self.columns()
+        return pd.DataFrame([{k: r.metrics.get(k) for k in cols} for r in self.runs])
 
     def markdown(self) -> str:
         """The table as GitHub Markdown, units in the header.
@@ -118,10 +150,11 @@ class Comparison:
             numbers to 4 decimals (or 3 significant digits below 1e-3), ``never`` for a run
             that did not converge.
         """
-        head = [f"{lab} ({u})" if u else lab for lab, u, _ in COLUMNS.values()]
+        cols = self.columns()
+        head = [f"{lab} ({u})" if u else lab for lab, u, _ in cols.values()]
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in self.runs:
-            lines.append("| " + " | ".join(_cell(r.metrics.get(k), k) for k in COLUMNS) + " |")
+            lines.append("| " + " | ".join(_cell(r.metrics.get(k), k) for k in cols) + " |")
         return "\n".join(lines) + "\n"
 
     def text(self) -> str:
@@ -133,13 +166,49 @@ class Comparison:
             Left-aligned columns under a header and a dashed rule, ending with a newline; cells
             as in :meth:`markdown`.
         """
-        head = [lab for lab, _, _ in COLUMNS.values()]
-        rows = [[_cell(r.metrics.get(k), k) for k in COLUMNS] for r in self.runs]
+        cols = self.columns()
+        head = [lab for lab, _, _ in cols.values()]
+        rows = [[_cell(r.metrics.get(k), k) for k in cols] for r in self.runs]
         widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(head)]
         out = ["  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True))]
         out.append("-" * len(out[0]))
         out += ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
         return "\n".join(out) + "\n"
+
+
+def sensing_of(built: Any) -> str:
+    """The sensing of a built scenario, in words: its sensor suite and navigation filter.
+
+    Parameters
+    ----------
+    built : BuiltScenario
+
+    Returns
+    -------
+    str
+        ``sensors: <suite>; navigation filter: <filter>``; the suite is ``ideal`` without
+        ``[sensors]`` (``white noise on η`` with the paper's ``[disturbances.noise]``), the
+        filter ``none`` without ``[navigation]``.
+    """
+    scen = getattr(built, "scenario", None)
+    spec = getattr(scen, "sensors", None)
+    if spec is not None:
+        suite = str(spec.suite)
+    else:
+        suite = "white noise on η" if getattr(built, "measurement", None) else "ideal"
+    nav = getattr(scen, "navigation", None)
+    filt = str(nav.filter) if nav is not None and built.navigation is not None else "none"
+    return f"sensors: {suite}; navigation filter: {filt}"
+
+
+def _nav_position_rms(result: Any, window: tuple[float, float]) -> float:
+    # the logged error of the position the controller read (η̂ − η), over the window's samples
+    t = np.asarray(result.t)
+    sel = (t > window[0]) & (t <= window[1])
+    if "nav_error" not in result or not np.any(sel):
+        return math.nan
+    dp = np.asarray(result["nav_error"])[sel, :3]
+    return float(np.sqrt(np.mean(np.sum(dp * dp, axis=1))))
 
 
 def _cell(v: Any, key: str = "") -> str:
@@ -266,6 +335,8 @@ def compare(
             "status": "ok" if error is None else _short_status(error),
             "e_p_mean": _paper_e_p(result, window),
         }
+        if built.navigation is not None:
+            m["nav_position_rms"] = _nav_position_rms(result, window)
         cmp.runs.append(ControllerRun(b.name, result, m, error))
     return cmp
 
@@ -588,6 +659,13 @@ def write_comparison(
             f"Window ({cmp.window[0]:g}, {cmp.window[1]:g}] s; converged below "
             f"{cmp.threshold:g} m; distance to the path by projection onto its parametric twin; "
             "every metric of the true state (SPEC §19).\n\n"
+            f"Every controller read the same sensing: {cmp.sensing()}"
+            + (
+                "; RMS nav δp is the navigation's position error floor over the window."
+                if cmp.built.navigation is not None
+                else "."
+            )
+            + "\n\n"
         )
         (tmp / "compare.md").write_text(head + cmp.markdown(), encoding="utf-8")
         names += ["compare.csv", "compare.md"]
