@@ -4,7 +4,7 @@ Under real sensing the path errors sit on the navigation's error: the table name
 the filter, and with a filter shows the RMS of the position the controller read minus the true
 one over the window, checked here against the logged truth and view (``eta_view − eta``), not
 against the comparison's own number. A controller that reads ν where nothing measures it is
-refused before any run, with one line (SPEC §19.6).
+refused before any run, with one line (SPEC §19.1).
 """
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""No controller reads the true state unless the sensors are ideal (SPEC §19.6).
+"""No controller reads the true state unless the sensors are ideal (SPEC §19.1).
 
 Perturb the truth after the sensors: the loop's true ν, handed to the sensor stage in the
 measured vector, is replaced by garbage (``nu_garbage_sensor``) before the suite measures. Under

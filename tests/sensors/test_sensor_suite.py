@@ -48,7 +48,7 @@ def test_each_channel_samples_every_n_steps_and_flags_its_arrivals(name):
     else:
         np.testing.assert_array_equal(m[:, 12], 1.0)  # η exact: a new η at every step
     # η entries no channel writes are exact; ν entries no channel measured are 0, never the
-    # true ν the loop handed in (SPEC §19.6)
+    # true ν the loop handed in (SPEC §19.1)
     rest = [i for i in range(6) if not first <= i < first + nax]
     np.testing.assert_array_equal(m[:, rest], xs[:, rest])
     unmeasured = [i for i in range(6, 12) if not first <= i < first + nax]

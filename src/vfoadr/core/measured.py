@@ -7,8 +7,9 @@ controller:
 ``[0, 6)``
     η = (x, y, z, φ, θ, ψ): measured (or, with a navigation filter, estimated) pose
 ``[6, 12)``
-    ν = (u, v, w, p, q, r): measured (or estimated) body velocities; the true ones where
-    nothing measures them
+    ν = (u, v, w, p, q, r): measured (or estimated) body velocities; the true ones only under
+    ideal sensing; under a sensor suite with a channel on, 0 where no DVL or gyro measures
+    them (SPEC §19.1)
 ``12``
     1 when a new η sample arrived at this step (0: the last one is held)
 ``13``

@@ -14,11 +14,13 @@ Sensor contract (what :mod:`vfoadr.core.loop` needs of a sensor module):
 ``measure(P, k, t, x, ss, eta)``
     The measured η of sample k at time t from the true plant state ``x`` into ``eta[0:6]``.
     ``eta`` (the loop's measured vector, 16 entries) arrives with the true body velocities ν
-    in ``eta[6:12]``, which a sensor that models velocity sensing (DVL, gyros) may overwrite
-    (controllers that use velocities, the baselines and the ideal-sensing VFO, read them
-    there), and with the flags ``eta[12] = 1`` (a new η sample at this step; a sensor that
-    samples slower sets 0 and holds the last one), ``eta[13] = 0`` (the age of the η sample in
-    seconds: its latency), ``eta[14] = 1`` (a new ν sample) and ``eta[15]`` (spare).
+    in ``eta[6:12]`` (the ideal-sensing default), which a sensor that models real sensing must
+    overwrite with what it measured (the DVL's and gyros' samples, 0 for what it does not
+    measure: :mod:`vfoadr.core.sensor_suite`; controllers that use velocities, the baselines
+    and ``measured_nu``, read them there; SPEC §19.1), and with the flags ``eta[12] = 1`` (a
+    new η sample at this step; a sensor that samples slower sets 0 and holds the last one),
+    ``eta[13] = 0`` (the age of the η sample in seconds: its latency), ``eta[14] = 1`` (a new
+    ν sample) and ``eta[15]`` (spare).
 ``pack(measurement)``
     The parameter row (Python).
 """

@@ -38,7 +38,7 @@ k_a carries (latency plus the steps since it arrived); ``eta[14]`` = 1 when a ν
 on (DVL, gyro) delivered a sample at this step (0 at every step for a suite with a channel on
 but no ν channel). Where no channel is on (ideal sensing) η and ν are exact at every step; in a
 suite with any channel on, η axes of a channel that is off are exact, but the ν entries of a ν
-channel that is off are 0, never the true ν the loop handed in (SPEC §19.6): the DVL's
+channel that is off are 0, never the true ν the loop handed in (SPEC §19.1): the DVL's
 ``eta[6:9]``, the gyro's ``eta[9:12]``.
 
 Every random number is a pure function of (seed, k, stream): n_c and w_c from

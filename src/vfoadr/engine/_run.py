@@ -240,7 +240,7 @@ def check_velocity_source(case: Case) -> None:
     A controller module says it reads the body velocities of the measured vector (``eta[6:12]``)
     with ``reads_nu(params)`` (the baselines' autopilots, VFO-ADR's ``measured_nu``). Under a
     sensor suite with a channel on, that block holds only what the DVL and the gyros measured
-    (0 where a channel is off, never the true ν) or a filter's ν̂ (SPEC §19.6), so such a
+    (0 where a channel is off, never the true ν) or a filter's ν̂ (SPEC §19.1), so such a
     controller needs a suite with a ``dvl`` and a ``gyro``, or a navigation filter. Ideal sensing
     (no suite, or one with no channel on) and the default sensor pass the true ν and are accepted.
 
