@@ -182,6 +182,7 @@ def sensing_of(built: Any) -> str:
     Parameters
     ----------
     built : BuiltScenario
+        The scenario the controllers run (its ``[sensors]`` and ``[navigation]`` tables).
 
     Returns
     -------

@@ -247,6 +247,7 @@ def check_velocity_source(case: Case) -> None:
     Parameters
     ----------
     case : Case
+        The run: its measurement (the suite), components and controller parameters.
 
     Raises
     ------
