@@ -97,6 +97,17 @@ def test_a_controller_that_reads_nu_is_refused_where_nothing_measures_it(name):
     run_batch([pairs["vfo-adr"]], engine="python")  # VFO-ADR reads η only: it runs
 
 
+def test_the_command_limit_reads_nu_so_it_is_refused_where_nothing_measures_it():
+    # its box is taken at the measured ν (SPEC §14.8): under mocap that would be ν = 0, no fins
+    pairs = dict((n, h) for n, h, _ in _cases("mocap", "none"))
+    limited = dataclasses.replace(
+        pairs["vfo-adr"], params=dataclasses.replace(pairs["vfo-adr"].params, command_limit=1.0)
+    )
+    with pytest.raises(ParameterError) as err:
+        run_batch([limited], engine="python")
+    assert err.value.name == "navigation.filter"
+
+
 def test_under_ideal_sensing_the_probe_reaches_every_controller_that_reads_nu():
     pairs = _cases("ideal", "none")
     taus, _ = _commands([c for _, h, p in pairs for c in (h, p)])

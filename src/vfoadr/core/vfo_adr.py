@@ -748,6 +748,8 @@ def reads_nu(params: Any) -> bool:
     Returns
     -------
     bool
-        True with ``measured_nu`` (ε from the measured ν), else False: the cascade reads η only.
+        True with ``measured_nu`` (ε from the measured ν) or ``command_limit`` (the box of
+        what the actuators can deliver is taken at the measured ν, SPEC §14.8), else False: the
+        cascade reads η only.
     """
-    return bool(getattr(params, "measured_nu", 0.0))
+    return bool(getattr(params, "measured_nu", 0.0)) or bool(getattr(params, "command_limit", 0.0))
