@@ -6,19 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from remus_aware import RECOMMENDED as AWARE
 from vfoadr.control import VfoAdrController
 from vfoadr.core import remus_actuated
 from vfoadr.errors import ParameterError
 from vfoadr.scenarios import load_scenario, parse_overrides, run_scenario
 
-#: The recommended settings of benchmarks/eso_delivered.py (RECOMMENDED), as overrides.
+#: The recommended settings (tests/remus_aware.py) on a short horizon, as overrides.
 RECOMMENDED = [
-    "controller.eso_delivered=[0, 0, 0, 0, 1, 1]",
-    "controller.command_limit=1",
-    "controller.omega_o=[2, 2, 2, 16, 16, 16]",
-    "controller.k_p=0.7",
-    "controller.k_psi=2",
-    "controller.schedule.t_switch=10",
+    *AWARE,
     "simulation.t_final=15",
     "simulation.decimation=1",
     "metrics.windows=[[5, 10], [10, 15]]",

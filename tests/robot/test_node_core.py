@@ -11,6 +11,7 @@ import logging
 import numpy as np
 import pytest
 
+from remus_aware import RECOMMENDED
 from vfoadr.errors import ParameterError
 from vfoadr.robot.node import ControllerNode, Sample
 from vfoadr.robot.sim_node import SimVehicle
@@ -213,16 +214,6 @@ def test_actuated_vehicle_gets_the_plants_allocation():
     assert np.ptp(r.result["setpoints"][:1000, 1]) > 0.01  # the rudder moved: not a trivial check
 
 
-#: The recommended actuator-aware settings of ``benchmarks/eso_delivered.py`` (RECOMMENDED) as
-#: ``--set`` overrides: ``eso_delivered`` on M and N, ``command_limit``, attitude ω_o = 16 rad/s.
-RECOMMENDED = [
-    "controller.eso_delivered=[0, 0, 0, 0, 1, 1]",
-    "controller.command_limit=1",
-    "controller.omega_o=[2, 2, 2, 16, 16, 16]",
-    "controller.k_p=0.7",
-    "controller.k_psi=2",
-    "controller.schedule.t_switch=10",
-]
 SHORT = [
     "simulation.t_final=20",
     "simulation.decimation=1",
