@@ -51,7 +51,9 @@ def assert_agree(core, orc, rtol=1e-8, atol=1e-10):
     mc, mo = core.attrs["metrics_view"], orc.metrics
     assert mc["window_means"].keys() == mo["window_means"].keys()
     for win, vals in mo["window_means"].items():
-        assert mc["window_means"][win] == pytest.approx(vals, rel=1e-8, abs=1e-13), win
+        # v_path is the loop's, not the controller's: tests/simulation/test_v_path.py
+        got = {k: v for k, v in mc["window_means"][win].items() if k != "v_path"}
+        assert got == pytest.approx(vals, rel=1e-8, abs=1e-13), win
     for key in ("e_2pi", "e_p"):
         assert mc["sup"][key] == pytest.approx(mo["sup"][key], rel=1e-8, abs=1e-13)
     assert mc["sup"]["window"] == mo["sup"]["window"]

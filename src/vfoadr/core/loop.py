@@ -33,6 +33,7 @@ from vfoadr.core.measured import N_MEASURED
 from vfoadr.core.measured import REACH as M_REACH
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
+from vfoadr.core.metrics import add_speed as metrics_add_speed
 from vfoadr.core.metrics import reset as metrics_reset
 from vfoadr.core.nav_none import LOGGED as NAV_LOGGED
 from vfoadr.core.nav_none import STATE as NAV_STATE
@@ -158,10 +159,12 @@ def truth_errors(x, eta, pe, pt, out, tout):  # type: ignore[no-untyped-def]
     references the controller computed and take the true attitude instead of the one it read
     (``eta[3:6]`` after the step, yaw unwrapped): e_ψ is wrapped again, e_θa and e_ψa are not.
     Where the controller read the true pose every entry is copied unchanged, bit for bit.
+    Returns whether the path was evaluated again (``pt`` then holds it at the true position).
     """
     for i in range(N_COMMON):
         tout[i] = out[i]
-    if eta[0] != x[0] or eta[1] != x[1] or eta[2] != x[2]:
+    moved = eta[0] != x[0] or eta[1] != x[1] or eta[2] != x[2]
+    if moved:
         path_eval(x[0], x[1], x[2], pt)
         tout[C_E_P] = pt[0]
         tout[C_E_P + 1] = pt[1]
@@ -176,6 +179,7 @@ def truth_errors(x, eta, pe, pt, out, tout):  # type: ignore[no-untyped-def]
     if d_psi != 0.0:
         tout[C_E_O + 2] = (out[C_E_O + 2] + d_psi + math.pi) % (2.0 * math.pi) - math.pi
         tout[C_E_AUX + 1] = out[C_E_AUX + 1] + d_psi
+    return moved
 
 
 @kernel
@@ -244,9 +248,13 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         if status != STATUS_OK:
             t_stop = t
             break
-        truth_errors(x, eta, pe, pt, out, tout)
+        moved = truth_errors(x, eta, pe, pt, out, tout)
         metrics_add(Pm, t, tout, m_true)
         metrics_add(Pm, t, out, m_view)
+        # the speed along the path: of the true state, at the true position, in both
+        # accumulators (the controller has no other view of it)
+        metrics_add_speed(Pm, t, pt if moved else pe, x, m_true)
+        metrics_add_speed(Pm, t, pt if moved else pe, x, m_view)
         # the plant turns the command into what it applies over the step (a copy for the rigid
         # body; allocation and saturation for an actuated vehicle) and says what it logs
         plant_command(Pp, grid, t, x, out, ua, lg)

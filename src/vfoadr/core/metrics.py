@@ -1,7 +1,9 @@
 """Metrics of the paper's Table 2 (SPEC §6), accumulated over every controller sample.
 
 Window averages are means over the samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖, ``|e_φ|``,
-``|e_θa|``, ``|e_ψa|``, ‖ν_c‖ and ‖u‖ (the applied Γτ); ultimate bounds are the sup over
+``|e_θa|``, ``|e_ψa|``, ‖ν_c‖ and ‖u‖ (the applied Γτ), and of the speed along the path
+v_path (:func:`add_speed`; not in the paper: it tells a path followed at speed from a vehicle
+that has nearly stopped, whose path errors are small too); ultimate bounds are the sup over
 t ∈ [t₁, t₂] of ‖e_2π‖ = ‖[e_p; e_o]‖ and ‖e_p‖; Remark-8 freezes are counted, in all and after
 t_off. The inputs are the common head of the controller's output (:mod:`vfoadr.core.outputs`).
 """
@@ -18,7 +20,18 @@ from ._jit import kernel
 from .layout import Layout
 from .outputs import COMMON
 
-__all__ = ["ACC", "LABELS", "MAX_WINDOWS", "ROW", "add", "decode", "pack", "reset", "window_label"]
+__all__ = [
+    "ACC",
+    "LABELS",
+    "MAX_WINDOWS",
+    "ROW",
+    "add",
+    "add_speed",
+    "decode",
+    "pack",
+    "reset",
+    "window_label",
+]
 
 #: Signal keys of the window averages, in accumulator order.
 LABELS = ("e_p", "e_o", "e_phi", "e_theta_a", "e_psi_a", "nu_c", "tau")
@@ -26,11 +39,20 @@ LABELS = ("e_p", "e_o", "e_phi", "e_theta_a", "e_psi_a", "nu_c", "tau")
 #: Most averaging windows one run accumulates.
 MAX_WINDOWS = 4
 
-ROW = Layout("Metrics", [("N_WIN", 1), ("WIN", 2 * MAX_WINDOWS), ("SUP", 2), ("T_OFF", 1)])
-#: Accumulator: 7 sums and a count per window, 2 sups, 2 freeze counts.
+ROW = Layout(
+    "Metrics",
+    [("N_WIN", 1), ("WIN", 2 * MAX_WINDOWS), ("SUP", 2), ("T_OFF", 1), ("SIGMA", 1)],
+)
+#: Accumulator: 7 sums and a count per window, 2 sups, 2 freeze counts, the sums of v_path.
 ACC = Layout(
     "MetricsAcc",
-    [("SUMS", 7 * MAX_WINDOWS), ("COUNTS", MAX_WINDOWS), ("SUP", 2), ("FREEZES", 2)],
+    [
+        ("SUMS", 7 * MAX_WINDOWS),
+        ("COUNTS", MAX_WINDOWS),
+        ("SUP", 2),
+        ("FREEZES", 2),
+        ("SPEED", MAX_WINDOWS),
+    ],
 )
 R = ROW.at
 A = ACC.at
@@ -78,7 +100,36 @@ def add(P, t, out, m):  # type: ignore[no-untyped-def]
             m[A.FREEZES + 1] += 1.0
 
 
-def pack(windows: Any, t_off: float) -> NDArray[np.float64]:
+@kernel
+def add_speed(P, t, g, x, m):  # type: ignore[no-untyped-def]
+    """Account for the speed along the path at time t (call with :func:`add`, which counts).
+
+    v_path = σ t̂ᵀ R(Θ) v, t̂ = (∇s₁ × ∇s₂)/‖∇s₁ × ∇s₂‖ the unit tangent of the curve through the
+    position (``g[2:5]``, ``g[5:8]``: the gradients there), σ the path's direction of motion,
+    R(Θ) v the velocity over ground of the state ``x`` = (η, ν) (NED). 0 where the gradients are
+    parallel (no tangent).
+    """
+    w0 = g[3] * g[7] - g[4] * g[6]
+    w1 = g[4] * g[5] - g[2] * g[7]
+    w2 = g[2] * g[6] - g[3] * g[5]
+    wn = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+    v = 0.0
+    if wn > 0.0:
+        cf, sf = math.cos(x[3]), math.sin(x[3])
+        ct, st = math.cos(x[4]), math.sin(x[4])
+        cp, sp = math.cos(x[5]), math.sin(x[5])
+        u, vv, ww = x[6], x[7], x[8]
+        # R(Θ) ν[0:3], ZYX (SPEC §1)
+        n0 = cp * ct * u + (cp * st * sf - sp * cf) * vv + (cp * st * cf + sp * sf) * ww
+        n1 = sp * ct * u + (sp * st * sf + cp * cf) * vv + (sp * st * cf - cp * sf) * ww
+        n2 = -st * u + ct * sf * vv + ct * cf * ww
+        v = P[R.SIGMA] * (w0 * n0 + w1 * n1 + w2 * n2) / wn
+    for wi in range(int(P[R.N_WIN])):
+        if P[R.WIN + 2 * wi] < t <= P[R.WIN + 2 * wi + 1]:
+            m[A.SPEED + wi] += v
+
+
+def pack(windows: Any, t_off: float, sigma: float = 1.0) -> NDArray[np.float64]:
     """The metrics row of the averaging windows, the sup window and the freeze-count time.
 
     Parameters
@@ -87,11 +138,13 @@ def pack(windows: Any, t_off: float) -> NDArray[np.float64]:
         1 to :data:`MAX_WINDOWS` averaging windows ``(t1, t2]`` and the sup window (s).
     t_off : float
         Freezes are counted separately after this time (s).
+    sigma : float
+        The path's direction of motion (±1): the sign of the speed along the path.
 
     Returns
     -------
     ndarray, shape (ROW.size,)
-        The window count, the windows' bounds, the sup window and ``t_off``.
+        The window count, the windows' bounds, the sup window, ``t_off`` and ``sigma``.
 
     Raises
     ------
@@ -112,6 +165,7 @@ def pack(windows: Any, t_off: float) -> NDArray[np.float64]:
         P[R.WIN + 2 * i + 1] = b
     ROW.put(P, "SUP", windows.sup)
     P[R.T_OFF] = t_off
+    P[R.SIGMA] = sigma
     return P
 
 
@@ -144,7 +198,8 @@ def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``window_means`` (per window label, the mean of each of :data:`LABELS`), ``sup``
+        ``window_means`` (per window label, the mean of each of :data:`LABELS` and of
+        ``v_path``, the speed along the path, m/s), ``sup``
         (``e_2pi``, ``e_p`` and its ``window`` label), ``freeze_count`` and
         ``freeze_after_t_off``.
     """
@@ -153,7 +208,9 @@ def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
         c = m[A.COUNTS + wi]
         o = A.SUMS + 7 * wi
         vals = m[o : o + 7] / c if c else np.full(7, math.nan)
-        means[window_label(t1, t2)] = {k: float(v) for k, v in zip(LABELS, vals, strict=True)}
+        row = {k: float(v) for k, v in zip(LABELS, vals, strict=True)}
+        row["v_path"] = float(m[A.SPEED + wi] / c) if c else math.nan
+        means[window_label(t1, t2)] = row
     sup = [float(v) if v != -math.inf else math.nan for v in m[A.SUP : A.SUP + 2]]
     return {
         "window_means": means,

@@ -309,7 +309,7 @@ def _pack(c: Case) -> _Packed:
             check(c.navigation, meas)
     check_velocity_source(c)
     Pn = nav.pack(c.navigation)
-    Pm = core_metrics.pack(windows, t_off)
+    Pm = core_metrics.pack(windows, t_off, float(getattr(c.path, "sigma", 1)))
     Pr = np.zeros(14)
     Pr[0] = h
     Pr[1] = n

@@ -41,6 +41,7 @@ METRIC_LABELS: dict[str, str] = {
     "e_psi_a": "|e_ψa|",
     "nu_c": "‖ν_c‖",
     "tau": "‖Γτ‖",
+    "v_path": "v_path",
 }
 
 #: The paper's Table 2 (its vehicle is unknown: compare orders and trends, not digits).
