@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any, TextIO
 
-__all__ = ["add_parser", "search_failure"]
+__all__ = ["add_parser", "closing_lines", "search_failure"]
 
 
 def _sensor_override(suite: str) -> dict[str, Any]:
@@ -28,13 +28,43 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .objective import Objective
     from .outputs import write_tune_outputs
     from .space import make_space
-    from .tuner import prepare_runs, tune
+    from .tuner import (
+        HALVING_CANDIDATES,
+        HALVING_ETA,
+        halving_schedule,
+        ideal_scenario,
+        prepare_runs,
+        resolve_tune_seed,
+        tune,
+    )
 
-    for name, high in (("popsize", 10**4), ("maxiter", 10**5), ("budget", 10**8), ("draws", 10**6)):
+    limits = {
+        "popsize": (5, 10**4),
+        "maxiter": (1, 10**5),
+        "budget": (1, 10**8),
+        "draws": (1, 10**6),
+        "candidates": (2, 10**4),
+        "eta": (2, 100),
+        "min_draws": (1, 10**6),
+        "validate": (1, 10**6),
+        "tune_seed": (0, 2**63 - 1),
+    }
+    for name, (low, high) in limits.items():
         v = getattr(args, name)
-        low = 5 if name == "popsize" else 1
+        flag = "--" + name.replace("_", "-")
         if v is not None and not low <= v <= high:
-            raise ParameterError(f"--{name}", f"must be an integer from {low} to {high}, got {v}")
+            raise ParameterError(flag, f"must be an integer from {low} to {high}, got {v}")
+    halving = args.optimizer == "halving"
+    for name in ("popsize", "maxiter", "budget") if halving else ("candidates", "eta", "min_draws"):
+        if getattr(args, name) is not None:
+            flag = "--" + name.replace("_", "-")
+            raise ParameterError(
+                flag,
+                "not used by --optimizer halving (its work is set by --candidates, --eta, "
+                "--min-draws and --draws)"
+                if halving
+                else "only for --optimizer halving",
+            )
     overrides = parse_overrides(args.set or [])
     if args.sensors:
         overrides.update(_sensor_override(args.sensors))
@@ -42,38 +72,91 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     outdir = Path(args.out) if args.out else default_output("tune-", scenario.name)
     # everything that can be checked is checked before the search
     replacing = check_output_dir(outdir)
-    objective = Objective(args.statistic, args.effort_weight, args.stop_penalty)
+    objective = Objective(
+        args.statistic,
+        args.effort_weight,
+        args.stop_penalty,
+        noise_off_weight=args.noise_off_weight,
+    )
     study = None
     if args.study:
         from ..studies import load_study
 
         study = load_study(args.study)
-    elif args.draws is not None:
-        raise ParameterError("--draws", "needs --study")
-    sc, runs = prepare_runs(scenario, study, args.draws)
+    else:
+        for name in ("draws", "validate", "tune_seed"):
+            if getattr(args, name) is not None:
+                raise ParameterError("--" + name.replace("_", "-"), "needs --study")
+    tune_seed = resolve_tune_seed(study, args.validate, args.tune_seed)
+    sc, runs = prepare_runs(scenario, study, args.draws, tune_seed=tune_seed)
+    if objective.noise_off_weight > 0 or args.validate:
+        ideal_scenario(sc).build()  # the noise-off variant must build
     space = make_space(runs[0].params, args.params)
     n = len(space.params)
-    pop = args.popsize if args.popsize is not None else max(8, 4 * n)
-    if args.budget is not None and args.budget < 2 * pop:
-        raise ParameterError("--budget", f"must be >= 2 × popsize = {2 * pop}, got {args.budget}")
-    gens = (
-        args.maxiter
-        if args.maxiter is not None
-        else (args.budget // pop - 1 if args.budget is not None else 30)
-    )
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
-    say(
-        f"tune {sc.name}: {n} parameters, {pop} candidates × {len(runs)} run(s) per generation, "
-        f"{gens} generations + the initial population ({(gens + 1) * pop * len(runs)} runs of "
-        f"{runs[0].t_final:g} s), optimizer {args.optimizer}, seed {args.seed}"
+    t_run = f"{runs[0].t_final:g} s"
+    where = (
+        f"the study {study.study.name} re-seeded ({tune_seed})"
+        if study is not None and tune_seed is not None
+        else (f"the study {study.study.name}" if study is not None else "the scenario")
     )
+    pop = gens = 0
+    if halving:
+        schedule = halving_schedule(
+            args.candidates or HALVING_CANDIDATES,
+            args.eta or HALVING_ETA,
+            len(runs),
+            args.min_draws,
+        )
+        planned = sum(r["runs"] for r in schedule)
+        ideal = schedule[0]["candidates"] if objective.noise_off_weight > 0 else 0
+        say(
+            f"tune {sc.name}: {n} parameters, successive halving over {len(runs)} tuning "
+            f"draw(s) of {where}, seed {args.seed}: {planned} runs of {t_run}"
+            + (f" + {ideal} noise-off runs" if ideal else "")
+            + f" + up to {len(runs) - schedule[0]['draws']} to finish the before on every draw"
+        )
+        for r in schedule:
+            say(
+                f"  rung {r['rung']}: {r['candidates']} candidates × {r['new_draws']} new draws "
+                f"(first {r['draws']}) = {r['runs']} runs"
+            )
+    else:
+        pop = args.popsize if args.popsize is not None else max(8, 4 * n)
+        if args.budget is not None and args.budget < 2 * pop:
+            raise ParameterError(
+                "--budget", f"must be >= 2 × popsize = {2 * pop}, got {args.budget}"
+            )
+        gens = (
+            args.maxiter
+            if args.maxiter is not None
+            else (args.budget // pop - 1 if args.budget is not None else 30)
+        )
+        say(
+            f"tune {sc.name}: {n} parameters, {pop} candidates × {len(runs)} run(s) per "
+            f"generation, {gens} generations + the initial population "
+            f"({(gens + 1) * pop * len(runs)} runs of {t_run}), optimizer {args.optimizer}, "
+            f"seed {args.seed}"
+        )
     for line in space.describe():
         say(f"  {line}")
     say(f"  {objective.describe(len(runs))}")
+    if args.validate:
+        say(
+            f"  validation: the best and the before on the first {args.validate} draws of "
+            f"{study.study.name} as shipped (seed {study.study.seed}), never used in tuning"  # type: ignore[union-attr]
+        )
     if replacing:
         say(f"note: replacing the earlier vfoadr output in {outdir}/")
 
     def progress(e: dict[str, float]) -> None:
+        if halving:
+            say(
+                f"  rung {int(e['generation'])}: {int(e['candidates'])} candidates on "
+                f"{int(e['draws'])} draws: best J = {e['best']:.5g}, median {e['median']:.5g} "
+                f"({int(e['runs'])} runs so far)"
+            )
+            return
         say(
             f"  generation {int(e['generation']):3d}/{gens}: best J = {e['best']:.5g}, "
             f"median {e['median']:.5g} ({int(e['evaluations'])} candidates)"
@@ -86,10 +169,15 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         study=study,
         draws=args.draws,
         seed=args.seed,
-        popsize=pop,
-        maxiter=gens,
+        popsize=None if halving else pop,
+        maxiter=None if halving else gens,
         optimizer=args.optimizer,
         progress=progress,
+        candidates=args.candidates,
+        eta=args.eta,
+        min_draws=args.min_draws,
+        validate=args.validate,
+        tune_seed=tune_seed,
     )
     failed = search_failure(result)
     files = [] if failed else write_tune_outputs(result, outdir)
@@ -107,12 +195,54 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 f"{result.best_values[p.name]:.4g}",
                 file=out,
             )
+        for line in closing_lines(result):
+            print(line, file=out)
     say(f"searched in {result.seconds:.1f} s ({result.batches} batches)")
     if failed:
         print(f"vfoadr: tune: {failed}; nothing written", file=err)
         return 1
     say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
     return 0
+
+
+def closing_lines(result: Any) -> list[str]:
+    """The noise-off and unseen-draw lines of a finished tuning (none when neither was run).
+
+    Parameters
+    ----------
+    result : TuneResult
+        A finished tuning.
+
+    Returns
+    -------
+    list of str
+        The noise-off ‖e_p‖ and ‖Γτ‖ of the before and the best, when known; with validation
+        the unseen draws' median and p95 of both, stops, and the unseen/tuning p95 ratios.
+    """
+    lines = []
+    v = result.validation
+    from .outputs import noise_off_scores
+
+    offs = noise_off_scores(result)
+    if offs is not None:
+        (bo, ao) = offs
+        lines.append(
+            f"noise off (ideal sensing): ‖e_p‖ {bo.e_off:.4g} -> {ao.e_off:.4g}, "
+            f"‖Γτ‖ {bo.tau_off:.4g} -> {ao.tau_off:.4g}"
+        )
+    b, a = (v["before"], v["best"]) if v is not None else (result.before, result.best)
+    if v is not None:
+        lines.append(f"unseen draws ({v['draws']}, never used in tuning):")
+        for label, s in (("before", b), ("after", a)):
+            lines.append(
+                f"  {label:6s} ‖e_p‖ median {s.e_median:.4g} p95 {s.e_p95:.4g}, ‖Γτ‖ median "
+                f"{s.tau_median:.4g} p95 {s.tau_p95:.4g}, stopped {s.stopped}/{s.runs}"
+            )
+        lines.append(
+            f"  unseen p95 / tuning p95 of the best: ‖e_p‖ {v['ratio_e_p']:.3g}, "
+            f"‖Γτ‖ {v['ratio_tau']:.3g}"
+        )
+    return lines
 
 
 def search_failure(result: Any) -> str | None:
@@ -154,7 +284,7 @@ def add_parser(sub: Any) -> None:
         its handler as the ``func`` default.
     """
     from .objective import STATISTICS
-    from .tuner import OPTIMIZERS
+    from .tuner import OPTIMIZERS, TUNE_SEED_OFFSET
 
     t = sub.add_parser(
         "tune",
@@ -175,7 +305,41 @@ def add_parser(sub: Any) -> None:
     g.add_argument("--maxiter", type=int, help="generations after the initial one (default 30)")
     t.add_argument("--popsize", type=int, help="candidates per generation (default max(8, 4n))")
     t.add_argument("--seed", type=int, default=0, help="optimizer seed (default 0)")
-    t.add_argument("--optimizer", choices=OPTIMIZERS, default="de", help="de (default) or cma")
+    t.add_argument(
+        "--optimizer",
+        choices=OPTIMIZERS,
+        default="de",
+        help="de (default), cma, or halving (successive halving over the draws)",
+    )
+    t.add_argument(
+        "--candidates", type=int, help="halving: candidates of the first rung (default 27)"
+    )
+    t.add_argument("--eta", type=int, help="halving: keep the best 1/ETA per rung (default 3)")
+    t.add_argument(
+        "--min-draws",
+        type=int,
+        help="halving: draws of the first rung (default ceil(draws / ETA^k), k = "
+        "floor(log_ETA candidates))",
+    )
+    t.add_argument(
+        "--validate",
+        type=int,
+        metavar="N",
+        help="run the best and the before on the study's first N draws as shipped, never "
+        "used in tuning (the tuning draws are then the study re-seeded)",
+    )
+    t.add_argument(
+        "--tune-seed",
+        type=int,
+        help="master seed of the tuning draws (default the study's; with --validate the "
+        f"study's + {TUNE_SEED_OFFSET})",
+    )
+    t.add_argument(
+        "--noise-off-weight",
+        type=float,
+        default=0.0,
+        help="μ: J += μ (e_off + λ u_off) of a run with ideal sensing (default 0: off)",
+    )
     t.add_argument("--statistic", choices=STATISTICS, default="auto", help="Q over the runs")
     t.add_argument("--effort-weight", type=float, default=0.01, help="λ on ‖Γτ‖ (default 0.01)")
     t.add_argument(

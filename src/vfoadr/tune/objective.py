@@ -10,6 +10,14 @@ with Q the statistic over the completed runs (``p95`` by default for D > 1, the 
 run; ``mean``, ``median``, ``max`` may be chosen), λ = ``effort_weight`` and ρ =
 ``stop_penalty``. When no run completes the Q terms are 0 and J = ρ D; a candidate the
 controller refuses gets J = 2 ρ D.
+
+With a noise-off weight μ > 0 each candidate is also run once on the scenario with ideal
+sensing (:func:`vfoadr.tune.tuner.ideal_scenario`), e_off and u_off its window means, and
+
+    J += μ (e_off + λ u_off),
+
+or J += ρ when that run does not complete; settings tuned for noise then do not chatter
+without it.
 """
 
 from __future__ import annotations
@@ -23,10 +31,13 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["STATISTICS", "Objective", "Score"]
+__all__ = ["STATISTICS", "Objective", "RunPart", "Score"]
 
 #: The statistics Q the objective may use.
 STATISTICS = ("auto", "p95", "mean", "median", "max")
+
+#: One run's window means (e, u) of ‖e_p‖ and ‖Γτ‖, or None for a run that stopped.
+RunPart = tuple[float, float] | None
 
 
 @dataclass(frozen=True)
@@ -43,6 +54,11 @@ class Score:
         Runs that did not complete.
     runs : int
         Runs evaluated.
+    e_p95, tau_p95, e_median, tau_median : float
+        The 95th percentile and the median of the same window means (whatever Q is; NaN when
+        no run completed).
+    e_off, tau_off : float
+        The window means of the noise-off run (NaN when there was none, or it stopped).
     """
 
     value: float
@@ -50,6 +66,12 @@ class Score:
     tau: float
     stopped: int
     runs: int
+    e_p95: float = math.nan
+    tau_p95: float = math.nan
+    e_median: float = math.nan
+    tau_median: float = math.nan
+    e_off: float = math.nan
+    tau_off: float = math.nan
 
     def as_dict(self) -> dict[str, float | int]:
         """The score as plain numbers.
@@ -57,7 +79,8 @@ class Score:
         Returns
         -------
         dict of str to float or int
-            Keys ``objective`` (J), ``e_p``, ``tau``, ``stopped`` and ``runs``, as in the
+            Keys ``objective`` (J), ``e_p``, ``tau``, ``stopped``, ``runs``, ``e_p95``,
+            ``tau_p95``, ``e_median``, ``tau_median``, ``e_off`` and ``tau_off``, as in the
             attributes.
         """
         return {
@@ -66,6 +89,12 @@ class Score:
             "tau": self.tau,
             "stopped": self.stopped,
             "runs": self.runs,
+            "e_p95": self.e_p95,
+            "tau_p95": self.tau_p95,
+            "e_median": self.e_median,
+            "tau_median": self.tau_median,
+            "e_off": self.e_off,
+            "tau_off": self.tau_off,
         }
 
 
@@ -84,12 +113,15 @@ class Objective:
         ρ per run that did not complete.
     window : int
         Index of the metric window (default -1, the last).
+    noise_off_weight : float
+        μ on the noise-off run's e_off + λ u_off (default 0: no noise-off run).
     """
 
     statistic: str = "auto"
     effort_weight: float = 0.01
     stop_penalty: float = 10.0
     window: int = -1
+    noise_off_weight: float = 0.0
 
     def __post_init__(self) -> None:
         if self.statistic not in STATISTICS:
@@ -97,7 +129,7 @@ class Objective:
                 "objective.statistic",
                 f"must be one of {', '.join(STATISTICS)}, got {self.statistic!r}",
             )
-        for name in ("effort_weight", "stop_penalty"):
+        for name in ("effort_weight", "stop_penalty", "noise_off_weight"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
                 raise ParameterError(f"objective.{name}", f"must be a finite number, got {v!r}")
@@ -136,8 +168,12 @@ class Objective:
             The formula of J with the statistic, the weights and the metric window filled in.
         """
         q = self.resolved(runs)
+        lam = f"{self.effort_weight:g}"
+        off = ""
+        if self.noise_off_weight > 0:
+            off = f" + {self.noise_off_weight:g}·(e_off + {lam}·u_off) of the noise-off run"
         return (
-            f"J = {q}(‖e_p‖) + {self.effort_weight:g}·{q}(‖Γτ‖) + {self.stop_penalty:g}·stops, "
+            f"J = {q}(‖e_p‖) + {lam}·{q}(‖Γτ‖) + {self.stop_penalty:g}·stops{off}, "
             f"window means over metric window {self.window}, {runs} run(s) per candidate"
         )
 
@@ -152,7 +188,78 @@ class Objective:
             return float(np.max(x))
         return float(np.mean(x))
 
-    def score(self, metrics: Sequence[dict[str, Any]], status: Sequence[str]) -> Score:
+    def part(self, metrics: dict[str, Any], status: str) -> RunPart:
+        """One run's window means, or None when it counts as stopped.
+
+        Parameters
+        ----------
+        metrics : dict
+            The run's metrics, as an entry of :attr:`vfoadr.engine.BatchResult.metrics`.
+        status : str
+            ``"completed"`` or the stop cause.
+
+        Returns
+        -------
+        tuple of float or None
+            ``(e, u)``, the means of ‖e_p‖ and ‖Γτ‖ over the metric window; None when the
+            status is not ``"completed"`` or a mean is not finite.
+        """
+        w = list(metrics["window_means"].values())[self.window]
+        if status != "completed" or not (math.isfinite(w["e_p"]) and math.isfinite(w["tau"])):
+            return None
+        return (float(w["e_p"]), float(w["tau"]))
+
+    def from_parts(self, parts: Sequence[RunPart], off: RunPart | bool = False) -> Score:
+        """The objective of one candidate from its runs' window means.
+
+        Parameters
+        ----------
+        parts : sequence
+            Per run, ``(e, u)`` or None for a stopped run (see :meth:`part`).
+        off : tuple, None or False
+            The noise-off run's ``(e_off, u_off)``, None when it stopped, False when there was
+            none (then no noise-off term, whatever ``noise_off_weight``).
+
+        Returns
+        -------
+        Score
+            J and its parts.
+        """
+        done = [p for p in parts if p is not None]
+        stopped = len(parts) - len(done)
+        e = np.array([p[0] for p in done])
+        u = np.array([p[1] for p in done])
+        q = self.resolved(len(parts))
+        qe, qu = self._stat(e, q), self._stat(u, q)
+        value = self.stop_penalty * stopped
+        if done:
+            value += qe + self.effort_weight * qu
+        e_off, tau_off = off if isinstance(off, tuple) else (math.nan, math.nan)
+        if off is not False and self.noise_off_weight > 0:
+            if isinstance(off, tuple):
+                value += self.noise_off_weight * (e_off + self.effort_weight * tau_off)
+            else:  # the noise-off run stopped
+                value += self.stop_penalty
+        return Score(
+            float(value),
+            qe,
+            qu,
+            stopped,
+            len(parts),
+            self._stat(e, "p95"),
+            self._stat(u, "p95"),
+            self._stat(e, "median"),
+            self._stat(u, "median"),
+            e_off,
+            tau_off,
+        )
+
+    def score(
+        self,
+        metrics: Sequence[dict[str, Any]],
+        status: Sequence[str],
+        off: RunPart | bool = False,
+    ) -> Score:
         """The objective of one candidate from its runs' metrics.
 
         Parameters
@@ -161,6 +268,8 @@ class Objective:
             Per run, as :attr:`vfoadr.engine.BatchResult.metrics`.
         status : sequence of str
             Per run, ``"completed"`` or the stop cause.
+        off : tuple, None or False
+            The noise-off run's window means (see :meth:`from_parts`; default: none).
 
         Returns
         -------
@@ -168,23 +277,8 @@ class Objective:
             J and its parts; a run whose status is not ``"completed"``, or whose window means
             are not finite, counts as stopped.
         """
-        e, u = [], []
-        stopped = 0
-        for m, st in zip(metrics, status, strict=True):
-            wins = list(m["window_means"].values())
-            w = wins[self.window]
-            if st != "completed" or not (math.isfinite(w["e_p"]) and math.isfinite(w["tau"])):
-                stopped += 1
-                continue
-            e.append(w["e_p"])
-            u.append(w["tau"])
-        n = len(status)
-        q = self.resolved(n)
-        qe, qu = self._stat(np.array(e), q), self._stat(np.array(u), q)
-        value = self.stop_penalty * stopped
-        if e:
-            value += qe + self.effort_weight * qu
-        return Score(float(value), qe, qu, stopped, n)
+        parts = [self.part(m, st) for m, st in zip(metrics, status, strict=True)]
+        return self.from_parts(parts, off)
 
     def refused(self, runs: int) -> Score:
         """The score of a candidate the controller refuses.

@@ -11,7 +11,29 @@ import numpy as np
 
 from .tuner import TuneResult
 
-__all__ = ["to_toml", "tuned_scenario_dict", "write_tune_outputs"]
+__all__ = ["noise_off_scores", "to_toml", "tuned_scenario_dict", "write_tune_outputs"]
+
+
+def noise_off_scores(result: TuneResult) -> tuple[Any, Any] | None:
+    """The scores carrying the noise-off figures of the before and the best, if any were run.
+
+    Parameters
+    ----------
+    result : TuneResult
+        A finished tuning.
+
+    Returns
+    -------
+    tuple of Score or None
+        ``(before, best)`` whose ``e_off`` and ``tau_off`` are those of the run with ideal
+        sensing: from the search (noise-off weight > 0), else from the validation batch; None
+        when neither ran it.
+    """
+    if result.settings.get("noise_off_weight", 0) > 0:
+        return result.before, result.best
+    if result.validation is not None:
+        return result.validation["before"], result.validation["best"]
+    return None
 
 
 def _toml_value(v: Any) -> str:

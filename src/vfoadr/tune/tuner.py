@@ -10,7 +10,13 @@ The optimizer is scipy's differential evolution (``vectorized=True``, hence
 (``benchmarks/bench_tuner.py``), with a Latin-hypercube initial population drawn from the seed
 whose first member is the scenario's own setting, no polishing and a fixed number of generations
 (``tol = 0``), so the work is known before it starts and the same seed gives the same result.
-``optimizer="cma"`` runs CMA-ES instead (needs ``pip install cma``).
+``optimizer="cma"`` runs CMA-ES instead (needs ``pip install cma``), and
+``optimizer="halving"`` successive halving over the draws (:func:`halving_schedule`: many
+candidates on a few draws, the best third on three times as many, ..., the last rung on all).
+
+With ``validate = N`` the tuning draws are drawn from the study re-seeded (the master seed plus
+:data:`TUNE_SEED_OFFSET`, or ``tune_seed``) and the best candidate and the scenario's own setting
+are then run on the first N draws of the study as shipped, which the search never saw.
 """
 
 from __future__ import annotations
@@ -24,15 +30,31 @@ from typing import Any
 import numpy as np
 
 from ..errors import ParameterError, ScenarioError, VfoadrError
-from .objective import Objective, Score
+from .objective import Objective, RunPart, Score
 from .space import SearchSpace, make_space
 
-__all__ = ["OPTIMIZERS", "Evaluator", "TuneResult", "prepare_runs", "tune"]
+__all__ = [
+    "OPTIMIZERS",
+    "TUNE_SEED_OFFSET",
+    "Evaluator",
+    "TuneResult",
+    "halving_schedule",
+    "ideal_scenario",
+    "prepare_runs",
+    "resolve_tune_seed",
+    "tune",
+]
 
 #: Optimizers :func:`tune` knows.
-OPTIMIZERS = ("de", "cma")
+OPTIMIZERS = ("de", "cma", "halving")
 
-PlainObjective = Callable[[dict[str, float]], float]
+#: The tuning draws' master seed is the study's plus this, when none is given (SPEC §17.1).
+TUNE_SEED_OFFSET = 1_000_000
+
+#: Successive halving's defaults: candidates n₀ and the factor η.
+HALVING_CANDIDATES, HALVING_ETA = 27, 3
+
+PlainObjective = Callable[..., float]
 
 
 @dataclass
@@ -67,6 +89,14 @@ class TuneResult:
     runs : list of BuiltScenario
         The built runs each candidate was evaluated on (from :func:`prepare_runs`; not in the
         ``repr``).
+    schedule : list of dict
+        Successive halving's rungs as run (``rung``, ``candidates``, ``draws``, ``new_draws``,
+        ``runs``); empty for the other optimizers.
+    validation : dict or None
+        With ``validate``: ``draws``, ``before`` and ``best`` (:class:`Score` on the unseen
+        draws) and ``ratio_e_p``, ``ratio_tau`` (the best's unseen p95 over its tuning p95).
+    validation_runs : list of BuiltScenario
+        The unseen draws (not in the ``repr``).
     """
 
     scenario: Any
@@ -81,6 +111,9 @@ class TuneResult:
     seconds: float
     batches: int = 0
     runs: list[Any] = field(default_factory=list, repr=False)
+    schedule: list[dict[str, int]] = field(default_factory=list)
+    validation: dict[str, Any] | None = None
+    validation_runs: list[Any] = field(default_factory=list, repr=False)
 
 
 def prepare_runs(
@@ -88,6 +121,7 @@ def prepare_runs(
     study: Any = None,
     draws: int | None = None,
     overrides: Mapping[str, Any] | None = None,
+    tune_seed: int | None = None,
 ) -> tuple[Any, list[Any]]:
     """The scenario and the built runs each candidate is evaluated on.
 
@@ -102,6 +136,9 @@ def prepare_runs(
         Use only the first ``draws`` runs of the study (default all).
     overrides : mapping, optional
         Dotted keys set on a scenario given by name.
+    tune_seed : int, optional
+        Draw the runs from the study re-seeded with this master seed instead of its own (then
+        ``draws`` may exceed the study's runs).
 
     Returns
     -------
@@ -125,34 +162,79 @@ def prepare_runs(
     if study is None:
         if draws not in (None, 1):
             raise ParameterError("draws", "draws needs a study (one run without one)")
+        if tune_seed is not None:
+            raise ParameterError("tune_seed", "tune_seed needs a study")
         return sc, [sc.build()]
-    from ..scenarios.loader import scenario_from_dict
-    from ..studies import load_study, plan_study
-    from ..studies.plan import json_dump
-    from ..studies.spec import StudySpec
-
-    spec = study if isinstance(study, StudySpec) else load_study(study)
+    spec = _load_spec(study)
     if draws is not None:
-        if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:
-            raise ParameterError("draws", f"must be an integer >= 1, got {draws!r}")
-        if draws > spec.study.runs:
+        draws = _check_int("draws", draws, 1)
+        if tune_seed is None and draws > spec.study.runs:
             raise ParameterError(
                 "draws", f"the study {spec.study.name} has {spec.study.runs} runs, got {draws}"
             )
+    if tune_seed is not None:
+        tune_seed = _check_int("tune_seed", tune_seed, 0)
+        header = spec.study.model_copy(update={"seed": tune_seed, "runs": draws or spec.study.runs})
+        spec = spec.model_copy(update={"study": header})
+    return sc, _study_runs(sc, spec, draws or spec.study.runs)
+
+
+def _load_spec(study: Any) -> Any:
+    from ..studies import load_study
+    from ..studies.spec import StudySpec
+
+    return study if isinstance(study, StudySpec) else load_study(study)
+
+
+def _study_runs(sc: Any, spec: Any, n: int) -> list[Any]:
+    from ..scenarios.loader import scenario_from_dict
+    from ..studies import plan_study
+    from ..studies.plan import json_dump
+
     plan = plan_study(spec, json_dump(sc))
     runs = []
-    for r in plan.runs[: draws or len(plan.runs)]:
+    for r in plan.runs[:n]:
         try:
             runs.append(
                 scenario_from_dict(plan.base, r.overrides, source=f"draw {r.index}").build()
             )
         except VfoadrError as exc:
             raise ScenarioError(f"study {spec.study.name}: {exc}") from None
-    return sc, runs
+    return runs
+
+
+def ideal_scenario(scenario: Any) -> Any:
+    """The scenario with ideal sensing: the noise-off variant of the objective (SPEC §17.1).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A validated scenario.
+
+    Returns
+    -------
+    Scenario
+        The same scenario (its nominal vehicle: no study draw) without ``[sensors]``,
+        ``[navigation]`` and ``[disturbances.noise]``: the controller reads the true state.
+
+    Raises
+    ------
+    ScenarioError
+        When the variant is not a valid scenario.
+    """
+    from ..scenarios.loader import scenario_from_dict
+    from ..studies.plan import json_dump
+
+    data = json_dump(scenario)
+    data.pop("sensors", None)
+    data.pop("navigation", None)
+    if isinstance(data.get("disturbances"), dict):
+        data["disturbances"].pop("noise", None)
+    return scenario_from_dict(data, {}, source=f"{scenario.name} with ideal sensing")
 
 
 class Evaluator:
-    """Scores generations of candidates: one :func:`~vfoadr.engine.run_batch` per call.
+    """Scores candidates on runs: one :func:`~vfoadr.engine.run_batch` per call.
 
     Parameters
     ----------
@@ -162,15 +244,78 @@ class Evaluator:
         The runs of each candidate.
     objective : Objective
         How a candidate's runs are scored.
+    ideal : BuiltScenario, optional
+        The noise-off run (:func:`ideal_scenario`), run once per candidate by :meth:`scores`.
+
+    Attributes
+    ----------
+    batches, evaluations, runs_made : int
+        ``run_batch`` calls, candidates and simulated runs so far.
     """
 
-    def __init__(self, space: SearchSpace, runs: Sequence[Any], objective: Objective) -> None:
-        self.space, self.runs, self.objective = space, list(runs), objective
+    def __init__(
+        self, space: SearchSpace, runs: Sequence[Any], objective: Objective, ideal: Any = None
+    ) -> None:
+        self.space, self.runs, self.objective, self.ideal = space, list(runs), objective, ideal
         self.batches = 0
         self.evaluations = 0
+        self.runs_made = 0
+
+    def parts(
+        self, requests: Sequence[tuple[Mapping[str, float], Sequence[int], bool]]
+    ) -> list[tuple[list[RunPart], RunPart | bool] | None]:
+        """Window means of candidates on chosen runs, all as one batch.
+
+        Parameters
+        ----------
+        requests : sequence of tuple
+            Per candidate ``(values, indices, with_ideal)``: parameter name -> value (see
+            :meth:`SearchSpace.apply`; an empty mapping is the runs' own setting), the indices
+            of the runs in ``runs`` to simulate, and whether to run the noise-off run too.
+
+        Returns
+        -------
+        list
+            Per request ``(parts, off)``: one :data:`RunPart` per index, and the noise-off
+            run's (False when not asked for); None for a candidate the controller's own
+            parameter checks refuse.
+        """
+        from ..engine import run_batch
+
+        cases: list[Any] = []
+        where: list[tuple[int, int, bool] | None] = []
+        for vals, idx, with_ideal in requests:
+            builts = [self.runs[i] for i in idx]
+            if with_ideal:
+                builts.append(self.ideal)
+            try:
+                ps = [self.space.apply(b.params, vals) for b in builts]
+            except ParameterError:
+                where.append(None)  # refused by the controller's own checks
+                continue
+            where.append((len(cases), len(idx), with_ideal))
+            cases += [b.case(p) for b, p in zip(builts, ps, strict=True)]
+        br = None
+        if cases:
+            br = run_batch(cases, log=False)
+            self.batches += 1
+            self.runs_made += len(cases)
+        out: list[tuple[list[RunPart], RunPart | bool] | None] = []
+        obj = self.objective
+        for w in where:
+            if w is None or br is None:
+                out.append(None)
+                continue
+            a, n, with_ideal = w
+            got = [obj.part(br.metrics[k], br.status[k]) for k in range(a, a + n)]
+            off: RunPart | bool = (
+                obj.part(br.metrics[a + n], br.status[a + n]) if with_ideal else False
+            )
+            out.append((got, off))
+        return out
 
     def scores(self, candidates: Sequence[Mapping[str, float]]) -> list[Score]:
-        """The scores of several candidates (values by name), as one batch.
+        """The scores of several candidates (values by name) on every run, as one batch.
 
         Parameters
         ----------
@@ -182,39 +327,134 @@ class Evaluator:
         -------
         list of Score
             One per candidate, in order; a candidate the controller's parameter checks refuse
-            gets :meth:`Objective.refused`.
+            gets :meth:`Objective.refused`. With an ideal run its noise-off term is included.
         """
-        from ..engine import run_batch
-
-        cases: list[Any] = []
-        where: list[tuple[int, int] | None] = []
-        for vals in candidates:
-            try:
-                ps = [self.space.apply(b.params, vals) for b in self.runs]
-            except ParameterError:
-                where.append(None)  # refused by the controller's own checks
-                continue
-            where.append((len(cases), len(ps)))
-            cases += [b.case(p) for b, p in zip(self.runs, ps, strict=True)]
+        every = range(len(self.runs))
+        with_ideal = self.ideal is not None
+        got = self.parts([(c, every, with_ideal) for c in candidates])
         self.evaluations += len(candidates)
-        br = None
-        if cases:
-            br = run_batch(cases, log=False)
-            self.batches += 1
-        out = []
-        for w in where:
-            if w is None or br is None:
-                out.append(self.objective.refused(len(self.runs)))
-                continue
-            a, n = w
-            out.append(self.objective.score(br.metrics[a : a + n], br.status[a : a + n]))
-        return out
+        return [
+            self.objective.refused(len(self.runs)) if g is None else self.objective.from_parts(*g)
+            for g in got
+        ]
 
 
 def _check_int(name: str, v: Any, low: int) -> int:
     if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < low:
         raise ParameterError(name, f"must be an integer >= {low}, got {v!r}")
     return int(v)
+
+
+def resolve_tune_seed(spec: Any, validate: int | None, tune_seed: int | None) -> int | None:
+    """The master seed of the tuning draws, with ``validate`` checked.
+
+    Parameters
+    ----------
+    spec : StudySpec or None
+        The study (None: no study).
+    validate : int or None
+        Unseen draws to validate on (the first of the study as shipped), or None.
+    tune_seed : int or None
+        The seed asked for, or None.
+
+    Returns
+    -------
+    int or None
+        ``tune_seed``; with ``validate`` and none asked for, the study's master seed plus
+        :data:`TUNE_SEED_OFFSET`; None (the study's own draws) without either.
+
+    Raises
+    ------
+    ParameterError
+        For ``validate`` not an integer from 1 to the study's runs or without a study, or a
+        ``tune_seed`` equal to the study's own seed with ``validate``.
+    """
+    if validate is None:
+        return tune_seed
+    validate = _check_int("validate", validate, 1)
+    if spec is None:
+        raise ParameterError("validate", "needs a study (its own draws are the unseen ones)")
+    if validate > spec.study.runs:
+        raise ParameterError(
+            "validate", f"the study {spec.study.name} has {spec.study.runs} runs, got {validate}"
+        )
+    if tune_seed is None:
+        return int(spec.study.seed) + TUNE_SEED_OFFSET
+    if tune_seed == spec.study.seed:
+        raise ParameterError(
+            "tune_seed",
+            f"must differ from the study's seed {spec.study.seed} (its draws are the "
+            "validation draws)",
+        )
+    return tune_seed
+
+
+def halving_schedule(
+    candidates: int = HALVING_CANDIDATES,
+    eta: int = HALVING_ETA,
+    draws: int = 1,
+    min_draws: int | None = None,
+) -> list[dict[str, int]]:
+    """Successive halving's rungs, known before the search starts (SPEC §17.1).
+
+    Rung r evaluates n_r candidates on the first D_r tuning draws: n₀ = ``candidates``,
+    n_{r+1} = max(1, n_r // η), D_{r+1} = min(η D_r, D), until D_r = D = ``draws``. The default
+    D₀ is ceil(D / η^k) with k = floor(log_η n₀), so that the rung of one candidate uses all
+    draws. A survivor was run on the first D_{r-1} draws already, so rung r runs
+    n_r (D_r - D_{r-1}) runs.
+
+    Parameters
+    ----------
+    candidates : int
+        n₀, the candidates of the first rung (at least 2).
+    eta : int
+        η, the factor (at least 2): the best 1/η survive a rung, on η times the draws.
+    draws : int
+        D, the tuning draws of the last rung (at least 1).
+    min_draws : int, optional
+        D₀, the draws of the first rung (1 to D; default above).
+
+    Returns
+    -------
+    list of dict
+        Per rung: ``rung``, ``candidates`` (n_r), ``draws`` (D_r), ``new_draws``
+        (D_r - D_{r-1}) and ``runs`` (n_r times ``new_draws``).
+
+    Raises
+    ------
+    ParameterError
+        For an argument out of its range.
+    """
+    n0 = _check_int("candidates", candidates, 2)
+    eta = _check_int("eta", eta, 2)
+    total = _check_int("draws", draws, 1)
+    if min_draws is None:
+        k = 0
+        while eta ** (k + 1) <= n0:
+            k += 1
+        d0 = max(1, -(-total // eta**k))
+    else:
+        d0 = _check_int("min_draws", min_draws, 1)
+        if d0 > total:
+            raise ParameterError(
+                "min_draws",
+                f"must be <= the tuning draws ({total}: the last rung uses them all), got {d0}",
+            )
+    rungs: list[dict[str, int]] = []
+    n, d, prev = n0, d0, 0
+    while True:
+        rungs.append(
+            {
+                "rung": len(rungs),
+                "candidates": n,
+                "draws": d,
+                "new_draws": d - prev,
+                "runs": n * (d - prev),
+            }
+        )
+        if d >= total:
+            return rungs
+        n, prev, d = max(1, n // eta), d, min(d * eta, total)
 
 
 def tune(
@@ -231,6 +471,11 @@ def tune(
     optimizer: str = "de",
     progress: Callable[[dict[str, float]], None] | None = None,
     overrides: Mapping[str, Any] | None = None,
+    candidates: int | None = None,
+    eta: int | None = None,
+    min_draws: int | None = None,
+    validate: int | None = None,
+    tune_seed: int | None = None,
 ) -> TuneResult:
     """Search the controller's gains and filter settings for the best objective.
 
@@ -243,12 +488,15 @@ def tune(
         The search space (:func:`~vfoadr.tune.space.make_space`): names, optionally with
         ranges; default :func:`~vfoadr.tune.space.default_space`.
     objective : Objective or callable, optional
-        What is minimised (default ``Objective()``). A plain function ``f(values) -> float`` of
-        the searched values by name replaces the simulation (to test the optimizer).
+        What is minimised (default ``Objective()``). A plain function replaces the simulation
+        (to test the optimizers): ``f(values) -> float`` of the searched values by name, or
+        with ``optimizer="halving"`` ``f(values, draw) -> float``, one run's cost on tuning
+        draw ``draw`` (J: the objective's statistic over the draws).
     study : StudySpec, str or Path, optional
         Evaluate each candidate on the study's draws applied to ``scenario``.
     draws : int, optional
-        Only the first ``draws`` runs of the study.
+        Only the first ``draws`` runs of the study (with ``tune_seed`` or ``validate``, of the
+        re-seeded study: any number; with a plain halving objective and no study, the draws).
     seed : int
         Seed of the optimizer (the runs' noise seeds come from the scenario or the study).
     popsize : int, optional
@@ -259,17 +507,32 @@ def tune(
         Total candidate evaluations instead of ``maxiter`` (at least 2 ``popsize``; not both):
         maxiter = budget // popsize - 1.
     optimizer : str
-        ``de`` (default) or ``cma``.
+        ``de`` (default), ``cma`` or ``halving`` (``popsize``, ``maxiter`` and ``budget`` are
+        refused with it: :func:`halving_schedule` fixes its work).
     progress : callable, optional
-        Called with each generation's history entry.
+        Called with each generation's (rung's) history entry.
     overrides : mapping, optional
         Dotted keys set on a scenario given by name.
+    candidates : int, optional
+        Halving's n₀ (default 27).
+    eta : int, optional
+        Halving's η (default 3).
+    min_draws : int, optional
+        Halving's D₀ (default in :func:`halving_schedule`).
+    validate : int, optional
+        After the search run the best candidate and the scenario's own setting on the first
+        ``validate`` draws of the study as shipped; the tuning draws then come from the study
+        re-seeded (``tune_seed``, default its master seed + :data:`TUNE_SEED_OFFSET`).
+    tune_seed : int, optional
+        The master seed of the tuning draws (default: the study's own, or with ``validate``
+        the study's + :data:`TUNE_SEED_OFFSET`); with ``validate`` it must differ from the
+        study's.
 
     Returns
     -------
     TuneResult
-        The best candidate, the scenario's own setting evaluated on the same runs, and the
-        history of the search.
+        The best candidate, the scenario's own setting evaluated on the same runs, the history
+        of the search and, with ``validate``, both on the unseen draws.
 
     Raises
     ------
@@ -281,37 +544,191 @@ def tune(
             "optimizer", f"must be one of {', '.join(OPTIMIZERS)}, got {optimizer!r}"
         )
     seed = _check_int("seed", seed, 0)
-    sc, runs = prepare_runs(scenario, study, draws, overrides)
-    base = runs[0].params
-    space = make_space(base, params)
-    n = len(space.params)
-    pop = _check_int("popsize", popsize, 5) if popsize is not None else max(8, 4 * n)
-    if budget is not None:
-        if maxiter is not None:
-            raise ParameterError("budget", "give budget or maxiter, not both")
-        budget = _check_int("budget", budget, 2 * pop)
-        gens = budget // pop - 1
-    else:
-        gens = _check_int("maxiter", maxiter, 1) if maxiter is not None else 30
+    halving = optimizer == "halving"
+    mine = {"popsize": popsize, "maxiter": maxiter, "budget": budget}
+    theirs = {"candidates": candidates, "eta": eta, "min_draws": min_draws}
+    for name, v in (mine if halving else theirs).items():
+        if v is not None:
+            why = (
+                "not used by optimizer halving (its work is set by candidates, eta, min_draws "
+                "and draws)"
+                if halving
+                else "only for optimizer halving"
+            )
+            raise ParameterError(name, why)
     plain = callable(objective) and not isinstance(objective, Objective)
     obj = Objective() if objective is None or plain else objective
     assert isinstance(obj, Objective)
-    if optimizer == "cma":
+    spec = None if study is None else _load_spec(study)
+    if validate is not None:
+        if plain:
+            raise ParameterError("validate", "needs a simulated objective, not a plain function")
+        tune_seed = resolve_tune_seed(spec, validate, tune_seed)
+    if plain and halving and spec is None:
+        sc, runs = prepare_runs(scenario, None, None, overrides)
+        n_draws = _check_int("draws", draws, 1) if draws is not None else 1
+    else:
+        sc, runs = prepare_runs(scenario, spec, draws, overrides, tune_seed)
+        n_draws = len(runs)
+    base = runs[0].params
+    space = make_space(base, params)
+    ideal = None
+    if not plain and (obj.noise_off_weight > 0 or validate):
+        ideal = ideal_scenario(sc).build()
+    val_runs = _study_runs(sc, spec, validate) if validate else []
+    schedule: list[dict[str, int]] = []
+    if halving:
+        schedule = halving_schedule(
+            HALVING_CANDIDATES if candidates is None else candidates,
+            HALVING_ETA if eta is None else eta,
+            n_draws,
+            min_draws,
+        )
+    elif optimizer == "cma":
         _require_cma()
-    ev = Evaluator(space, runs, obj)
+    n = len(space.params)
+    if not halving:
+        pop = _check_int("popsize", popsize, 5) if popsize is not None else max(8, 4 * n)
+        if budget is not None:
+            if maxiter is not None:
+                raise ParameterError("budget", "give budget or maxiter, not both")
+            budget = _check_int("budget", budget, 2 * pop)
+            gens = budget // pop - 1
+        else:
+            gens = _check_int("maxiter", maxiter, 1) if maxiter is not None else 30
+    ev = Evaluator(space, runs, obj, ideal if obj.noise_off_weight > 0 else None)
+    before_vals = space.current(base)
+    x0 = space.unit_of(base)
+    t0 = time.perf_counter()
+    if halving:
+        found = _run_halving(
+            ev, space, x0, schedule, seed, objective if plain else None, before_vals, progress
+        )
+        best_vals, best_score, before_score, history, own = found
+    else:
+        best_vals, best_score, before_score, history = _run_population(
+            ev,
+            space,
+            x0,
+            optimizer,
+            pop,
+            gens,
+            seed,
+            objective if plain else None,
+            before_vals,
+            progress,
+        )
+        own = False
+    seconds = time.perf_counter() - t0
+    best_params = None if plain else (base if own else space.apply(base, best_vals))
+    settings: dict[str, Any] = {"optimizer": optimizer, "seed": seed}
+    if halving:
+        settings.update(
+            candidates=schedule[0]["candidates"],
+            eta=HALVING_ETA if eta is None else eta,
+            min_draws=schedule[0]["draws"],
+            init="latin hypercube from the seed, member 0 = the scenario's setting",
+            runs_planned=sum(r["runs"] for r in schedule),
+        )
+    else:
+        settings.update(popsize=pop, maxiter=gens)
+    settings.update(
+        evaluations=ev.evaluations,
+        runs_per_candidate=n_draws if plain and halving else (0 if plain else len(runs)),
+        runs_made=ev.runs_made,
+        objective="a plain Python function" if plain else obj.describe(len(runs)),
+        noise_off_weight=0.0 if plain else obj.noise_off_weight,
+        study=None if spec is None else spec.study.name,
+        tune_seed=tune_seed if spec is not None else None,
+    )
+    if optimizer == "de":
+        settings.update(
+            strategy="best1bin",
+            mutation=(0.5, 1.0),
+            recombination=0.7,
+            init="latin hypercube from the seed, member 0 = the scenario's setting",
+            updating="deferred (vectorized: one batch per generation)",
+            tol=0.0,
+            polish=False,
+        )
+    validation = None
+    if validate:
+        validation = _validate(
+            space, val_runs, obj, ideal, best_vals if not own else {}, best_score
+        )
+        settings["validation_draws"] = (
+            f"the first {validate} of {spec.study.name} as shipped (seed {spec.study.seed})"  # type: ignore[union-attr]
+        )
+    return TuneResult(
+        sc,
+        space,
+        best_vals,
+        best_params,
+        best_score,
+        before_score,
+        before_vals,
+        history,
+        settings,
+        seconds,
+        ev.batches,
+        runs,
+        schedule,
+        validation,
+        val_runs,
+    )
+
+
+def _validate(
+    space: SearchSpace,
+    runs: list[Any],
+    obj: Objective,
+    ideal: Any,
+    best_vals: Mapping[str, float],
+    best: Score,
+) -> dict[str, Any]:
+    # the scenario's own setting and the best on the unseen draws (and ideal sensing): one batch
+    vev = Evaluator(space, runs, obj, ideal)
+    every = range(len(runs))
+    got = vev.parts([({}, every, True), (best_vals, every, True)])
+    before_s, best_s = (obj.refused(len(runs)) if g is None else obj.from_parts(*g) for g in got)
+
+    def ratio(a: float, b: float) -> float:
+        return a / b if math.isfinite(a) and math.isfinite(b) and b > 0 else math.nan
+
+    return {
+        "draws": len(runs),
+        "runs_made": vev.runs_made,
+        "before": before_s,
+        "best": best_s,
+        "ratio_e_p": ratio(best_s.e_p95, best.e_p95),
+        "ratio_tau": ratio(best_s.tau_p95, best.tau_p95),
+    }
+
+
+def _run_population(
+    ev: Evaluator,
+    space: SearchSpace,
+    x0: np.ndarray,
+    optimizer: str,
+    pop: int,
+    gens: int,
+    seed: int,
+    plain_fn: PlainObjective | None,
+    before_vals: dict[str, float],
+    progress: Callable[[dict[str, float]], None] | None,
+) -> tuple[dict[str, float], Score, Score, list[dict[str, float]]]:
+    obj = ev.objective
     history: list[dict[str, float]] = []
     best: dict[str, Any] = {"value": math.inf, "x": None, "score": None}
-    before_vals = space.current(base)
     before_holder: dict[str, Score] = {}
 
     def generation(X: np.ndarray) -> np.ndarray:
         # X: (n, S), one column per candidate; one batch for all of them
         cands = [space.values(X[:, j]) for j in range(X.shape[1])]
         first = not history
-        if plain:
-            assert callable(objective)
+        if plain_fn is not None:
             extra = [before_vals] if first else []
-            vals = [float(objective(c)) for c in [*cands, *extra]]
+            vals = [float(plain_fn(c)) for c in [*cands, *extra]]
             scores = [Score(v, math.nan, math.nan, 0, 0) for v in vals]
             ev.evaluations += len(cands)
         else:
@@ -320,7 +737,7 @@ def tune(
         if first:
             before_holder["score"] = scores.pop()
         J = np.array([s.value for s in scores])
-        J = np.where(np.isfinite(J), J, 2.0 * obj.stop_penalty * max(len(runs), 1))
+        J = np.where(np.isfinite(J), J, 2.0 * obj.stop_penalty * max(len(ev.runs), 1))
         j = int(np.argmin(J))
         if J[j] < best["value"]:
             best.update(value=float(J[j]), x=X[:, j].copy(), score=scores[j])
@@ -336,51 +753,88 @@ def tune(
             progress(entry)
         return J
 
-    t0 = time.perf_counter()
-    x0 = space.unit_of(base)
     if optimizer == "de":
         _run_de(generation, space, x0, pop, gens, seed)
     else:
         _run_cma(generation, space, x0, pop, gens, seed)
-    seconds = time.perf_counter() - t0
-    best_vals = space.values(best["x"])
-    best_params = None if plain else space.apply(base, best_vals)
-    settings = {
-        "optimizer": optimizer,
-        "seed": seed,
-        "popsize": pop,
-        "maxiter": gens,
-        "evaluations": ev.evaluations,
-        "runs_per_candidate": 0 if plain else len(runs),
-        "objective": "a plain Python function" if plain else obj.describe(len(runs)),
-        "study": None
-        if study is None
-        else getattr(getattr(study, "study", None), "name", str(study)),
-    }
-    if optimizer == "de":
-        settings.update(
-            strategy="best1bin",
-            mutation=(0.5, 1.0),
-            recombination=0.7,
-            init="latin hypercube from the seed, member 0 = the scenario's setting",
-            updating="deferred (vectorized: one batch per generation)",
-            tol=0.0,
-            polish=False,
-        )
-    return TuneResult(
-        sc,
-        space,
-        best_vals,
-        best_params,
-        best["score"],
-        before_holder["score"],
-        before_vals,
-        history,
-        settings,
-        seconds,
-        ev.batches,
-        runs,
-    )
+    return space.values(best["x"]), best["score"], before_holder["score"], history
+
+
+def _run_halving(
+    ev: Evaluator,
+    space: SearchSpace,
+    x0: np.ndarray,
+    schedule: list[dict[str, int]],
+    seed: int,
+    plain_fn: PlainObjective | None,
+    before_vals: dict[str, float],
+    progress: Callable[[dict[str, float]], None] | None,
+) -> tuple[dict[str, float], Score, Score, list[dict[str, float]], bool]:
+    from scipy.stats import qmc
+
+    obj = ev.objective
+    n0 = schedule[0]["candidates"]
+    bounds = np.array(space.bounds())
+    unit = qmc.LatinHypercube(d=len(bounds), rng=np.random.default_rng(seed)).random(n0)
+    X = qmc.scale(unit, bounds[:, 0], bounds[:, 1])
+    X[0] = x0
+    # member 0 is the scenario's own setting, unchanged ({}), and the "before"
+    vals: list[dict[str, float]] = [{}] + [space.values(X[i]) for i in range(1, n0)]
+    parts: list[list[RunPart]] = [[] for _ in range(n0)]
+    off: list[RunPart | bool] = [False] * n0
+    refused = [False] * n0
+
+    def score(i: int, d: int) -> Score:
+        if refused[i]:
+            return obj.refused(d)
+        return obj.from_parts(parts[i][:d], off[i])
+
+    alive = list(range(n0))
+    history: list[dict[str, float]] = []
+    for r, rung in enumerate(schedule):
+        d = rung["draws"]
+        # the survivors on the new draws (common random numbers: the same draws for all), and
+        # the before on them too once it is out, so that it ends on every tuning draw
+        todo = [i for i in (alive if 0 in alive else [*alive, 0]) if not refused[i]]
+        todo = [i for i in todo if len(parts[i]) < d]
+        with_ideal = r == 0 and ev.ideal is not None
+        reqs = [(vals[i], range(len(parts[i]), d), with_ideal) for i in todo]
+        if plain_fn is not None:
+            for i, (_, idx, _) in zip(todo, reqs, strict=True):
+                v = before_vals if i == 0 else vals[i]
+                parts[i] += [(float(plain_fn(v, k)), 0.0) for k in idx]
+                ev.runs_made += len(idx)
+        else:
+            for i, g in zip(todo, ev.parts(reqs), strict=True):
+                if g is None:
+                    refused[i] = True
+                    continue
+                parts[i] += g[0]
+                if with_ideal:
+                    off[i] = g[1]
+        ev.evaluations += len(alive)
+        scores = [score(i, d) for i in alive]
+        J = np.array([s.value for s in scores])
+        order = np.argsort(J, kind="stable")  # ties: the earlier member
+        keep = schedule[r + 1]["candidates"] if r + 1 < len(schedule) else 1
+        entry = {
+            "generation": float(r),
+            "evaluations": float(ev.evaluations),
+            "best": float(J.min()),
+            "min": float(J.min()),
+            "median": float(np.median(J)),
+            "candidates": float(len(alive)),
+            "draws": float(d),
+            "runs": float(ev.runs_made),
+        }
+        history.append(entry)
+        if progress is not None:
+            progress(entry)
+        alive = [alive[int(k)] for k in order[:keep]]
+    win = alive[0]
+    total = schedule[-1]["draws"]
+    best_vals = before_vals if win == 0 else vals[win]
+    return best_vals, score(win, total), score(0, total), history, win == 0
 
 
 def _run_de(
