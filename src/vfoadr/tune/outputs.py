@@ -186,18 +186,71 @@ def report_markdown(result: TuneResult) -> str:
             f"| {p.name} | {_fmt(result.before_values[p.name])} | "
             f"{_fmt(result.best_values[p.name])} | [{p.low:g}, {p.high:g}] {scale} |"
         )
+    offs = noise_off_scores(result)
+    if offs is not None:
+        bo, ao = offs
+        lines += [
+            "",
+            "## Noise off",
+            "",
+            "The scenario with ideal sensing (no sensors, no navigation filter, no η noise; "
+            "the nominal vehicle), window means:",
+            "",
+            "| | ‖e_p‖ | ‖Γτ‖ |",
+            "|---|---|---|",
+            f"| before | {_fmt(bo.e_off)} | {_fmt(bo.tau_off)} |",
+            f"| after | {_fmt(ao.e_off)} | {_fmt(ao.tau_off)} |",
+        ]
+    v = result.validation
+    if v is not None:
+        vb, va = v["before"], v["best"]
+        lines += [
+            "",
+            "## Unseen draws",
+            "",
+            f"The before and the tuned setting on {s.get('validation_draws', '')}, none of "
+            f"which the search used (its draws: the study re-seeded with {s.get('tune_seed')}).",
+            "",
+            "| | J | ‖e_p‖ median | ‖e_p‖ p95 | ‖Γτ‖ median | ‖Γτ‖ p95 | stopped runs |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for label, sc in (("before", vb), ("after (tuned)", va)):
+            lines.append(
+                f"| {label} | {_fmt(sc.value)} | {_fmt(sc.e_median)} | {_fmt(sc.e_p95)} | "
+                f"{_fmt(sc.tau_median)} | {_fmt(sc.tau_p95)} | {sc.stopped}/{sc.runs} |"
+            )
+        lines += [
+            "",
+            f"Unseen p95 / tuning p95 of the tuned setting: ‖e_p‖ {_fmt(v['ratio_e_p'])}, "
+            f"‖Γτ‖ {_fmt(v['ratio_tau'])} (tuning p95: ‖e_p‖ {_fmt(a.e_p95)}, ‖Γτ‖ "
+            f"{_fmt(a.tau_p95)}).",
+        ]
+    if result.schedule:
+        lines += [
+            "",
+            "## Successive halving schedule",
+            "",
+            "| rung | candidates | draws (first) | new draws | runs |",
+            "|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['rung']} | {r['candidates']} | {r['draws']} | {r['new_draws']} | {r['runs']} |"
+            for r in result.schedule
+        ]
     lines += ["", "## Search space", ""] + [f"- {d}" for d in result.space.describe()]
     lines += ["", "## Optimizer", ""]
     lines += [f"- {k}: {v}" for k, v in s.items() if k != "objective"]
+    step = "rung" if result.schedule else "generation"
+    best_col = "best of the rung" if result.schedule else "best so far"
     lines += [
-        f"- run_batch calls: {result.batches} (one per generation)",
+        f"- run_batch calls: {result.batches} (one per {step})",
         f"- time: {result.seconds:.1f} s",
         "",
         "## Convergence",
         "",
         "![convergence](convergence.png)",
         "",
-        "| generation | evaluations | best so far | median of its candidates |",
+        f"| {step} | evaluations | {best_col} | median of its candidates |",
         "|---|---|---|---|",
     ]
     for h in result.history:
@@ -224,18 +277,20 @@ def plot_convergence(result: TuneResult) -> Any:
     g = [h["generation"] for h in result.history]
     fig = Figure(figsize=(7, 4), layout="constrained")
     ax = fig.subplots()
-    ax.plot(g, [h["best"] for h in result.history], "o-", ms=3, label="best so far")
+    step = "rung (draws grow η-fold)" if result.schedule else "generation"
+    best_label = "best of the rung" if result.schedule else "best so far"
+    ax.plot(g, [h["best"] for h in result.history], "o-", ms=3, label=best_label)
     ax.plot(
         g,
         [h["median"] for h in result.history],
         "s--",
         ms=3,
-        label="median of the generation's candidates",
+        label="median of its candidates",
     )
     if math.isfinite(result.before.value):
         ax.axhline(result.before.value, color="gray", lw=0.8, ls=":", label="before")
     ax.set_yscale("log")
-    ax.set_xlabel("generation")
+    ax.set_xlabel(step)
     ax.set_ylabel("objective J")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
@@ -304,7 +359,23 @@ def write_tune_outputs(result: TuneResult, outdir: str | Path) -> list[Path]:
         },
         "seconds": result.seconds,
         "batches": result.batches,
+        "schedule": result.schedule,
     }
+    offs = noise_off_scores(result)
+    if offs is not None:
+        doc["noise_off"] = {
+            "before": {"e_p": offs[0].e_off, "tau": offs[0].tau_off},
+            "best": {"e_p": offs[1].e_off, "tau": offs[1].tau_off},
+        }
+    if result.validation is not None:
+        v = result.validation
+        doc["validation"] = {
+            "draws": v["draws"],
+            "before": v["before"].as_dict(),
+            "best": v["best"].as_dict(),
+            "ratio_e_p": v["ratio_e_p"],
+            "ratio_tau": v["ratio_tau"],
+        }
     js = out / "tune.json"
     js.write_text(json.dumps(finite_or_none(doc), indent=2) + "\n", "utf-8")
     files.append(js)

@@ -559,6 +559,7 @@ def tune(
     plain = callable(objective) and not isinstance(objective, Objective)
     obj = Objective() if objective is None or plain else objective
     assert isinstance(obj, Objective)
+    plain_fn = None if isinstance(objective, Objective) else objective
     spec = None if study is None else _load_spec(study)
     if validate is not None:
         if plain:
@@ -601,9 +602,7 @@ def tune(
     x0 = space.unit_of(base)
     t0 = time.perf_counter()
     if halving:
-        found = _run_halving(
-            ev, space, x0, schedule, seed, objective if plain else None, before_vals, progress
-        )
+        found = _run_halving(ev, space, x0, schedule, seed, plain_fn, before_vals, progress)
         best_vals, best_score, before_score, history, own = found
     else:
         best_vals, best_score, before_score, history = _run_population(
@@ -614,7 +613,7 @@ def tune(
             pop,
             gens,
             seed,
-            objective if plain else None,
+            plain_fn,
             before_vals,
             progress,
         )
