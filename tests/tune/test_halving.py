@@ -1,0 +1,283 @@
+"""Successive halving over draws, validation on unseen draws and the noise-off term.
+
+The optimizer is checked on plain objectives of (candidate, draw) against a brute-force
+evaluation and by counting the runs it asks for; the seeds of the tuning and validation draws are
+compared run by run; the noise-off term is recomputed here from independent runs.
+"""
+
+import math
+from collections import Counter
+
+import numpy as np
+import pytest
+
+import vfoadr.engine
+from vfoadr.engine import run_batch
+from vfoadr.errors import ParameterError
+from vfoadr.scenarios import load_scenario
+from vfoadr.scenarios.loader import scenario_from_dict
+from vfoadr.studies import load_study
+from vfoadr.studies.plan import json_dump
+from vfoadr.tune import Objective, tune
+from vfoadr.tune.tuner import (
+    TUNE_SEED_OFFSET,
+    halving_schedule,
+    ideal_scenario,
+    prepare_runs,
+    resolve_tune_seed,
+)
+
+# member 0, the scenario's own setting in paper-helix: k_p = 2, T_eps = 0
+BEFORE = {"k_p": 2.0, "T_eps": 0.0}
+Z = np.random.default_rng(5).uniform(0.0, 1.0, 200)  # one fixed factor per draw
+
+
+def _bowl(v):
+    return (math.log10(v["k_p"]) - math.log10(0.7)) ** 2 + (v["T_eps"] - 0.4) ** 2 + 0.01
+
+
+def _key(v):
+    return (round(v["k_p"], 12), round(v["T_eps"], 12))
+
+
+def _recording(cost):
+    calls = []
+
+    def f(v, d):
+        calls.append((_key(v), d))
+        return cost(v, d)
+
+    return f, calls
+
+
+def test_the_schedule_is_the_documented_one():
+    # n₀ = 27, η = 3, D = 100: k = 3, D₀ = ceil(100 / 27) = 4; then 12, 36 and all 100
+    s = halving_schedule(27, 3, 100)
+    assert [(r["candidates"], r["draws"], r["new_draws"], r["runs"]) for r in s] == [
+        (27, 4, 4, 108),
+        (9, 12, 8, 72),
+        (3, 36, 24, 72),
+        (1, 100, 64, 64),
+    ]
+    # an explicit D₀; n_r stays at least 1 while the draws grow to D
+    s = halving_schedule(10, 2, 20, min_draws=3)
+    assert [(r["candidates"], r["draws"]) for r in s] == [(10, 3), (5, 6), (2, 12), (1, 20)]
+    # the shipped study's 200 draws: 27 → 1 candidate, 8 → 200 draws
+    s = halving_schedule(draws=200)
+    assert [r["draws"] for r in s] == [8, 24, 72, 200] and s[-1]["candidates"] == 1
+
+
+@pytest.mark.parametrize(
+    ("kw", "needle"),
+    [
+        ({"eta": 1}, "eta"),
+        ({"candidates": 0}, "candidates"),
+        ({"candidates": 1}, "candidates"),
+        ({"draws": 5, "min_draws": 6}, "min_draws"),
+        ({"draws": 0}, "draws"),
+    ],
+)
+def test_bad_schedules_are_refused(kw, needle):
+    with pytest.raises(ParameterError, match=needle):
+        halving_schedule(**{"candidates": 9, "eta": 3, "draws": 10, **kw})
+
+
+def test_halving_finds_the_brute_force_winner():
+    # a cost whose ranking is the same on every prefix of the draws (a common factor per
+    # draw), so the best of all candidates on all draws must survive every rung
+    f, calls = _recording(lambda v, d: _bowl(v) * (1.0 + Z[d]))
+    r = tune("paper-helix", params="k_p,T_eps", objective=f, optimizer="halving", draws=90, seed=4)
+    cands = sorted({k for k, d in calls if d == 0})
+    assert len(cands) == 27 and _key(BEFORE) in cands  # member 0: the scenario's setting
+    # brute force: every candidate on all 90 draws, J the 95th percentile
+    brute = {
+        c: float(
+            np.percentile([_bowl({"k_p": c[0], "T_eps": c[1]}) * (1 + Z[d]) for d in range(90)], 95)
+        )
+        for c in cands
+    }
+    winner = min(brute, key=brute.get)
+    assert _key(r.best_values) == winner
+    assert r.best.value == pytest.approx(brute[winner], rel=1e-12)
+    assert r.before.value == pytest.approx(brute[_key(BEFORE)], rel=1e-12)
+    assert r.best.runs == r.before.runs == 90
+
+
+@pytest.mark.parametrize("before_wins", [True, False])
+def test_each_run_is_made_once_and_survivors_reuse_their_runs(before_wins):
+    # the before either is the best (so it survives every rung) or the worst (out after rung 0)
+    def cost(v, d):
+        at_before = _key(v) == _key(BEFORE)
+        return (0.0 if before_wins else 100.0) + Z[d] if at_before else 1.0 + _bowl(v) + Z[d]
+
+    f, calls = _recording(cost)
+    r = tune(
+        "paper-helix",
+        params="k_p,T_eps",
+        objective=f,
+        optimizer="halving",
+        draws=50,
+        candidates=9,
+        eta=3,
+        seed=1,
+    )
+    sched = halving_schedule(9, 3, 50)
+    assert [(x["candidates"], x["draws"]) for x in sched] == [(9, 6), (3, 18), (1, 50)]
+    n = Counter(calls)
+    assert max(n.values()) == 1  # no (candidate, draw) is run twice
+    planned = sum(x["runs"] for x in sched)
+    tail = 0 if before_wins else 50 - 6  # the before finishes every draw once it is out
+    assert len(calls) == planned + tail == r.settings["runs_made"]
+    # every candidate ran a prefix of the draws: 0 .. D_r - 1 for the last rung it reached
+    by = {}
+    for k, d in calls:
+        by.setdefault(k, []).append(d)
+    lengths = sorted(len(ds) for ds in by.values())
+    for ds in by.values():
+        assert sorted(ds) == list(range(len(ds)))
+    if before_wins:
+        assert lengths == [6] * 6 + [18] * 2 + [50]
+        assert r.best_values == BEFORE
+    else:
+        assert lengths == [6] * 5 + [18] * 2 + [50] * 2  # the winner and the before
+        assert r.best.value < r.before.value
+    assert [int(h["candidates"]) for h in r.history] == [9, 3, 1]
+
+
+def test_halving_refuses_the_population_options():
+    for kw in ({"budget": 100}, {"popsize": 8}, {"maxiter": 3}):
+        with pytest.raises(ParameterError, match="not used by optimizer halving"):
+            tune("paper-helix", params="k_p", objective=lambda v, d: 0.0, optimizer="halving", **kw)
+    with pytest.raises(ParameterError, match="only for optimizer halving"):
+        tune("paper-helix", params="k_p", objective=lambda v: 0.0, candidates=9)
+
+
+def _seeds_and_draws(built):
+    sc = built.scenario
+    values = {
+        "sensors.seed": sc.sensors.seed,
+        "mass": sc.vehicle.mass_scale,
+        "inertia": sc.vehicle.inertia_scale,
+        "added_mass": sc.vehicle.added_mass_scale,
+        "damping": sc.vehicle.damping_scale,
+        "direction": sc.disturbances.current.direction,
+    }
+    if sc.disturbances.noise is not None:
+        values["noise.seed"] = sc.disturbances.noise.seed
+    return values
+
+
+def test_tuning_and_validation_draws_are_disjoint_by_their_seeds():
+    spec = load_study("paper-robustness-mocap")
+    sc = load_scenario("paper-helix")
+    seed = resolve_tune_seed(spec, 200, None)
+    assert seed == spec.study.seed + TUNE_SEED_OFFSET
+    _, tuning = prepare_runs(sc, spec, 150, tune_seed=seed)
+    _, shipped = prepare_runs(sc, spec)  # the study as shipped: the validation draws
+    assert len(tuning) == 150 and len(shipped) == 200
+    t = [_seeds_and_draws(b) for b in tuning]
+    v = [_seeds_and_draws(b) for b in shipped]
+    for key in t[0]:
+        seen = {x[key] for x in t}
+        assert len(seen) == 150  # every tuning draw its own
+        assert seen.isdisjoint({x[key] for x in v}), key
+    # a re-seeded study may have more draws than the shipped one
+    _, many = prepare_runs(sc, spec, 300, tune_seed=seed)
+    assert len(many) == 300
+    with pytest.raises(ParameterError, match="must differ"):
+        resolve_tune_seed(spec, 10, spec.study.seed)
+    with pytest.raises(ParameterError, match="has 200 runs"):
+        resolve_tune_seed(spec, 201, None)
+
+
+# a tiny real tuning: paper-helix with the mocap suite, 2 s, two draws of the robustness study
+SHORT = {"simulation.t_final": 2.0, "sensors.suite": "mocap"}
+MU, LAMBDA = 3.0, 0.01
+
+
+@pytest.fixture(scope="module")
+def real():
+    calls = []
+    real_batch = vfoadr.engine.run_batch
+
+    def counting(cases, *a, **k):
+        calls.append(len(cases))
+        return real_batch(cases, *a, **k)
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(vfoadr.engine, "run_batch", counting)
+    try:
+        r = tune(
+            "paper-helix",
+            overrides=SHORT,
+            study="paper-robustness-mocap",
+            optimizer="halving",
+            params="k_p",
+            candidates=3,
+            eta=3,
+            draws=3,
+            min_draws=1,
+            validate=2,
+            objective=Objective(effort_weight=LAMBDA, noise_off_weight=MU),
+            seed=2,
+        )
+    finally:
+        mp.undo()
+    return r, calls
+
+
+def test_real_halving_runs_one_batch_a_rung_and_validates_on_the_shipped_draws(real):
+    r, calls = real
+    assert [(x["candidates"], x["draws"]) for x in r.schedule] == [(3, 1), (1, 3)]
+    # rung 0: 3 candidates × 1 draw + 3 noise-off runs; rung 1: the survivor's 2 new draws and
+    # the before's 2 when it is out; then the validation: 2 settings × (2 draws + noise off)
+    tail = 0 if r.best_values == r.before_values else 2
+    assert calls == [3 + 3, 2 + tail, 2 * 3]
+    assert r.batches == 2
+    shipped = prepare_runs(
+        load_scenario("paper-helix", SHORT), load_study("paper-robustness-mocap"), 2
+    )[1]
+    assert [_seeds_and_draws(b) for b in r.validation_runs] == [
+        _seeds_and_draws(b) for b in shipped
+    ]
+    t = [_seeds_and_draws(b) for b in r.runs]
+    for key in t[0]:
+        assert {x[key] for x in t}.isdisjoint({_seeds_and_draws(b)[key] for b in shipped})
+    v = r.validation
+    assert v["ratio_e_p"] == pytest.approx(v["best"].e_p95 / r.best.e_p95, rel=1e-12)
+    assert v["ratio_tau"] == pytest.approx(v["best"].tau_p95 / r.best.tau_p95, rel=1e-12)
+
+
+def test_noise_off_term_is_mu_times_the_ideal_runs_figures(real):
+    r, _ = real
+    sc = load_scenario("paper-helix", SHORT)
+    # the ideal variant, built here from the tables: no sensors, no filter, no η noise
+    data = json_dump(sc)
+    data.pop("sensors")
+    data.pop("navigation", None)
+    data["disturbances"]["noise"] = None
+    mine = scenario_from_dict(data, {}).build()
+    built = ideal_scenario(sc).build()
+    assert built.sensors is None and built.navigation is None and built.measurement is None
+    for label, score, params in (
+        ("before", r.before, mine.params),
+        ("best", r.best, r.best_params),
+    ):
+        br = run_batch([mine.case(params)], log=False)
+        w = list(br.metrics[0]["window_means"].values())[-1]
+        assert br.status[0] == "completed"
+        assert (score.e_off, score.tau_off) == pytest.approx((w["e_p"], w["tau"]), rel=1e-12)
+        # J without the term, from the candidate's own tuning runs, recomputed here
+        tb = run_batch([b.case(b.params.with_(k_p=params.k_p)) for b in r.runs], log=False)
+        done = [
+            list(m["window_means"].values())[-1]
+            for m, st in zip(tb.metrics, tb.status, strict=True)
+            if st == "completed"
+        ]
+        assert done  # at least one completed run (a draw may stop: 10 per stop)
+        e, u = [x["e_p"] for x in done], [x["tau"] for x in done]
+        stops = len(r.runs) - len(done)
+        plain = float(np.percentile(e, 95) + LAMBDA * np.percentile(u, 95) + 10.0 * stops)
+        assert score.value == pytest.approx(
+            plain + MU * (w["e_p"] + LAMBDA * w["tau"]), rel=1e-9
+        ), label
