@@ -24,6 +24,23 @@ SHORT = ["--set", "simulation.t_final=5", "--set", "metrics.windows=[[1.0, 5.0]]
         (["--study", "paper-robustness", "--draws", "500"], "has 200 runs"),
         (["--set", "controller.k_p=-1"], "controller.k_p"),
         (["--effort-weight", "-1"], "effort_weight"),
+        (["--optimizer", "halving", "--eta", "1"], "--eta"),
+        (["--optimizer", "halving", "--candidates", "0"], "--candidates"),
+        (["--optimizer", "halving", "--budget", "100"], "not used by --optimizer halving"),
+        (["--optimizer", "halving", "--popsize", "8"], "not used by --optimizer halving"),
+        (["--candidates", "9"], "only for --optimizer halving"),
+        (["--study", "paper-robustness", "--validate", "-1"], "--validate"),
+        (["--study", "paper-robustness", "--validate", "201"], "has 200 runs"),
+        (["--validate", "5"], "needs --study"),
+        (["--tune-seed", "5"], "needs --study"),
+        (["--study", "paper-robustness", "--validate", "5", "--tune-seed", "2024"], "must differ"),
+        (["--noise-off-weight", "nan"], "noise_off_weight"),
+        (["--noise-off-weight", "inf"], "noise_off_weight"),
+        (["--noise-off-weight", "-1"], "noise_off_weight"),
+        (
+            "--optimizer halving --study paper-robustness --draws 5 --min-draws 9".split(),
+            "--min-draws",
+        ),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, needle, tmp_path, monkeypatch, capsys):

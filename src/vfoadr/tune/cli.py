@@ -102,6 +102,12 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     )
     pop = gens = 0
     if halving:
+        if args.min_draws is not None and args.min_draws > len(runs):
+            raise ParameterError(
+                "--min-draws",
+                f"must be <= the tuning draws ({len(runs)}: the last rung uses them all), "
+                f"got {args.min_draws}",
+            )
         schedule = halving_schedule(
             args.candidates or HALVING_CANDIDATES,
             args.eta or HALVING_ETA,
