@@ -70,3 +70,23 @@ def test_a_small_tuning_writes_its_files(tmp_path, capsys):
     assert "generation   1/1" in cap.err
     assert (out / "paper-helix-tuned.toml").is_file() and (out / "convergence.png").is_file()
     assert 'suite = "mocap"' in (out / "paper-helix-tuned.toml").read_text()
+
+
+def test_a_small_halving_tuning_reports_the_unseen_draws(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "h"
+    argv = ["tune", "paper-helix", "--set", "simulation.t_final=2", "--sensors", "mocap"]
+    argv += "--study paper-robustness-mocap --optimizer halving --candidates 3 --draws 3".split()
+    argv += "--min-draws 1 --validate 2 --noise-off-weight 1 --params k_p --seed 0".split()
+    rc = main([*argv, "-o", str(out)])
+    cap = capsys.readouterr()
+    assert "rung 0: 3 candidates × 1 new draws (first 1) = 3 runs" in cap.err
+    assert "re-seeded (1002024)" in cap.err
+    assert "unseen p95 / tuning p95 of the best" in cap.out
+    assert "noise off (ideal sensing)" in cap.out
+    assert rc == 0  # seed 0 finds a better k_p on these draws
+    doc = json.loads((out / "tune.json").read_text())
+    assert doc["validation"]["draws"] == 2 and doc["settings"]["tune_seed"] == 1002024
+    assert len(doc["schedule"]) == 2 and "noise_off" in doc
+    assert "## Unseen draws" in (out / "report.md").read_text("utf-8")
