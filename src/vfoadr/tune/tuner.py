@@ -397,11 +397,11 @@ def halving_schedule(
 ) -> list[dict[str, int]]:
     """Successive halving's rungs, known before the search starts (SPEC §17.1).
 
-    Rung r evaluates n_r candidates on the first D_r tuning draws: n₀ = ``candidates``,
-    n_{r+1} = max(1, n_r // η), D_{r+1} = min(η D_r, D), until D_r = D = ``draws``. The default
-    D₀ is ceil(D / η^k) with k = floor(log_η n₀), so that the rung of one candidate uses all
-    draws. A survivor was run on the first D_{r-1} draws already, so rung r runs
-    n_r (D_r - D_{r-1}) runs.
+    Rung r evaluates ``n[r]`` candidates on the first ``D[r]`` tuning draws:
+    ``n[0] = candidates``, ``n[r+1] = max(1, n[r] // eta)``, ``D[r+1] = min(eta * D[r], D)``
+    until ``D[r] = D = draws``. The default ``D[0]`` is ``ceil(D / eta**k)`` with
+    ``k = floor(log_eta(n[0]))``, so that the rung of one candidate uses all draws. A survivor
+    was run on the first ``D[r-1]`` draws already, so rung r runs ``n[r] * (D[r] - D[r-1])``.
 
     Parameters
     ----------
@@ -417,8 +417,8 @@ def halving_schedule(
     Returns
     -------
     list of dict
-        Per rung: ``rung``, ``candidates`` (n_r), ``draws`` (D_r), ``new_draws``
-        (D_r - D_{r-1}) and ``runs`` (n_r times ``new_draws``).
+        Per rung: ``rung``, ``candidates`` (``n[r]``), ``draws`` (``D[r]``), ``new_draws``
+        (``D[r] - D[r-1]``) and ``runs`` (``n[r]`` times ``new_draws``).
 
     Raises
     ------
