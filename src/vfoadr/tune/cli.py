@@ -275,7 +275,8 @@ def search_failure(result: Any) -> str | None:
     if not (math.isfinite(best.value) and best.value < before.value):
         return (
             f"no candidate is better than the scenario's own setting (best J = {best.value:.5g}, "
-            f"start J = {before.value:.5g}); widen the ranges or raise --maxiter"
+            f"start J = {before.value:.5g}); widen the ranges or raise "
+            + ("--candidates" if result.settings.get("optimizer") == "halving" else "--maxiter")
         )
     return None
 
