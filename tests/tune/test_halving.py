@@ -281,3 +281,26 @@ def test_noise_off_term_is_mu_times_the_ideal_runs_figures(real):
         assert score.value == pytest.approx(
             plain + MU * (w["e_p"] + LAMBDA * w["tau"]), rel=1e-9
         ), label
+
+
+def test_differential_evolution_validates_on_the_shipped_draws_too():
+    r = tune(
+        "paper-helix",
+        overrides=SHORT,
+        study="paper-robustness-mocap",
+        params="k_p",
+        draws=2,
+        validate=2,
+        popsize=5,
+        maxiter=1,
+        seed=0,
+    )
+    assert r.settings["tune_seed"] == 2024 + TUNE_SEED_OFFSET and not r.schedule
+    v = r.validation
+    assert v["draws"] == 2 and v["best"].runs == v["before"].runs == 2
+    assert v["runs_made"] == 2 * (2 + 1)  # both settings on the 2 draws and ideal sensing
+    assert math.isfinite(v["before"].e_off)  # the noise-off figures come from the validation
+    t = [_seeds_and_draws(b) for b in r.runs]
+    u = [_seeds_and_draws(b) for b in r.validation_runs]
+    for key in t[0]:
+        assert {x[key] for x in t}.isdisjoint({x[key] for x in u}), key

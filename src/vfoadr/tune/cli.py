@@ -226,7 +226,7 @@ def closing_lines(result: Any) -> list[str]:
         the unseen draws' median and p95 of both, stops, and the unseen/tuning p95 ratios.
     """
     lines = []
-    v = result.validation
+    v = getattr(result, "validation", None)
     from .outputs import noise_off_scores
 
     offs = noise_off_scores(result)
@@ -276,7 +276,7 @@ def search_failure(result: Any) -> str | None:
         return (
             f"no candidate is better than the scenario's own setting (best J = {best.value:.5g}, "
             f"start J = {before.value:.5g}); widen the ranges or raise "
-            + ("--candidates" if result.settings.get("optimizer") == "halving" else "--maxiter")
+            + ("--candidates" if getattr(result, "schedule", None) else "--maxiter")
         )
     return None
 

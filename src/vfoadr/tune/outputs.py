@@ -29,10 +29,12 @@ def noise_off_scores(result: TuneResult) -> tuple[Any, Any] | None:
         sensing: from the search (noise-off weight > 0), else from the validation batch; None
         when neither ran it.
     """
-    if result.settings.get("noise_off_weight", 0) > 0:
+    # getattr: a result-like object without these (a test's stand-in) has neither
+    if getattr(result, "settings", {}).get("noise_off_weight", 0) > 0:
         return result.before, result.best
-    if result.validation is not None:
-        return result.validation["before"], result.validation["best"]
+    v = getattr(result, "validation", None)
+    if v is not None:
+        return v["before"], v["best"]
     return None
 
 
