@@ -218,7 +218,7 @@ def real():
             draws=3,
             min_draws=1,
             validate=2,
-            objective=Objective(effort_weight=LAMBDA, noise_off_weight=MU),
+            objective=Objective(effort_weight=LAMBDA, noise_off_weight=MU, min_speed=0.0),
             seed=2,
         )
     finally:
@@ -304,3 +304,38 @@ def test_differential_evolution_validates_on_the_shipped_draws_too():
     u = [_seeds_and_draws(b) for b in r.validation_runs]
     for key in t[0]:
         assert {x[key] for x in t}.isdisjoint({x[key] for x in u}), key
+
+
+def test_the_speed_floor_adds_the_shortfall_of_each_slow_run():
+    obj = Objective(effort_weight=0.01, stop_penalty=10.0, min_speed=0.1)
+    # three runs: at speed, at half of it, stopped; J = mean… p95 of e and u + ρ (stops + slow)
+    parts = [(0.01, 1.0, 0.12), (0.02, 2.0, 0.05), None]
+    s = obj.from_parts(parts)
+    e, u = np.array([0.01, 0.02]), np.array([1.0, 2.0])
+    want = np.percentile(e, 95) + 0.01 * np.percentile(u, 95) + 10.0 * (1 + 0.5)
+    assert s.value == pytest.approx(want, rel=1e-12)
+    assert s.slow == pytest.approx(0.5) and s.v_median == pytest.approx(0.085)
+    # a speed that is not finite is no progress; without a floor there is no term
+    assert obj.from_parts([(0.01, 1.0, math.nan)]).slow == 1.0
+    assert Objective(min_speed=0.0).from_parts(parts).slow == 0.0
+    # the noise-off run is held to the same floor
+    ob = Objective(noise_off_weight=2.0, min_speed=0.1)
+    off = ob.from_parts([(0.01, 1.0, 0.2)], (0.0, 0.0, 0.0))
+    assert off.value == pytest.approx(0.01 + 0.01 * 1.0 + 10.0 * 1.0, rel=1e-12)
+
+
+def test_tune_sets_the_speed_floor_from_the_controllers_desired_speed(monkeypatch):
+    seen = []
+    real_from_parts = Objective.from_parts
+
+    def spy(self, parts, off=False):
+        seen.append(self.min_speed)
+        return real_from_parts(self, parts, off)
+
+    monkeypatch.setattr(Objective, "from_parts", spy)
+    tune("paper-helix", overrides=SHORT, params="k_p", popsize=5, maxiter=1)
+    assert seen and all(v == pytest.approx(0.9 * 0.1) for v in seen)  # u_d = 0.1 m/s (Table 1)
+    with pytest.raises(ParameterError, match="min_speed"):
+        Objective(min_speed=-1.0)
+    with pytest.raises(ParameterError, match="min_speed"):
+        Objective(min_speed=math.inf)

@@ -79,6 +79,7 @@ def test_a_small_halving_tuning_reports_the_unseen_draws(tmp_path, capsys):
     argv = ["tune", "paper-helix", "--set", "simulation.t_final=2", "--sensors", "mocap"]
     argv += "--study paper-robustness-mocap --optimizer halving --candidates 3 --draws 3".split()
     argv += "--min-draws 1 --validate 2 --noise-off-weight 1 --params k_p --seed 0".split()
+    argv += ["--min-speed", "0"]  # 2 s runs: the vehicle is still accelerating
     rc = main([*argv, "-o", str(out)])
     cap = capsys.readouterr()
     assert "rung 0: 3 candidates × 1 new draws (first 1) = 3 runs" in cap.err

@@ -77,6 +77,7 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         args.effort_weight,
         args.stop_penalty,
         noise_off_weight=args.noise_off_weight,
+        min_speed=args.min_speed,
     )
     study = None
     if args.study:
@@ -242,7 +243,8 @@ def closing_lines(result: Any) -> list[str]:
         for label, s in (("before", b), ("after", a)):
             lines.append(
                 f"  {label:6s} ‖e_p‖ median {s.e_median:.4g} p95 {s.e_p95:.4g}, ‖Γτ‖ median "
-                f"{s.tau_median:.4g} p95 {s.tau_p95:.4g}, stopped {s.stopped}/{s.runs}"
+                f"{s.tau_median:.4g} p95 {s.tau_p95:.4g}, v_path median {s.v_median:.3g} m/s, "
+                f"stopped {s.stopped}/{s.runs}"
             )
         lines.append(
             f"  unseen p95 / tuning p95 of the best: ‖e_p‖ {v['ratio_e_p']:.3g}, "
@@ -349,6 +351,14 @@ def add_parser(sub: Any) -> None:
     )
     t.add_argument("--statistic", choices=STATISTICS, default="auto", help="Q over the runs")
     t.add_argument("--effort-weight", type=float, default=0.01, help="λ on ‖Γτ‖ (default 0.01)")
+    t.add_argument(
+        "--min-speed",
+        type=float,
+        default=None,
+        metavar="V",
+        help="speed floor along the path (m/s): a slower run adds stop-penalty·(1 − v/V) "
+        "(default 0.9 u_d; 0: none)",
+    )
     t.add_argument(
         "--stop-penalty", type=float, default=10.0, help="penalty per stopped run (default 10)"
     )

@@ -18,10 +18,18 @@ sensing (:func:`vfoadr.tune.tuner.ideal_scenario`), e_off and u_off its window m
 
 or J += ρ when that run does not complete; settings tuned for noise then do not chatter
 without it.
+
+A path followed slowly has small errors too: with a speed floor v_min > 0 (``min_speed``;
+:func:`~vfoadr.tune.tuner.tune` sets 0.9 u_d, the controller's desired speed, when it is None)
+each completed run whose window mean of the speed along the path v_i (``v_path``, SPEC §6) is
+below v_min adds ρ (1 − v_i / v_min): a run at a seventh of the speed weighs almost as a
+stopped one, so the search cannot buy small errors by slowing the vehicle down (the command
+scaling of SPEC §5.1 does that when ν̄_c is noisy). The noise-off run gets the same term.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -31,13 +39,17 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["STATISTICS", "Objective", "RunPart", "Score"]
+__all__ = ["SPEED_FRACTION", "STATISTICS", "Objective", "RunPart", "Score"]
 
 #: The statistics Q the objective may use.
 STATISTICS = ("auto", "p95", "mean", "median", "max")
 
-#: One run's window means (e, u) of ‖e_p‖ and ‖Γτ‖, or None for a run that stopped.
-RunPart = tuple[float, float] | None
+#: One run's window means (e, u, v) of ‖e_p‖, ‖Γτ‖ and the speed along the path (NaN when the
+#: metrics have none), or None for a run that stopped.
+RunPart = tuple[float, float, float] | None
+#: The speed floor :func:`~vfoadr.tune.tuner.tune` sets when ``min_speed`` is None: this
+#: fraction of the controller's desired speed u_d.
+SPEED_FRACTION = 0.9
 
 
 @dataclass(frozen=True)
@@ -59,6 +71,11 @@ class Score:
         no run completed).
     e_off, tau_off : float
         The window means of the noise-off run (NaN when there was none, or it stopped).
+    v_median : float
+        The median of the runs' window means of the speed along the path (m/s; NaN when no
+        run completed).
+    slow : float
+        Σ max(0, 1 − v_i / v_min) over the completed runs (0 without a speed floor).
     """
 
     value: float
@@ -72,6 +89,8 @@ class Score:
     tau_median: float = math.nan
     e_off: float = math.nan
     tau_off: float = math.nan
+    v_median: float = math.nan
+    slow: float = 0.0
 
     def as_dict(self) -> dict[str, float | int]:
         """The score as plain numbers.
@@ -80,8 +99,8 @@ class Score:
         -------
         dict of str to float or int
             Keys ``objective`` (J), ``e_p``, ``tau``, ``stopped``, ``runs``, ``e_p95``,
-            ``tau_p95``, ``e_median``, ``tau_median``, ``e_off`` and ``tau_off``, as in the
-            attributes.
+            ``tau_p95``, ``e_median``, ``tau_median``, ``e_off``, ``tau_off``, ``v_median``
+            and ``slow``, as in the attributes.
         """
         return {
             "objective": self.value,
@@ -95,6 +114,8 @@ class Score:
             "tau_median": self.tau_median,
             "e_off": self.e_off,
             "tau_off": self.tau_off,
+            "v_median": self.v_median,
+            "slow": self.slow,
         }
 
 
@@ -115,6 +136,9 @@ class Objective:
         Index of the metric window (default -1, the last).
     noise_off_weight : float
         μ on the noise-off run's e_off + λ u_off (default 0: no noise-off run).
+    min_speed : float or None
+        The speed floor v_min (m/s) along the path; 0: none; None (default): set by
+        :func:`~vfoadr.tune.tuner.tune` to :data:`SPEED_FRACTION` × the controller's u_d.
     """
 
     statistic: str = "auto"
@@ -122,6 +146,7 @@ class Objective:
     stop_penalty: float = 10.0
     window: int = -1
     noise_off_weight: float = 0.0
+    min_speed: float | None = None
 
     def __post_init__(self) -> None:
         if self.statistic not in STATISTICS:
@@ -135,6 +160,30 @@ class Objective:
                 raise ParameterError(f"objective.{name}", f"must be a finite number, got {v!r}")
             if v < 0:
                 raise ParameterError(f"objective.{name}", f"must be >= 0, got {v!r}")
+        v = self.min_speed
+        if v is not None:
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError("objective.min_speed", f"must be a finite number, got {v!r}")
+            if v < 0:
+                raise ParameterError("objective.min_speed", f"must be >= 0 m/s, got {v!r}")
+
+    def with_speed_of(self, u_d: float) -> Objective:
+        """The objective with its speed floor resolved against a desired speed.
+
+        Parameters
+        ----------
+        u_d : float
+            The controller's desired speed along the path (m/s).
+
+        Returns
+        -------
+        Objective
+            This one when ``min_speed`` is set; else a copy with ``min_speed`` =
+            :data:`SPEED_FRACTION` · ``|u_d|``.
+        """
+        if self.min_speed is not None:
+            return self
+        return dataclasses.replace(self, min_speed=SPEED_FRACTION * abs(float(u_d)))
 
     def resolved(self, runs: int) -> str:
         """The statistic used for ``runs`` runs.
@@ -172,6 +221,8 @@ class Objective:
         off = ""
         if self.noise_off_weight > 0:
             off = f" + {self.noise_off_weight:g}·(e_off + {lam}·u_off) of the noise-off run"
+        if self.min_speed:
+            off += f" + {self.stop_penalty:g}·Σ max(0, 1 − v_path/{self.min_speed:g} m/s)"
         return (
             f"J = {q}(‖e_p‖) + {lam}·{q}(‖Γτ‖) + {self.stop_penalty:g}·stops{off}, "
             f"window means over metric window {self.window}, {runs} run(s) per candidate"
@@ -201,13 +252,21 @@ class Objective:
         Returns
         -------
         tuple of float or None
-            ``(e, u)``, the means of ‖e_p‖ and ‖Γτ‖ over the metric window; None when the
-            status is not ``"completed"`` or a mean is not finite.
+            ``(e, u, v)``, the means of ‖e_p‖, ‖Γτ‖ and the speed along the path over the
+            metric window (v NaN when the metrics have none); None when the status is not
+            ``"completed"`` or the mean of ‖e_p‖ or ‖Γτ‖ is not finite.
         """
         w = list(metrics["window_means"].values())[self.window]
         if status != "completed" or not (math.isfinite(w["e_p"]) and math.isfinite(w["tau"])):
             return None
-        return (float(w["e_p"]), float(w["tau"]))
+        return (float(w["e_p"]), float(w["tau"]), float(w.get("v_path", math.nan)))
+
+    def _slow(self, v: float) -> float:
+        # a speed that is not finite counts as no progress
+        vmin = self.min_speed or 0.0
+        if vmin <= 0.0:
+            return 0.0
+        return 1.0 if not math.isfinite(v) else max(0.0, 1.0 - v / vmin)
 
     def from_parts(self, parts: Sequence[RunPart], off: RunPart | bool = False) -> Score:
         """The objective of one candidate from its runs' window means.
@@ -231,13 +290,15 @@ class Objective:
         u = np.array([p[1] for p in done])
         q = self.resolved(len(parts))
         qe, qu = self._stat(e, q), self._stat(u, q)
-        value = self.stop_penalty * stopped
+        slow = sum(self._slow(p[2]) for p in done)
+        value = self.stop_penalty * (stopped + slow)
         if done:
             value += qe + self.effort_weight * qu
-        e_off, tau_off = off if isinstance(off, tuple) else (math.nan, math.nan)
+        e_off, tau_off = (off[0], off[1]) if isinstance(off, tuple) else (math.nan, math.nan)
         if off is not False and self.noise_off_weight > 0:
             if isinstance(off, tuple):
                 value += self.noise_off_weight * (e_off + self.effort_weight * tau_off)
+                value += self.stop_penalty * self._slow(off[2])
             else:  # the noise-off run stopped
                 value += self.stop_penalty
         return Score(
@@ -252,6 +313,8 @@ class Objective:
             self._stat(u, "median"),
             e_off,
             tau_off,
+            self._stat(np.array([p[2] for p in done]), "median"),
+            float(slow),
         )
 
     def score(

@@ -170,12 +170,12 @@ def report_markdown(result: TuneResult) -> str:
         "",
         f"Objective: {s['objective']}; every ‖e_p‖ here is of the true state (SPEC §19).",
         "",
-        "| | objective J | ‖e_p‖ | ‖Γτ‖ | stopped runs |",
-        "|---|---|---|---|---|",
+        "| | objective J | ‖e_p‖ | ‖Γτ‖ | v_path median (m/s) | stopped runs |",
+        "|---|---|---|---|---|---|",
         f"| before (the scenario's setting) | {_fmt(b.value)} | {_fmt(b.e_p)} | {_fmt(b.tau)} "
-        f"| {b.stopped}/{b.runs} |",
+        f"| {_fmt(b.v_median)} | {b.stopped}/{b.runs} |",
         f"| after (tuned) | {_fmt(a.value)} | {_fmt(a.e_p)} | {_fmt(a.tau)} "
-        f"| {a.stopped}/{a.runs} |",
+        f"| {_fmt(a.v_median)} | {a.stopped}/{a.runs} |",
         "",
         "## Values",
         "",
@@ -213,13 +213,15 @@ def report_markdown(result: TuneResult) -> str:
             f"The before and the tuned setting on {s.get('validation_draws', '')}, none of "
             f"which the search used (its draws: the study re-seeded with {s.get('tune_seed')}).",
             "",
-            "| | J | ‖e_p‖ median | ‖e_p‖ p95 | ‖Γτ‖ median | ‖Γτ‖ p95 | stopped runs |",
-            "|---|---|---|---|---|---|---|",
+            "| | J | ‖e_p‖ median | ‖e_p‖ p95 | ‖Γτ‖ median | ‖Γτ‖ p95 | v_path median "
+            "| stopped runs |",
+            "|---|---|---|---|---|---|---|---|",
         ]
         for label, sc in (("before", vb), ("after (tuned)", va)):
             lines.append(
                 f"| {label} | {_fmt(sc.value)} | {_fmt(sc.e_median)} | {_fmt(sc.e_p95)} | "
-                f"{_fmt(sc.tau_median)} | {_fmt(sc.tau_p95)} | {sc.stopped}/{sc.runs} |"
+                f"{_fmt(sc.tau_median)} | {_fmt(sc.tau_p95)} | {_fmt(sc.v_median)} "
+                f"| {sc.stopped}/{sc.runs} |"
             )
         lines += [
             "",

@@ -572,6 +572,9 @@ def tune(
         sc, runs = prepare_runs(scenario, spec, draws, overrides, tune_seed)
         n_draws = len(runs)
     base = runs[0].params
+    if not plain:
+        # the speed floor, by default a fraction of the controller's desired speed
+        obj = obj.with_speed_of(getattr(base, "u_d", 0.0))
     space = make_space(base, params)
     ideal = None
     if not plain and (obj.noise_off_weight > 0 or validate):
@@ -801,7 +804,7 @@ def _run_halving(
         if plain_fn is not None:
             for i, (_, idx, _) in zip(todo, reqs, strict=True):
                 v = before_vals if i == 0 else vals[i]
-                parts[i] += [(float(plain_fn(v, k)), 0.0) for k in idx]
+                parts[i] += [(float(plain_fn(v, k)), 0.0, math.nan) for k in idx]
                 ev.runs_made += len(idx)
         else:
             for i, g in zip(todo, ev.parts(reqs), strict=True):
