@@ -117,3 +117,67 @@ def test_under_ideal_sensing_the_probe_reaches_every_controller_that_reads_nu():
             assert np.abs(probed - honest).max() > 1e-6, name
         else:  # VFO-ADR reads η only
             np.testing.assert_array_equal(probed, honest)
+
+
+#: The paper's noise model: white noise on η only (0.1 mm / 0.05 mrad, paper-robustness's).
+ETA_NOISE = {"disturbances.noise.white_std": [1e-4, 1e-4, 1e-4, 5e-5, 5e-5, 5e-5]}
+
+
+def _noise_cases(names=CONTROLLERS):
+    b = load_scenario("remus-helix", {**SHORT, **ETA_NOISE}).build()
+    twin = reference_twin(b)
+    out = {}
+    for name in names:
+        comp, params = get_baseline(name).make(b, twin)
+        honest = b.case(params, comp)
+        probed = dataclasses.replace(
+            honest,
+            components=dataclasses.replace(honest.components, sensor="nu_garbage_eta_noise"),
+        )
+        out[name] = (honest, probed)
+    return out
+
+
+@pytest.mark.parametrize("name", [*READS_NU, "command_limit"])
+def test_under_the_eta_noise_model_a_controller_that_reads_nu_is_refused(name):
+    # the noise model measures η only and the loop would hand the true ν: refused before the run
+    cases = _noise_cases(["vfo-adr", "vfo-measured-nu", "alos", "gvf"])
+    if name == "command_limit":
+        honest = cases["vfo-adr"][0]
+        case = dataclasses.replace(
+            honest, params=dataclasses.replace(honest.params, command_limit=1.0)
+        )
+    else:
+        case = cases[name][0]
+    with pytest.raises(ParameterError) as err:
+        run_batch([case], engine="python")
+    assert err.value.name == "disturbances.noise"
+    msg = str(err.value)
+    assert "mocap-imu" in msg and 'filter = "eskf"' in msg and "\n" not in msg
+    run_batch([cases["vfo-adr"][0]], engine="python")  # VFO-ADR reads η only: it runs
+
+
+def test_a_noise_free_noise_table_is_ideal_sensing_and_refuses_nothing():
+    zero = {"disturbances.noise.white_std": [0.0] * 6}
+    b = load_scenario("remus-helix", {**SHORT, **zero}).build()
+    comp, params = get_baseline("alos").make(b, reference_twin(b))
+    br = run_batch([b.case(params, comp)], engine="python")
+    assert br.status == ["completed"]
+
+
+def test_under_the_eta_noise_model_the_controllers_that_run_read_no_true_nu(monkeypatch):
+    # VFO-ADR (and its ablation vfo) read η only: the garbage in the ν block changes nothing,
+    # bit for bit; a reader, with the preflight that refuses it bypassed, sees it (positive
+    # control: under the noise model the block the probe writes is the truth ALOS would read)
+    import vfoadr.engine._run as run_mod
+
+    monkeypatch.setattr(run_mod, "check_velocity_source", lambda case: None)
+    cases = _noise_cases(("vfo-adr", "vfo", "alos"))
+    taus, _ = _commands([c for pair in cases.values() for c in pair])
+    for i, name in enumerate(cases):
+        honest, probed = taus[2 * i], taus[2 * i + 1]
+        assert honest.shape[0] == 501 and np.all(np.isfinite(honest))
+        if name == "alos":
+            assert np.abs(probed - honest).max() > 1e-6
+        else:
+            np.testing.assert_array_equal(probed, honest, err_msg=name)

@@ -243,6 +243,8 @@ def check_velocity_source(case: Case) -> None:
     (0 where a channel is off, never the true ν) or a filter's ν̂ (SPEC §19.1), so such a
     controller needs a suite with a ``dvl`` and a ``gyro``, or a navigation filter. Ideal sensing
     (no suite, or one with no channel on) and the default sensor pass the true ν and are accepted.
+    The paper's noise model (:class:`~vfoadr.measurement.MeasurementNoise`, white noise and a
+    bias on η) with any noise measures η only, so such a controller is refused under it too.
 
     Parameters
     ----------
@@ -255,6 +257,18 @@ def check_velocity_source(case: Case) -> None:
         One line naming the controller and what to add.
     """
     meas = case.measurement
+    if _measures_eta_only(meas):
+        comp = components_of(case)
+        reads = getattr(comp.module("controller"), "reads_nu", None)
+        if comp.sensor == DEFAULT.sensor and reads is not None and reads(case.params):
+            raise ParameterError(
+                "disturbances.noise",
+                f"the controller ({comp.controller}) reads the body velocities ν, but the "
+                "noise model measures η only and would hand it the true ν: measure ν with a "
+                '[sensors] suite and a filter (e.g. suite = "mocap-imu" with [navigation] '
+                'filter = "eskf", as paper-helix-mocap) or remove [disturbances.noise]',
+            )
+        return
     if not isinstance(meas, SensorSuite) or not (meas.channels() or meas.imu is not None):
         return
     comp = components_of(case)
@@ -269,6 +283,13 @@ def check_velocity_source(case: Case) -> None:
         f"the controller ({comp.controller}) reads the body velocities ν, but the sensor suite "
         f'has no {missing} and no filter estimates them: add [navigation] filter = "eskf" '
         "(with an imu, or a dvl and a gyro) or use a suite with a dvl and a gyro ('auv-nav')",
+    )
+
+
+def _measures_eta_only(meas: Any) -> bool:
+    # the paper's noise model (white noise and a bias on η) with any noise: ν is not measured
+    return isinstance(meas, MeasurementNoise) and bool(
+        np.any(meas.white_std != 0) or np.any(meas.bias != 0)
     )
 
 
