@@ -1,8 +1,9 @@
 """The recommended actuator-aware REMUS settings say the same wherever they are written.
 
 They live in the benchmark that measured them (``benchmarks/eso_delivered.py``: RECOMMENDED), the
-comparison file ``remus-compare`` ([set]), the built-in study ``remus-robustness-nav-aware``
-([overrides]) and the REMUS guide's command; each is compared with ``tests/remus_aware.py``.
+comparison files ``remus-compare`` and ``remus-compare-nav`` ([set]), the built-in study
+``remus-robustness-nav-aware`` ([overrides]) and the REMUS guide's command; each is compared with
+``tests/remus_aware.py``.
 """
 
 import importlib.util
@@ -23,8 +24,9 @@ def _as_lists(d: dict) -> dict:
 
 def test_comparison_study_and_guide_use_the_recommended_settings():
     builtin = ROOT / "src" / "vfoadr"
-    compare = tomllib.loads((builtin / "compare/builtin/remus-compare.toml").read_text("utf-8"))
-    assert _as_lists(compare["set"]) == _as_lists(EXPECTED)
+    for name in ("remus-compare", "remus-compare-nav"):  # ideal sensing, and auv-nav + eskf
+        compare = tomllib.loads((builtin / f"compare/builtin/{name}.toml").read_text("utf-8"))
+        assert _as_lists(compare["set"]) == _as_lists(EXPECTED), name
     study = tomllib.loads(
         (builtin / "studies/builtin/remus-robustness-nav-aware.toml").read_text("utf-8")
     )

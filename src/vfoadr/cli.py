@@ -426,7 +426,7 @@ def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .compare import compare, compare_study, load_comparison, parse_controllers
-    from .compare.compare import check_tuning_tables, sensing_of, write_comparison
+    from .compare.compare import check_tuning_tables, sensing_of, study_cases, write_comparison
     from .edges import default_output
     from .scenarios import load_scenario, parse_overrides
     from .scenarios.preflight import check_output_dir, check_size, run_estimate
@@ -457,6 +457,17 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         from .studies import load_study
 
         study = load_study(args.study)
+        if args.draws is not None and not 1 <= args.draws <= study.study.runs:
+            from .errors import ParameterError
+
+            raise ParameterError(
+                "--draws",
+                f"must be in [1, {study.study.runs}] (the study's runs), got {args.draws}",
+            )
+    elif args.draws is not None:
+        from .errors import ParameterError
+
+        raise ParameterError("--draws", "needs --study (the first N draws of a study)")
     # everything that can be checked is checked before the runs
     b = scenario.build()
     check_size(run_estimate(b), allow_large=args.allow_large)
@@ -466,16 +477,28 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"compare {name}: {', '.join(names)} on {b.vehicle.name}, {b.path.name}, "
         f"{b.t_final:g} s at h = {b.params.h:g} s; {sensing_of(b)}"
     )
+    tuning = spec.tuning if spec else None
+    planned = None
+    if study is not None:  # the study's cases too are built and checked before any run
+        planned = study_cases(study, names, tuning=tuning, draws=args.draws)
+        sensing = planned.sensing()
+        if study.study.base != scen or sensing != (sensing_of(b),):
+            say(
+                f"note: the study runs its own base scenario ({study.study.base}; "
+                f"{' / '.join(sensing)}), not this comparison's settings"
+            )
     if replacing:
         say(f"note: replacing the earlier vfoadr output in {outdir}/")
     t0 = time.perf_counter()
-    tuning = spec.tuning if spec else None
     cmp = compare(b, names, engine=args.engine, threshold=threshold, tuning=tuning)
     say(f"  ran {len(names)} controllers in {time.perf_counter() - t0:.1f} s")
     sc = None
-    if study is not None:
-        say(f"study {study.study.name}: {study.study.runs} runs per controller ...")
-        sc = compare_study(study, names, threshold=threshold, tuning=tuning)
+    if study is not None and planned is not None:
+        say(f"study {study.study.name}: {len(planned.runs)} runs per controller ...")
+        t0 = time.perf_counter()
+        sc = compare_study(study, threshold=threshold, cases=planned)
+        took = time.perf_counter() - t0
+        say(f"  ran {len(planned.runs)} x {len(names)} study runs in {took:.1f} s")
     files = write_comparison(cmp, outdir, figures=not args.no_figures, study=sc)
     if not args.quiet:
         print(cmp.text(), file=out, end="")
@@ -650,6 +673,12 @@ def _parser() -> argparse.ArgumentParser:
         "--threshold", type=float, default=None, help="convergence distance (m, default 0.05)"
     )
     cp.add_argument("--study", help="also compare over a study's Monte Carlo draws (TOML)")
+    cp.add_argument(
+        "--draws",
+        type=int,
+        metavar="N",
+        help="with --study: only the study's first N draws (the same draws as the whole study's)",
+    )
     cp.add_argument(
         "--engine", choices=["auto", "fast", "python"], default="auto", help="as for run"
     )

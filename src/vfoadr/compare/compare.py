@@ -27,11 +27,13 @@ __all__ = [
     "NAV_COLUMNS",
     "Comparison",
     "ControllerRun",
+    "StudyCases",
     "StudyComparison",
     "compare",
     "compare_study",
     "reference_twin",
     "sensing_of",
+    "study_cases",
     "write_comparison",
 ]
 
@@ -517,6 +519,115 @@ class StudyComparison:
         return "\n".join(lines) + "\n"
 
 
+@dataclass
+class StudyCases:
+    """The cases of a study comparison, built and checked, not yet run (:func:`study_cases`).
+
+    Attributes
+    ----------
+    names : tuple of str
+        The controllers, in order.
+    runs : tuple of RunPlan
+        The study's planned runs compared (its first ``draws``, or all).
+    built : list of BuiltScenario
+        One per run: the drawn scenario every controller runs.
+    cases : dict
+        Per controller, one case per run.
+    twins : list
+        Per run, the twin its distances are measured to.
+    """
+
+    names: tuple[str, ...]
+    runs: tuple[Any, ...]
+    built: list[Any]
+    cases: dict[str, list[Any]]
+    twins: list[Any]
+
+    def sensing(self) -> tuple[str, ...]:
+        """The distinct sensings of the drawn runs (:func:`sensing_of`), in order of first use.
+
+        Returns
+        -------
+        tuple of str
+            One entry when every run is measured alike.
+        """
+        return tuple(dict.fromkeys(sensing_of(b) for b in self.built))
+
+
+def study_cases(
+    study: Any,
+    controllers: Sequence[str] | str | None = None,
+    *,
+    tuning: dict[str, dict[str, Any]] | None = None,
+    draws: int | None = None,
+) -> StudyCases:
+    """Build every case of a study comparison and refuse, before any run, what cannot run.
+
+    Every controller gets, for each drawn run, the same built scenario (vehicle, uncertainty,
+    sensors and their seed, navigation filter): only the controller module and its parameters
+    differ.
+
+    Parameters
+    ----------
+    study : StudySpec
+        A validated study (:func:`vfoadr.studies.load_study`).
+    controllers : sequence of str, or str, optional
+        Default all.
+    tuning : dict, optional
+        As for :func:`compare`.
+    draws : int, optional
+        Only the study's first ``draws`` runs (the same draws as in the whole study: each run's
+        inputs and seeds come from the master seed and its index); default all.
+
+    Returns
+    -------
+    StudyCases
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``draws``, an unknown controller or tuning parameter, or a controller that
+        reads ν where the sensing does not measure it (:func:`vfoadr.engine.check_velocity_source`).
+    """
+    from ..scenarios.loader import scenario_from_dict
+    from ..studies.plan import plan_study
+
+    names = (
+        parse_controllers(controllers)
+        if controllers is None or isinstance(controllers, str)
+        else parse_controllers(",".join(controllers))
+    )
+    tuning = _check_tuning(tuning, names)
+    if draws is not None and not (isinstance(draws, int) and 1 <= draws <= study.study.runs):
+        raise ParameterError(
+            "draws", f"must be a whole number in [1, {study.study.runs}], got {draws!r}"
+        )
+    plan = plan_study(study)
+    runs = plan.runs if draws is None else plan.runs[:draws]
+    built = [
+        scenario_from_dict(plan.base, r.overrides, source=f"run {r.index}").build() for r in runs
+    ]
+    memo: dict[Any, Any] = {}
+
+    def twin_of(b: Any) -> Any:
+        key = (b.scenario.path.model_dump_json(), tuple(b.eta0[:3]), b.t_final, b.params.u_d)
+        if key not in memo:
+            memo[key] = reference_twin(b)
+        return memo[key]
+
+    twins = [twin_of(b) for b in built]
+    made: dict[str, list[Any]] = {}
+    for name in names:
+        base = get_baseline(name)
+        made[name] = []
+        for b, twin in zip(built, twins, strict=True):
+            comp, params = _make(base, b, twin, tuning)
+            made[name].append(b.case(params, comp))
+        for case in made[name]:  # refused before any controller runs
+            check_velocity_source(case)
+    return StudyCases(tuple(names), tuple(runs), built, made, twins)
+
+
 def compare_study(
     study: Any,
     controllers: Sequence[str] | str | None = None,
@@ -524,10 +635,12 @@ def compare_study(
     threshold: float = 0.05,
     tuning: dict[str, dict[str, Any]] | None = None,
     progress: ProgressMeter | None = None,
+    draws: int | None = None,
+    cases: StudyCases | None = None,
 ) -> StudyComparison:
     """Run a study's Monte Carlo draws once per controller and compare the distributions.
 
-    Each controller runs the same drawn scenarios (uncertainty, noise seeds, initial states) as
+    Each controller runs the same drawn scenarios (uncertainty, sensor seeds, initial states) as
     one compiled batch; distances are measured to the twin of each run's own path.
 
     Parameters
@@ -542,6 +655,11 @@ def compare_study(
         As for :func:`compare`.
     progress : ProgressMeter, optional
         Told the number of runs of each controller's batch.
+    draws : int, optional
+        Run only the study's first ``draws`` runs (as :func:`study_cases`); default all.
+    cases : StudyCases, optional
+        The cases already built and checked by :func:`study_cases` (then ``controllers``,
+        ``tuning`` and ``draws`` are theirs).
 
     Returns
     -------
@@ -552,50 +670,22 @@ def compare_study(
     import pandas as pd
 
     from ..engine import run_batch
-    from ..scenarios.loader import scenario_from_dict
-    from ..studies.plan import plan_study
 
-    names = (
-        parse_controllers(controllers)
-        if controllers is None or isinstance(controllers, str)
-        else parse_controllers(",".join(controllers))
-    )
-    tuning = _check_tuning(tuning, names)
-    plan = plan_study(study)
-    built = [
-        scenario_from_dict(plan.base, r.overrides, source=f"run {r.index}").build()
-        for r in plan.runs
-    ]
-    twins: dict[Any, Any] = {}
-
-    def twin_of(b: Any) -> Any:
-        key = (b.scenario.path.model_dump_json(), tuple(b.eta0[:3]), b.t_final, b.params.u_d)
-        if key not in twins:
-            twins[key] = reference_twin(b)
-        return twins[key]
-
-    made: dict[str, list[Any]] = {}
-    for name in names:
-        base = get_baseline(name)
-        made[name] = []
-        for b in built:
-            comp, params = _make(base, b, twin_of(b), tuning)
-            made[name].append(b.case(params, comp))
-        for case in made[name]:  # refused before any controller runs
-            check_velocity_source(case)
+    if cases is None:
+        cases = study_cases(study, controllers, tuning=tuning, draws=draws)
     rows = []
-    for name in names:
-        cases = made[name]
+    for name in cases.names:
+        batch = cases.cases[name]
         if progress is not None:
-            progress.start(len(cases))
+            progress.start(len(batch))
         # the study's sampling of series (0.1 s by default) keeps B runs' logs small
         every = study.study.series_every
-        dec = max(max(b.decimation, round(every / b.params.h)) for b in built)
-        br = run_batch(cases, log=True, decimation=dec)
-        for k, (r, b) in enumerate(zip(plan.runs, built, strict=True)):
+        dec = max(max(b.decimation, round(every / b.params.h)) for b in cases.built)
+        br = run_batch(batch, log=True, decimation=dec)
+        for k, (r, b, twin) in enumerate(zip(cases.runs, cases.built, cases.twins, strict=True)):
             res = (br.results or [])[k]
             window = _window(b)
-            m = _metrics(res, twin_of(b), window, threshold)
+            m = _metrics(res, twin, window, threshold)
             status = "ok" if br.status[k] == "completed" else f"{br.status[k]}: {br.reasons[k]}"
             rows.append(
                 {
@@ -609,7 +699,7 @@ def compare_study(
         if progress is not None:
             progress.close()
     cols = ["run", *COLUMNS]
-    return StudyComparison(study.study.name, names, pd.DataFrame(rows)[cols])
+    return StudyComparison(study.study.name, cases.names, pd.DataFrame(rows)[cols])
 
 
 def write_comparison(

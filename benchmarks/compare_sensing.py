@@ -1,0 +1,126 @@
+"""The built-in comparisons under real sensing against ideal sensing (docs/comparisons.md).
+
+Usage (from the repository root)::
+
+    python benchmarks/compare_sensing.py                       # both pairs, full length
+    python benchmarks/compare_sensing.py --pair remus           # remus-compare / remus-compare-nav
+    python benchmarks/compare_sensing.py --pair paper --study-draws 20
+
+Pairs (each: the ideal-sensing comparison, then the same settings under real sensing, where every
+controller reads the navigation filter's estimate, SPEC §19.1):
+
+- ``remus``: ``remus-compare`` (ideal) and ``remus-compare-nav`` (``auv-nav`` + ``eskf``);
+  with ``--study-draws N`` the first N draws of ``remus-robustness-nav-aware``;
+- ``paper``: ``paper-compare`` (ideal) and ``paper-compare-mocap`` (``mocap-imu`` + ``eskf``);
+  with ``--study-draws N`` the first N draws of ``paper-robustness-mocap-nav``.
+
+Printed per comparison: the table of every controller (mean true distance over the metric window,
+convergence time, mean ‖Γτ‖, stops, and under a filter the RMS of its position error), the wall
+time of the five runs; per pair the ratio of VFO-ADR's mean true distance under real sensing to its
+ideal-sensing figure (the target of the real-sensing comparisons: at most 2). Every metric is of
+the true state. Wall time is of a shared machine: compare within one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+from vfoadr.compare import compare, compare_study, load_comparison
+from vfoadr.compare.compare import sensing_of
+from vfoadr.scenarios import load_scenario, parse_overrides
+from vfoadr.studies import load_study
+
+PAIRS = {
+    "remus": ("remus-compare", "remus-compare-nav", "remus-robustness-nav-aware"),
+    "paper": ("paper-compare", "paper-compare-mocap", "paper-robustness-mocap-nav"),
+}
+
+
+def _fmt(v: Any, key: str = "") -> str:
+    if isinstance(v, str):
+        return v
+    v = float(v)
+    if v != v:  # not converged; no saturation signal (an ideal-τ plant)
+        return "—" if key == "saturated_time" else "never"
+    return f"{v:.4g}"
+
+
+def run_comparison(name: str, sets: list[str]) -> tuple[Any, float]:
+    """Run a built-in comparison as ``vfoadr compare NAME --set ...`` does; (comparison, wall s)."""
+    got = load_comparison(name)
+    assert got is not None, name
+    spec, scen = got
+    overrides = dict(spec.set) | parse_overrides(sets)
+    built = load_scenario(scen, overrides).build()
+    t0 = time.perf_counter()
+    cmp = compare(built, spec.controllers, threshold=spec.threshold, tuning=spec.tuning)
+    return cmp, time.perf_counter() - t0
+
+
+def print_comparison(name: str, cmp: Any, wall: float) -> None:
+    """One table: controller, status, mean d, t conv, mean ‖Γτ‖, t sat, RMS nav δp."""
+    keys = ["distance_mean", "convergence_time", "tau_mean", "saturated_time"]
+    nav = cmp.built.navigation is not None
+    print(f"\n## {name}: {sensing_of(cmp.built)}; window {cmp.window}; {wall:.1f} s wall\n")
+    head = "| controller | status | mean d (m) | t conv (s) | mean ‖Γτ‖ | t sat (s) |"
+    print(head + (" RMS nav δp (m) |" if nav else ""))
+    print("|---" * (6 + nav) + "|")
+    for r in cmp.runs:
+        cells = [r.name, r.metrics["status"], *(_fmt(r.metrics[k], k) for k in keys)]
+        if nav:
+            cells.append(_fmt(r.metrics["nav_position_rms"]))
+        print("| " + " | ".join(cells) + " |")
+
+
+def vfo_adr_distance(cmp: Any) -> float:
+    """VFO-ADR's mean true distance over the window."""
+    return float(next(r for r in cmp.runs if r.name == "vfo-adr").metrics["distance_mean"])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--pair", choices=[*PAIRS, "all"], default="all")
+    ap.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="as for vfoadr compare"
+    )
+    ap.add_argument(
+        "--study-draws", type=int, default=0, help="also the first N draws of the pair's study"
+    )
+    args = ap.parse_args()
+    for key in PAIRS if args.pair == "all" else [args.pair]:
+        ideal, real, study = PAIRS[key]
+        got = {}
+        for name in (ideal, real):
+            cmp, wall = run_comparison(name, args.set)
+            print_comparison(name, cmp, wall)
+            got[name] = vfo_adr_distance(cmp)
+        ratio = got[real] / got[ideal]
+        print(
+            f"\nvfo-adr mean true distance: {got[real]:.4g} m ({real}) / {got[ideal]:.4g} m "
+            f"({ideal}) = {ratio:.3g} (target <= 2)"
+        )
+        if args.study_draws > 0:
+            spec = load_comparison(real)
+            assert spec is not None
+            st = load_study(study)
+            t0 = time.perf_counter()
+            sc = compare_study(
+                st,
+                spec[0].controllers,
+                threshold=spec[0].threshold,
+                tuning=spec[0].tuning,
+                draws=args.study_draws,
+            )
+            wall = time.perf_counter() - t0
+            n = len(sc.controllers) * args.study_draws
+            print(
+                f"\n## {real} --study {study} --draws {args.study_draws}: {wall:.1f} s wall, "
+                f"{wall / n:.2f} s per run ({n} runs)\n"
+            )
+            print(sc.markdown(), end="")
+
+
+if __name__ == "__main__":
+    main()
