@@ -16,9 +16,11 @@ controller reads the navigation filter's estimate, SPEC §19.1):
 
 Printed per comparison: the table of every controller (mean true distance over the metric window,
 convergence time, mean ‖Γτ‖, stops, and under a filter the RMS of its position error), the wall
-time of the five runs; per pair the ratio of VFO-ADR's mean true distance under real sensing to its
-ideal-sensing figure (the target of the real-sensing comparisons: at most 2). Every metric is of
-the true state. Wall time is of a shared machine: compare within one run.
+time of the five runs (best of ``--repeat``, and the first call's); per pair the ratio of
+VFO-ADR's mean true distance under real sensing to its ideal-sensing figure (the target of the
+real-sensing comparisons: at most 2). Every metric is of
+the true state. Wall time is of a shared machine: compare within one run. The study's wall time
+includes compiling its batch loop when that is not cached yet.
 """
 
 from __future__ import annotations
@@ -47,23 +49,33 @@ def _fmt(v: Any, key: str = "") -> str:
     return f"{v:.4g}"
 
 
-def run_comparison(name: str, sets: list[str]) -> tuple[Any, float]:
-    """Run a built-in comparison as ``vfoadr compare NAME --set ...`` does; (comparison, wall s)."""
+def run_comparison(name: str, sets: list[str], repeat: int = 2) -> tuple[Any, float, float]:
+    """Run a built-in comparison as ``vfoadr compare NAME --set ...`` does, ``repeat`` times.
+
+    Returns the comparison, the first wall time (compiling the loops when not cached) and the
+    best wall time (compiled).
+    """
     got = load_comparison(name)
     assert got is not None, name
     spec, scen = got
     overrides = dict(spec.set) | parse_overrides(sets)
     built = load_scenario(scen, overrides).build()
-    t0 = time.perf_counter()
-    cmp = compare(built, spec.controllers, threshold=spec.threshold, tuning=spec.tuning)
-    return cmp, time.perf_counter() - t0
+    walls = []
+    for _ in range(max(1, repeat)):
+        t0 = time.perf_counter()
+        cmp = compare(built, spec.controllers, threshold=spec.threshold, tuning=spec.tuning)
+        walls.append(time.perf_counter() - t0)
+    return cmp, walls[0], min(walls)
 
 
-def print_comparison(name: str, cmp: Any, wall: float) -> None:
+def print_comparison(name: str, cmp: Any, first: float, best: float) -> None:
     """One table: controller, status, mean d, t conv, mean ‖Γτ‖, t sat, RMS nav δp."""
     keys = ["distance_mean", "convergence_time", "tau_mean", "saturated_time"]
     nav = cmp.built.navigation is not None
-    print(f"\n## {name}: {sensing_of(cmp.built)}; window {cmp.window}; {wall:.1f} s wall\n")
+    print(
+        f"\n## {name}: {sensing_of(cmp.built)}; window {cmp.window}; five runs {best:.1f} s "
+        f"wall compiled (first call {first:.1f} s)\n"
+    )
     head = "| controller | status | mean d (m) | t conv (s) | mean ‖Γτ‖ | t sat (s) |"
     print(head + (" RMS nav δp (m) |" if nav else ""))
     print("|---" * (6 + nav) + "|")
@@ -85,6 +97,7 @@ def main() -> None:
     ap.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="as for vfoadr compare"
     )
+    ap.add_argument("--repeat", type=int, default=2, help="runs of each comparison (best wall)")
     ap.add_argument(
         "--study-draws", type=int, default=0, help="also the first N draws of the pair's study"
     )
@@ -93,8 +106,8 @@ def main() -> None:
         ideal, real, study = PAIRS[key]
         got = {}
         for name in (ideal, real):
-            cmp, wall = run_comparison(name, args.set)
-            print_comparison(name, cmp, wall)
+            cmp, first, best = run_comparison(name, args.set, args.repeat)
+            print_comparison(name, cmp, first, best)
             got[name] = vfo_adr_distance(cmp)
         ratio = got[real] / got[ideal]
         print(
