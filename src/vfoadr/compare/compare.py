@@ -582,6 +582,8 @@ def study_cases(
     Returns
     -------
     StudyCases
+        The controllers, the runs, one built scenario per run, per controller one case per run,
+        and per run its reference twin.
 
     Raises
     ------
