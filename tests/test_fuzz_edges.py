@@ -60,7 +60,8 @@ VALUE = st.one_of(DOUBLE_TEXT, TEXT, HOSTILE)
 
 OPTIONS = {
     "run": ["--set", "--engine", "-o", "--mcap"],
-    "compare": ["--controllers", "--threshold", "--set", "-o", "--study", "--engine"],
+    "compare": ["--controllers", "--threshold", "--set", "-o", "--study", "--engine",
+                "--draws"],
     "tune": ["--params", "--popsize", "--maxiter", "--budget", "--seed", "--effort-weight",
              "--stop-penalty", "--draws", "--study", "--sensors", "--set", "-o"],
     "node": ["--timeout", "--duration", "--domain", "--pose-topic", "--frames", "--mcap",
