@@ -10,6 +10,7 @@ every controller, run by run, the same drawn scenario and the same navigation.
 import dataclasses
 import tomllib
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -114,8 +115,6 @@ def _probe_pairs(name):
 @pytest.mark.parametrize("name", REAL)
 def test_every_controller_reads_the_filters_estimate_and_no_truth(name, monkeypatch):
     # the true ν the loop hands the sensors replaced by garbage: no command changes, bit for bit
-    from pathlib import Path
-
     monkeypatch.syspath_prepend(str(Path(__file__).resolve().parent.parent / "sensors"))
     built, pairs = _probe_pairs(name)
     assert built.navigation is not None and sensing_of(built) == REAL[name][2]
@@ -173,3 +172,22 @@ def test_the_eta_noise_study_is_refused_for_the_readers_of_nu_before_any_run(tmp
     assert "disturbances.noise" in err[-1] and "mocap-imu" in err[-1]
     assert "ran" not in "\n".join(err)  # refused before the comparison's own runs
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("scenario", "noted"), [("circle-synthetic", True), ("line-synthetic", False)]
+)
+def test_the_cli_says_when_the_study_is_not_the_comparisons_scenario(
+    scenario, noted, tmp_path, capsys
+):
+    # the study runs its own base (line-synthetic): said on a comparison of another scenario
+    out = tmp_path / "o"
+    argv = ["compare", scenario, "--controllers", "vfo-adr", "--set", "simulation.t_final=3"]
+    study = Path(__file__).resolve().parents[2] / "examples" / "small-study.toml"
+    argv += ["--study", str(study), "--draws", "2", "--no-figures", "-o", str(out)]
+    assert main(argv) == 0
+    err = capsys.readouterr().err
+    note = "note: the study runs its own base scenario (line-synthetic; sensors: ideal;"
+    assert (note in err) is noted
+    md = (out / "compare_study.md").read_text("utf-8")
+    assert md.startswith("# small: 2 runs per controller")
