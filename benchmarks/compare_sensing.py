@@ -15,7 +15,8 @@ controller reads the navigation filter's estimate, SPEC §19.1):
   with ``--study-draws N`` the first N draws of ``paper-robustness-mocap-nav``.
 
 Printed per comparison: the table of every controller (mean true distance over the metric window,
-convergence time, mean ‖Γτ‖, stops, and under a filter the RMS of its position error), the wall
+convergence time, the along-track speed ṡ (a small distance at a crawl is no result), mean
+‖Γτ‖, stops, and under a filter the RMS of its position error), the wall
 time of the five runs (best of ``--repeat``, and the first call's); per pair the ratio of
 VFO-ADR's mean true distance under real sensing to its ideal-sensing figure (the target of the
 real-sensing comparisons: at most 2). Every metric is of
@@ -69,16 +70,16 @@ def run_comparison(name: str, sets: list[str], repeat: int = 2) -> tuple[Any, fl
 
 
 def print_comparison(name: str, cmp: Any, first: float, best: float) -> None:
-    """One table: controller, status, mean d, t conv, mean ‖Γτ‖, t sat, RMS nav δp."""
-    keys = ["distance_mean", "convergence_time", "tau_mean", "saturated_time"]
+    """One table: controller, status, mean d, t conv, ṡ, mean ‖Γτ‖, t sat, RMS nav δp."""
+    keys = ["distance_mean", "convergence_time", "along_track_speed", "tau_mean", "saturated_time"]
     nav = cmp.built.navigation is not None
     print(
         f"\n## {name}: {sensing_of(cmp.built)}; window {cmp.window}; five runs {best:.1f} s "
         f"wall compiled (first call {first:.1f} s)\n"
     )
-    head = "| controller | status | mean d (m) | t conv (s) | mean ‖Γτ‖ | t sat (s) |"
+    head = "| controller | status | mean d (m) | t conv (s) | ṡ (m/s) | mean ‖Γτ‖ | t sat (s) |"
     print(head + (" RMS nav δp (m) |" if nav else ""))
-    print("|---" * (6 + nav) + "|")
+    print("|---" * (7 + nav) + "|")
     for r in cmp.runs:
         cells = [r.name, r.metrics["status"], *(_fmt(r.metrics[k], k) for k in keys)]
         if nav:
