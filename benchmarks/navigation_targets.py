@@ -15,8 +15,9 @@ Rows:
 - ``remus-waypoints-nav``: the mean and largest true distance to the route over the last metric
   window (1300, 1400], the last leg;
 - ``paper-helix-mocap`` (``mocap-imu`` and the filter, its recommended controller settings) and
-  the same settings with ideal sensing and no filter: true ‖e_p‖ and ‖Γτ‖ over (90, 100], against
-  Table 2 (0.0083, 0.118) for the latter.
+  the same settings with ideal sensing and no filter: true ‖e_p‖, ‖Γτ‖ and the speed along the
+  path v_path over (90, 100], against the Table-1 run (0.0083, 0.118) and the paper's ‖Γτ‖
+  (0.0906) for the latter.
 
 Timing is wall time on a shared machine: compare the ratios within one run.
 """
@@ -32,7 +33,10 @@ from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario, parse_overrides
 from vfoadr.simulation.path_metrics import common_metrics
 
+#: The Table-1 run with ideal sensing, (90, 100]: ‖e_p‖ (the paper's Table 2 too) and ‖Γτ‖.
 TABLE2 = (0.0083, 0.118)
+#: The paper's own ‖Γτ‖ over (90, 100] (Table 2).
+PAPER_TAU = 0.0906
 
 
 def _run(name: str, sets: list[str] | None = None, repeat: int = 1):  # type: ignore[no-untyped-def]
@@ -89,9 +93,13 @@ def main() -> None:
     ):
         built, br, res, _ = _run("paper-helix-mocap", sets)
         w = br.metrics[0]["window_means"]["(90, 100]"]
-        ratio = f" ({w['e_p'] / TABLE2[0]:.2f}×, {w['tau'] / TABLE2[1]:.2f}× Table 2)"
+        ratio = (
+            f" ({w['e_p'] / TABLE2[0]:.2f}×, {w['tau'] / TABLE2[1]:.2f}× the Table-1 run; "
+            f"{w['tau'] / PAPER_TAU:.2f}× the paper's ‖Γτ‖)"
+        )
         print(
-            f"  {label:30s} ‖e_p‖ {w['e_p']:.4f}, ‖Γτ‖ {w['tau']:.3f}"
+            f"  {label:30s} ‖e_p‖ {w['e_p']:.4f}, ‖Γτ‖ {w['tau']:.3f}, "
+            f"v_path {w['v_path']:.4f} m/s"
             + (ratio if "ideal" in label else "")
             + f", {br.status[0]}"
         )

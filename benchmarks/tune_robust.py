@@ -79,7 +79,8 @@ def main() -> None:
     for label, s in (("before", v["before"]), ("best", v["best"])):
         print(
             f"unseen {label:6s}: J {s.value:.5g}, ‖e_p‖ median {s.e_median:.4g} p95 {s.e_p95:.4g}, "
-            f"‖Γτ‖ median {s.tau_median:.4g} p95 {s.tau_p95:.4g}, stopped {s.stopped}/{s.runs}"
+            f"‖Γτ‖ median {s.tau_median:.4g} p95 {s.tau_p95:.4g}, v_path median "
+            f"{s.v_median:.3g} m/s, stopped {s.stopped}/{s.runs}"
         )
     print(
         f"unseen p95 / tuning p95 of the best: ‖e_p‖ {v['ratio_e_p']:.3g}, "
