@@ -49,13 +49,17 @@ runs = {
 # Truth and the controller's view
 # -------------------------------
 # For each run: the true ‖e_p‖ and the effort ‖Γτ‖ over the paper's last window (90, 100], the
-# ‖e_p‖ the controller computed from what it read over the same window, and the RMS of the
-# position error of what it read against the truth. What to look for: with ideal sensing the
-# view and the truth are the same numbers; with raw frames the effort grows (the observer at
-# ω_o = 80 rad/s differentiates the noise); with the filter the position the controller reads
-# is much closer to the truth than the raw frames.
+# ‖e_p‖ the controller computed from what it read over the same window, the true speed along
+# the path ``v_path`` (m/s), and the RMS of the position error of what it read against the
+# truth. What to look for: with ideal sensing the view and the truth are the same numbers; with
+# raw frames the effort grows (the observer at ω_o = 80 rad/s differentiates the noise) and the
+# command scaling slows the vehicle, so a small ‖e_p‖ there is that of a slow vehicle;
+# ``paper-helix-mocap`` carries settings for its sensing (SPEC §18.8) and runs at full speed.
 
-print(f"{'sensing':<18} {'‖e_p‖ true':>11} {'‖e_p‖ view':>11} {'‖Γτ‖':>9} {'pos. error RMS':>15}")
+print(
+    f"{'sensing':<18} {'‖e_p‖ true':>11} {'‖e_p‖ view':>11} {'‖Γτ‖':>9} {'v_path':>7}"
+    f" {'pos. error RMS':>15}"
+)
 for name, run in runs.items():
     last = list(run.metrics["window_means"])[-1]
     view = run.result.attrs.get("metrics_view", run.metrics)["window_means"][last]
@@ -65,7 +69,10 @@ for name, run in runs.items():
         rms = f"{np.sqrt(np.mean(np.sum(pos_err**2, axis=1))):.2e} m"
     else:
         rms = "0 (exact)"
-    print(f"{name:<18} {true['e_p']:>11.4g} {view['e_p']:>11.4g} {true['tau']:>9.4g} {rms:>15}")
+    print(
+        f"{name:<18} {true['e_p']:>11.4g} {view['e_p']:>11.4g} {true['tau']:>9.4g}"
+        f" {true['v_path']:>7.3g} {rms:>15}"
+    )
 
 # %%
 # The filter's error against the truth, with its own ±3σ (dashed): position, attitude and body
