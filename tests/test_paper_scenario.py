@@ -68,7 +68,8 @@ def test_cli_paper_helix_writes_every_file(cli_paper_helix):
     import pandas as pd
 
     rows = pd.read_csv(out / "metrics.csv")
-    assert len(rows) == 16 and set(rows["window"]) >= {EARLY, LATE}
+    # 2 windows × 8 means (the paper's 7 and v_path) and the 2 sups
+    assert len(rows) == 18 and set(rows["window"]) >= {EARLY, LATE}
 
 
 def test_paper_helix_on_airship_reproduces_the_claims(cli_paper_helix):
@@ -108,7 +109,9 @@ def test_core_matches_the_numpy_oracle_over_the_whole_paper_scenario(synthetic_r
     )
     m, mo = synthetic_runs[0.001].metrics, orc.metrics
     for win in (EARLY, LATE):
-        assert m["window_means"][win] == pytest.approx(mo["window_means"][win], rel=1e-7)
+        # v_path is the loop's, not the controller's (tests/simulation/test_v_path.py)
+        got = {k: v for k, v in m["window_means"][win].items() if k != "v_path"}
+        assert got == pytest.approx(mo["window_means"][win], rel=1e-7)
     assert m["sup"]["e_2pi"] == pytest.approx(mo["sup"]["e_2pi"], rel=1e-7)
     assert m["sup"]["e_p"] == pytest.approx(mo["sup"]["e_p"], rel=1e-7)
     assert (m["freeze_count"], m["freeze_after_t_off"]) == (
@@ -150,7 +153,8 @@ def test_metrics_from_result_equal_accumulated(synthetic_runs):
     )
     again = table2_metrics(short.result, short.built.windows)
     for win, vals in short.metrics["window_means"].items():
-        assert again["window_means"][win] == pytest.approx(vals, rel=1e-12)
+        want = {k: v for k, v in vals.items() if k != "v_path"}  # needs the path: the loop's
+        assert again["window_means"][win] == pytest.approx(want, rel=1e-12)
     assert again["sup"]["e_p"] == pytest.approx(short.metrics["sup"]["e_p"], rel=1e-12)
     assert again["sup"]["e_2pi"] == pytest.approx(short.metrics["sup"]["e_2pi"], rel=1e-12)
     assert run.metrics["window_means"][LATE]["e_p"] > 0

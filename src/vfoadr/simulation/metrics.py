@@ -152,7 +152,8 @@ def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> 
     -------
     dict
         As :func:`vfoadr.core.metrics.decode`: ``window_means``, ``sup``, ``freeze_count`` and
-        ``freeze_after_t_off``.
+        ``freeze_after_t_off``; the window means without ``v_path`` (the speed along the path
+        needs the path, and is in the loop's metrics).
     """
     from ..core import metrics as core
     from ..core.outputs import COMMON
@@ -167,7 +168,11 @@ def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> 
     assert rows.shape[1] == COMMON.size
     for k, t in enumerate(result.t):
         core.add(P, float(t), rows[k], m)
-    return core.decode(m, w)
+    out = core.decode(m, w)
+    # the speed along the path needs the path: the loop's (result.attrs["metrics"]) has it
+    for vals in out["window_means"].values():
+        vals.pop("v_path", None)
+    return out
 
 
 def distance_to_path(result: SimulationResult, path: Any) -> Array:
