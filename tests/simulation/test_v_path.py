@@ -1,4 +1,4 @@
-"""The speed along the path v_path (window means, ``vfoadr.core.metrics.add_speed``).
+"""The speed along the path v_path (``vfoadr.core.metrics.path_speed``, ``add_speed``).
 
 Against closed forms at one sample, and against an independent computation from the logged
 true state of whole runs (the path's own unit tangent, scipy's rotation), with ideal sensing and
@@ -27,7 +27,8 @@ def _one_sample(g, x, sigma=1.0):
     core_metrics.reset(m)
     out = np.zeros(64)
     core_metrics.add(P, 0.5, out, m)
-    core_metrics.add_speed(P, 0.5, np.asarray(g, float), np.asarray(x, float), m)
+    v = core_metrics.path_speed(P, np.asarray(g, float), np.asarray(x, float))
+    core_metrics.add_speed(P, 0.5, v, m)
     return core_metrics.decode(m, windows)["window_means"]["(0, 1]"]["v_path"]
 
 

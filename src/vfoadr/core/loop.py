@@ -34,6 +34,7 @@ from vfoadr.core.measured import REACH as M_REACH
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
 from vfoadr.core.metrics import add_speed as metrics_add_speed
+from vfoadr.core.metrics import path_speed
 from vfoadr.core.metrics import reset as metrics_reset
 from vfoadr.core.nav_none import LOGGED as NAV_LOGGED
 from vfoadr.core.nav_none import STATE as NAV_STATE
@@ -253,8 +254,9 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         metrics_add(Pm, t, out, m_view)
         # the speed along the path: of the true state, at the true position, in both
         # accumulators (the controller has no other view of it)
-        metrics_add_speed(Pm, t, pt if moved else pe, x, m_true)
-        metrics_add_speed(Pm, t, pt if moved else pe, x, m_view)
+        v_path = path_speed(Pm, pt if moved else pe, x)
+        metrics_add_speed(Pm, t, v_path, m_true)
+        metrics_add_speed(Pm, t, v_path, m_view)
         # the plant turns the command into what it applies over the step (a copy for the rigid
         # body; allocation and saturation for an actuated vehicle) and says what it logs
         plant_command(Pp, grid, t, x, out, ua, lg)

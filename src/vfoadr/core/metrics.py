@@ -2,8 +2,9 @@
 
 Window averages are means over the samples with t₁ < t_k <= t₂ of ‖e_p‖, ‖e_o‖, ``|e_φ|``,
 ``|e_θa|``, ``|e_ψa|``, ‖ν_c‖ and ‖u‖ (the applied Γτ), and of the speed along the path
-v_path (:func:`add_speed`; not in the paper: it tells a path followed at speed from a vehicle
-that has nearly stopped, whose path errors are small too); ultimate bounds are the sup over
+v_path (:func:`path_speed`, :func:`add_speed`; not in the paper: it tells a path followed at
+speed from a vehicle that has nearly stopped, whose path errors are small too); ultimate
+bounds are the sup over
 t ∈ [t₁, t₂] of ‖e_2π‖ = ‖[e_p; e_o]‖ and ‖e_p‖; Remark-8 freezes are counted, in all and after
 t_off. The inputs are the common head of the controller's output (:mod:`vfoadr.core.outputs`).
 """
@@ -29,6 +30,7 @@ __all__ = [
     "add_speed",
     "decode",
     "pack",
+    "path_speed",
     "reset",
     "window_label",
 ]
@@ -101,29 +103,36 @@ def add(P, t, out, m):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def add_speed(P, t, g, x, m):  # type: ignore[no-untyped-def]
-    """Account for the speed along the path at time t (call with :func:`add`, which counts).
+def path_speed(P, g, x):  # type: ignore[no-untyped-def]
+    """The speed along the path of the state ``x`` = (η, ν), for :func:`add_speed`.
 
     v_path = σ t̂ᵀ R(Θ) v, t̂ = (∇s₁ × ∇s₂)/‖∇s₁ × ∇s₂‖ the unit tangent of the curve through the
     position (``g[2:5]``, ``g[5:8]``: the gradients there), σ the path's direction of motion,
-    R(Θ) v the velocity over ground of the state ``x`` = (η, ν) (NED). 0 where the gradients are
-    parallel (no tangent).
+    R(Θ) v the velocity over ground (NED). 0 where the gradients are parallel (no tangent).
     """
     w0 = g[3] * g[7] - g[4] * g[6]
     w1 = g[4] * g[5] - g[2] * g[7]
     w2 = g[2] * g[6] - g[3] * g[5]
     wn = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
-    v = 0.0
-    if wn > 0.0:
-        cf, sf = math.cos(x[3]), math.sin(x[3])
-        ct, st = math.cos(x[4]), math.sin(x[4])
-        cp, sp = math.cos(x[5]), math.sin(x[5])
-        u, vv, ww = x[6], x[7], x[8]
-        # R(Θ) ν[0:3], ZYX (SPEC §1)
-        n0 = cp * ct * u + (cp * st * sf - sp * cf) * vv + (cp * st * cf + sp * sf) * ww
-        n1 = sp * ct * u + (sp * st * sf + cp * cf) * vv + (sp * st * cf - cp * sf) * ww
-        n2 = -st * u + ct * sf * vv + ct * cf * ww
-        v = P[R.SIGMA] * (w0 * n0 + w1 * n1 + w2 * n2) / wn
+    if wn == 0.0:
+        return 0.0
+    cf, sf = math.cos(x[3]), math.sin(x[3])
+    ct, st = math.cos(x[4]), math.sin(x[4])
+    cp, sp = math.cos(x[5]), math.sin(x[5])
+    u, vv, ww = x[6], x[7], x[8]
+    # R(Θ) ν[0:3], ZYX (SPEC §1)
+    n0 = cp * ct * u + (cp * st * sf - sp * cf) * vv + (cp * st * cf + sp * sf) * ww
+    n1 = sp * ct * u + (sp * st * sf + cp * cf) * vv + (sp * st * cf - cp * sf) * ww
+    n2 = -st * u + ct * sf * vv + ct * cf * ww
+    return P[R.SIGMA] * (w0 * n0 + w1 * n1 + w2 * n2) / wn
+
+
+@kernel
+def add_speed(P, t, v, m):  # type: ignore[no-untyped-def]
+    """Account for the speed along the path ``v`` (:func:`path_speed`) at time t.
+
+    Call it with :func:`add`, which counts the samples of each window.
+    """
     for wi in range(int(P[R.N_WIN])):
         if P[R.WIN + 2 * wi] < t <= P[R.WIN + 2 * wi + 1]:
             m[A.SPEED + wi] += v
@@ -185,7 +194,7 @@ def window_label(t1: float, t2: float) -> str:
     return f"({t1:g}, {t2:g}]"
 
 
-def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
+def decode(m: NDArray[np.float64], windows: Any, speed: bool = True) -> dict[str, Any]:
     """The accumulator as the metrics dict of ``result.attrs["metrics"]`` (NaN where empty).
 
     Parameters
@@ -194,6 +203,9 @@ def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
         The accumulator of a run: per window 7 sums and a count, 2 sups, 2 freeze counts.
     windows : Windows
         The windows the accumulator was packed with (:func:`pack`).
+    speed : bool
+        Whether the accumulator holds the speed along the path (:func:`add_speed`); False
+        leaves ``v_path`` out of the window means (an accumulator fed without the path).
 
     Returns
     -------
@@ -209,7 +221,8 @@ def decode(m: NDArray[np.float64], windows: Any) -> dict[str, Any]:
         o = A.SUMS + 7 * wi
         vals = m[o : o + 7] / c if c else np.full(7, math.nan)
         row = {k: float(v) for k, v in zip(LABELS, vals, strict=True)}
-        row["v_path"] = float(m[A.SPEED + wi] / c) if c else math.nan
+        if speed:
+            row["v_path"] = float(m[A.SPEED + wi] / c) if c else math.nan
         means[window_label(t1, t2)] = row
     sup = [float(v) if v != -math.inf else math.nan for v in m[A.SUP : A.SUP + 2]]
     return {

@@ -168,11 +168,8 @@ def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> 
     assert rows.shape[1] == COMMON.size
     for k, t in enumerate(result.t):
         core.add(P, float(t), rows[k], m)
-    out = core.decode(m, w)
     # the speed along the path needs the path: the loop's (result.attrs["metrics"]) has it
-    for vals in out["window_means"].values():
-        vals.pop("v_path", None)
-    return out
+    return core.decode(m, w, speed=False)
 
 
 def distance_to_path(result: SimulationResult, path: Any) -> Array:
