@@ -27,6 +27,14 @@ import argparse
 import platform
 import time
 
+#: The 16 settings (and ranges) of benchmarks/robust_mocap_de.py, as ``--params`` of vfoadr tune.
+WIDE = (
+    "omega_o_pos=40:200:log,omega_o_roll=3:40:log,omega_o_pitch_yaw=3:40:log,"
+    "K_pos=1:10:log,K_roll=0.3:5:log,K_pitch_yaw=0.3:5:log,B_hat_roll=0.1:1:log,"
+    "B_hat_pitch_yaw=0.1:1:log,k_p=0.2:2:log,delta_p=0.5:1.2:lin,k_theta=0.5:6:log,"
+    "k_psi=0.3:4:log,delta_o=0:1:lin,scaling.T_f=0.1:2:log,T_eps=0:1:lin,k_phi=1:10:log"
+)
+
 
 def main() -> None:
     """Run the tuning and the validation and print the figures."""
@@ -42,9 +50,22 @@ def main() -> None:
     ap.add_argument("--validate", type=int, default=200, help="unseen (shipped) draws")
     ap.add_argument("--noise-off-weight", type=float, default=0.0)
     ap.add_argument("--t-final", type=float, help="shorten every run (s)")
+    ap.add_argument("--rounds", type=int, default=1, help="halving rounds (SPEC §17.1)")
+    ap.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="as for vfoadr tune"
+    )
+    ap.add_argument(
+        "--params",
+        help="searched parameters as for vfoadr tune --params (default: the tuner's); "
+        "'wide': the 16 settings of benchmarks/robust_mocap_de.py",
+    )
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
-    overrides = {} if args.t_final is None else {"simulation.t_final": args.t_final}
+    from vfoadr.scenarios import parse_overrides
+
+    overrides = parse_overrides(args.set)
+    if args.t_final is not None:
+        overrides["simulation.t_final"] = args.t_final
     sched = halving_schedule(args.candidates, args.eta, args.draws)
     planned = sum(r["runs"] for r in sched)
     print(f"tune_robust: {platform.processor() or platform.machine()}")
@@ -56,8 +77,11 @@ def main() -> None:
         print(f"  rung {r['rung']}: {r['candidates']} × {r['new_draws']} new draws = {r['runs']}")
     print(f"  {planned} runs planned + up to {args.draws - sched[0]['draws']} for the before")
     t0 = time.perf_counter()
+    params = WIDE if args.params == "wide" else args.params
     r = tune(
         args.scenario,
+        params=params,
+        rounds=args.rounds,
         study=args.study,
         overrides=overrides,
         optimizer="halving",
@@ -80,7 +104,8 @@ def main() -> None:
         print(
             f"unseen {label:6s}: J {s.value:.5g}, ‖e_p‖ median {s.e_median:.4g} p95 {s.e_p95:.4g}, "
             f"‖Γτ‖ median {s.tau_median:.4g} p95 {s.tau_p95:.4g}, v_path median "
-            f"{s.v_median:.3g} m/s, stopped {s.stopped}/{s.runs}"
+            f"{s.v_median:.3g} m/s, stopped {s.stopped}/{s.runs}; ideal sensing ‖e_p‖ "
+            f"{s.e_off:.4g}, ‖Γτ‖ {s.tau_off:.4g}"
         )
     print(
         f"unseen p95 / tuning p95 of the best: ‖e_p‖ {v['ratio_e_p']:.3g}, "

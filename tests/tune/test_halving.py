@@ -339,3 +339,122 @@ def test_tune_sets_the_speed_floor_from_the_controllers_desired_speed(monkeypatc
         Objective(min_speed=-1.0)
     with pytest.raises(ParameterError, match="min_speed"):
         Objective(min_speed=math.inf)
+
+
+def _rounds_run(rounds, seed=4):
+    f, calls = _recording(lambda v, d: _bowl(v) * (1.0 + Z[d]))
+    marks = []  # (round, calls so far) after each rung
+    r = tune(
+        "paper-helix",
+        params="k_p,T_eps",
+        objective=f,
+        optimizer="halving",
+        draws=27,
+        candidates=9,
+        eta=3,
+        rounds=rounds,
+        seed=seed,
+        progress=lambda e: marks.append((int(e["round"]), len(calls))),
+    )
+    return r, calls, marks
+
+
+def test_later_rounds_refine_around_the_best_and_keep_its_runs():
+    one, calls1, _ = _rounds_run(1)
+    r, calls, _ = _rounds_run(4)
+    # round 0 is the one-round search itself
+    assert calls[: len(calls1)] == calls1
+    assert [h["best"] for h in r.history[:3]] == [h["best"] for h in one.history]
+    assert [int(h["round"]) for h in r.history] == [0] * 3 + [1] * 3 + [2] * 3 + [3] * 3
+    # no (candidate, draw) is run twice: the elites of a round keep their runs
+    assert max(Counter(calls).values()) == 1
+    assert len(calls) == r.settings["runs_made"] <= r.settings["runs_planned"] + 27
+    assert r.settings["rounds"] == 4
+    # the result is the best of every candidate that ran all draws, by brute force
+    done = Counter(k for k, _ in calls)
+    full = [k for k, n in done.items() if n == 27]
+    brute = {
+        c: float(np.percentile([_bowl({"k_p": a, "T_eps": b}) * (1 + Z[d]) for d in range(27)], 95))
+        for c in full
+        for a, b in [c]
+    }
+    assert _key(r.best_values) == min(brute, key=brute.get)
+    assert r.best.value == pytest.approx(min(brute.values()), rel=1e-12)
+    assert r.best.value < one.best.value  # the bowl's minimum (0.7, 0.4) is found closer
+    # the new candidates of each round are drawn closer and closer to the elites, the
+    # candidates that reached the last rung with a choice (9 draws) in the rounds before
+    shrink = [_shrink(*_rounds_run(4, seed)[1:]) for seed in range(4)]
+    assert max(shrink) < 0.6  # about 1/4; a box that does not shrink gives 1.1 to 1.5 here
+
+
+def _unit(k):
+    # a candidate in the unit square of the search (k_p on [0.2, 10], log; T_eps on [0, 1])
+    return np.array([math.log10(k[0] / 0.2) / math.log10(50.0), k[1]])
+
+
+def _shrink(calls, marks):
+    # median distance (max over the axes) of round 3's new candidates from the nearest elite,
+    # over round 1's: the box halves every round, so about 1/4
+    ends = dict(marks)
+    seen, n, start, med = set(), Counter(), 0, {}
+    for rnd in sorted(ends):
+        block = calls[start : ends[rnd]]
+        if rnd > 0:
+            elites = [k for k, c in n.items() if c >= 9]
+            new = [k for k in dict.fromkeys(k for k, _ in block) if k not in seen]
+            med[rnd] = np.median(
+                [min(np.abs(_unit(a) - _unit(b)).max() for b in elites) for a in new]
+            )
+        for k, _ in block:
+            seen.add(k)
+            n[k] += 1
+        start = ends[rnd]
+    return med[3] / med[1]
+
+
+def test_the_result_is_the_best_round_winner_not_the_last():
+    # a noisy cost (its own value per candidate and draw), so that a later round may end on a
+    # worse winner than an earlier one: the result is the best on all draws of all rounds
+    def cost(v, d):
+        k = _key(v)
+        u = np.random.default_rng([d, *np.frombuffer(np.array(k), np.uint32)]).uniform()
+        return _bowl(v) + 0.5 * u
+
+    last_is_worse = []
+    for seed in range(4):
+        f, calls = _recording(cost)
+        r = tune(
+            "paper-helix",
+            params="k_p,T_eps",
+            objective=f,
+            optimizer="halving",
+            draws=27,
+            candidates=9,
+            rounds=4,
+            seed=seed,
+        )
+        full = list(dict.fromkeys(k for k, d in calls if d == 26))  # the before and winners
+        brute = {
+            c: float(np.percentile([cost({"k_p": c[0], "T_eps": c[1]}, d) for d in range(27)], 95))
+            for c in full
+        }
+        assert _key(r.best_values) == min(brute, key=brute.get)
+        assert r.best.value == pytest.approx(min(brute.values()), rel=1e-12)
+        last_is_worse.append(brute[full[-1]] > min(brute.values()))
+    assert any(last_is_worse)  # the case this test is for did occur
+
+
+@pytest.mark.parametrize(
+    ("kw", "needle"),
+    [
+        ({"rounds": 0}, "rounds"),
+        ({"rounds": True}, "rounds"),
+        ({"rounds": 21}, "rounds"),
+        ({"rounds": 2.0}, "rounds"),
+    ],
+)
+def test_bad_rounds_are_refused(kw, needle):
+    with pytest.raises(ParameterError, match=needle):
+        tune("paper-helix", params="k_p", objective=lambda v, d: 0.0, optimizer="halving", **kw)
+    with pytest.raises(ParameterError, match="only for optimizer halving"):
+        tune("paper-helix", params="k_p", objective=lambda v: 0.0, rounds=2)

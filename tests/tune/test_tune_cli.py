@@ -29,6 +29,9 @@ SHORT = ["--set", "simulation.t_final=5", "--set", "metrics.windows=[[1.0, 5.0]]
         (["--optimizer", "halving", "--budget", "100"], "not used by --optimizer halving"),
         (["--optimizer", "halving", "--popsize", "8"], "not used by --optimizer halving"),
         (["--candidates", "9"], "only for --optimizer halving"),
+        (["--rounds", "2"], "only for --optimizer halving"),
+        (["--optimizer", "halving", "--rounds", "0"], "--rounds"),
+        (["--optimizer", "halving", "--rounds", "21"], "--rounds"),
         (["--study", "paper-robustness", "--validate", "-1"], "--validate"),
         (["--study", "paper-robustness", "--validate", "201"], "has 200 runs"),
         (["--validate", "5"], "needs --study"),
@@ -83,9 +86,10 @@ def test_a_small_halving_tuning_reports_the_unseen_draws(tmp_path, capsys):
     argv += "--study paper-robustness-mocap --optimizer halving --candidates 3 --draws 3".split()
     argv += "--min-draws 1 --validate 2 --noise-off-weight 1 --params k_p --seed 0".split()
     argv += ["--min-speed", "0"]  # 2 s runs: the vehicle is still accelerating
-    rc = main([*argv, "-o", str(out)])
+    rc = main([*argv, "--rounds", "2", "-o", str(out)])
     cap = capsys.readouterr()
     assert "rung 0: 3 candidates × 1 new draws (first 1) = 3 runs" in cap.err
+    assert "then 1 more round(s) around the best" in cap.err and "round 1  rung 2" in cap.err
     assert "re-seeded (1002024)" in cap.err
     assert "unseen p95 / tuning p95 of the best" in cap.out
     assert "noise off (ideal sensing)" in cap.out
@@ -93,4 +97,6 @@ def test_a_small_halving_tuning_reports_the_unseen_draws(tmp_path, capsys):
     doc = json.loads((out / "tune.json").read_text())
     assert doc["validation"]["draws"] == 2 and doc["settings"]["tune_seed"] == 1002024
     assert len(doc["schedule"]) == 2 and "noise_off" in doc
-    assert "## Unseen draws" in (out / "report.md").read_text("utf-8")
+    assert doc["settings"]["rounds"] == 2 and [h["round"] for h in doc["history"]] == [0, 0, 1, 1]
+    report = (out / "report.md").read_text("utf-8")
+    assert "## Unseen draws" in report and "Each of the 2 rounds (their elites keep their runs)" in report

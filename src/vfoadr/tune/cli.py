@@ -31,6 +31,7 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .tuner import (
         HALVING_CANDIDATES,
         HALVING_ETA,
+        MAX_ROUNDS,
         halving_schedule,
         ideal_scenario,
         prepare_runs,
@@ -46,6 +47,7 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         "candidates": (2, 10**4),
         "eta": (2, 100),
         "min_draws": (1, 10**6),
+        "rounds": (1, MAX_ROUNDS),
         "validate": (1, 10**6),
         "tune_seed": (0, 2**63 - 1),
     }
@@ -55,13 +57,14 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if v is not None and not low <= v <= high:
             raise ParameterError(flag, f"must be an integer from {low} to {high}, got {v}")
     halving = args.optimizer == "halving"
-    for name in ("popsize", "maxiter", "budget") if halving else ("candidates", "eta", "min_draws"):
+    mine = ("candidates", "eta", "min_draws", "rounds")
+    for name in ("popsize", "maxiter", "budget") if halving else mine:
         if getattr(args, name) is not None:
             flag = "--" + name.replace("_", "-")
             raise ParameterError(
                 flag,
                 "not used by --optimizer halving (its work is set by --candidates, --eta, "
-                "--min-draws and --draws)"
+                "--min-draws, --rounds and --draws)"
                 if halving
                 else "only for --optimizer halving",
             )
@@ -115,6 +118,7 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             len(runs),
             args.min_draws,
         )
+        rounds = args.rounds or 1
         planned = sum(r["runs"] for r in schedule)
         ideal = schedule[0]["candidates"] if objective.noise_off_weight > 0 else 0
         say(
@@ -122,6 +126,11 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             f"draw(s) of {where}, seed {args.seed}: {planned} runs of {t_run}"
             + (f" + {ideal} noise-off runs" if ideal else "")
             + f" + up to {len(runs) - schedule[0]['draws']} to finish the before on every draw"
+            + (
+                f"; then {rounds - 1} more round(s) around the best, at most as many runs each"
+                if rounds > 1
+                else ""
+            )
         )
         for r in schedule:
             say(
@@ -159,7 +168,8 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     def progress(e: dict[str, float]) -> None:
         if halving:
             say(
-                f"  rung {int(e['generation'])}: {int(e['candidates'])} candidates on "
+                (f"  round {int(e['round'])}" if (args.rounds or 1) > 1 else "")
+                + f"  rung {int(e['generation'])}: {int(e['candidates'])} candidates on "
                 f"{int(e['draws'])} draws: best J = {e['best']:.5g}, median {e['median']:.5g} "
                 f"({int(e['runs'])} runs so far)"
             )
@@ -183,6 +193,7 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         candidates=args.candidates,
         eta=args.eta,
         min_draws=args.min_draws,
+        rounds=args.rounds,
         validate=args.validate,
         tune_seed=tune_seed,
     )
@@ -329,6 +340,12 @@ def add_parser(sub: Any) -> None:
         type=int,
         help="halving: draws of the first rung (default ceil(draws / ETA^k), k = "
         "floor(log_ETA candidates))",
+    )
+    t.add_argument(
+        "--rounds",
+        type=int,
+        help="halving: rounds (default 1); each later one races the last round's best, keeping "
+        "their runs, against new candidates drawn around them in a box halved every round",
     )
     t.add_argument(
         "--validate",

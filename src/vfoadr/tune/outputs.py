@@ -234,6 +234,11 @@ def report_markdown(result: TuneResult) -> str:
             "",
             "## Successive halving schedule",
             "",
+            *(
+                [f"Each of the {int(s['rounds'])} rounds (their elites keep their runs):", ""]
+                if int(s.get("rounds", 1)) > 1
+                else []
+            ),
             "| rung | candidates | draws (first) | new draws | runs |",
             "|---|---|---|---|---|",
         ]
@@ -246,6 +251,8 @@ def report_markdown(result: TuneResult) -> str:
     lines += [f"- {k}: {v}" for k, v in s.items() if k != "objective"]
     step = "rung" if result.schedule else "generation"
     best_col = "best of the rung" if result.schedule else "best so far"
+    rounds = int(s.get("rounds", 1))
+    rnd_col, rnd_sep = ("round | ", "---|") if rounds > 1 else ("", "")
     lines += [
         f"- run_batch calls: {result.batches} (one per {step})",
         f"- time: {result.seconds:.1f} s",
@@ -254,12 +261,13 @@ def report_markdown(result: TuneResult) -> str:
         "",
         "![convergence](convergence.png)",
         "",
-        f"| {step} | evaluations | {best_col} | median of its candidates |",
-        "|---|---|---|---|",
+        f"| {rnd_col}{step} | evaluations | {best_col} | median of its candidates |",
+        f"|{rnd_sep}---|---|---|---|",
     ]
     for h in result.history:
+        rnd = f"{int(h.get('round', 0))} | " if rounds > 1 else ""
         lines.append(
-            f"| {int(h['generation'])} | {int(h['evaluations'])} | {_fmt(h['best'])} "
+            f"| {rnd}{int(h['generation'])} | {int(h['evaluations'])} | {_fmt(h['best'])} "
             f"| {_fmt(h['median'])} |"
         )
     return "\n".join(lines) + "\n"

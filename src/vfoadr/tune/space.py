@@ -4,7 +4,9 @@ A tuned parameter is a name that maps to one or more entries of
 :class:`~vfoadr.core.vfo_adr_params.ControllerParams` (set to the same value):
 
 - the axis groups ``omega_o_pos`` (ω_o[0:3]), ``omega_o_att`` (ω_o[3:6]), ``K_pos``, ``K_att``,
-  ``B_hat_pos``, ``B_hat_att``;
+  ``B_hat_pos``, ``B_hat_att``, and roll apart from pitch and yaw: ``omega_o_roll`` (ω_o[3]),
+  ``omega_o_pitch_yaw`` (ω_o[4:6]), ``K_roll``, ``K_pitch_yaw``, ``B_hat_roll``,
+  ``B_hat_pitch_yaw``;
 - ``delta_p``, ``delta_o``, ``t_switch``, ``time_constant`` (the δ schedule; also written
   ``schedule.delta_p``), ``scaling.T_f``;
 - every other declared scalar field by its name (``k_p``, ``k_phi``, ``T_eps``, ...), a whole
@@ -48,6 +50,13 @@ GROUPS: dict[str, tuple[str, tuple[int, ...]]] = {
     "K_att": ("K", (3, 4, 5)),
     "B_hat_pos": ("B_hat", (0, 1, 2)),
     "B_hat_att": ("B_hat", (3, 4, 5)),
+    # roll apart from pitch and yaw: on a vehicle whose roll is much stiffer or softer
+    "omega_o_roll": ("omega_o", (3,)),
+    "omega_o_pitch_yaw": ("omega_o", (4, 5)),
+    "K_roll": ("K", (3,)),
+    "K_pitch_yaw": ("K", (4, 5)),
+    "B_hat_roll": ("B_hat", (3,)),
+    "B_hat_pitch_yaw": ("B_hat", (4, 5)),
 }
 
 #: Stated default ranges (low, high, log scale) of the default search space and a few others.

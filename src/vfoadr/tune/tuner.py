@@ -53,6 +53,11 @@ TUNE_SEED_OFFSET = 1_000_000
 
 #: Successive halving's defaults: candidates n₀ and the factor η.
 HALVING_CANDIDATES, HALVING_ETA = 27, 3
+#: Iterated halving: the standard deviation of a new candidate around an elite in the second
+#: round, as a fraction of each parameter's range (halved every round after).
+HALVING_SPREAD = 0.2
+#: The most rounds of iterated halving (the spread is then below 1e-6 of a range).
+MAX_ROUNDS = 20
 
 PlainObjective = Callable[..., float]
 
@@ -476,6 +481,7 @@ def tune(
     min_draws: int | None = None,
     validate: int | None = None,
     tune_seed: int | None = None,
+    rounds: int | None = None,
 ) -> TuneResult:
     """Search the controller's gains and filter settings for the best objective.
 
@@ -527,6 +533,10 @@ def tune(
         The master seed of the tuning draws (default: the study's own, or with ``validate``
         the study's + :data:`TUNE_SEED_OFFSET`); with ``validate`` it must differ from the
         study's.
+    rounds : int, optional
+        Halving's rounds (default 1): each round after the first races the best of the last
+        round (keeping their runs) and new candidates drawn around them, in a box that halves
+        every round (SPEC §17.1).
 
     Returns
     -------
@@ -546,12 +556,12 @@ def tune(
     seed = _check_int("seed", seed, 0)
     halving = optimizer == "halving"
     mine = {"popsize": popsize, "maxiter": maxiter, "budget": budget}
-    theirs = {"candidates": candidates, "eta": eta, "min_draws": min_draws}
+    theirs = {"candidates": candidates, "eta": eta, "min_draws": min_draws, "rounds": rounds}
     for name, v in (mine if halving else theirs).items():
         if v is not None:
             why = (
-                "not used by optimizer halving (its work is set by candidates, eta, min_draws "
-                "and draws)"
+                "not used by optimizer halving (its work is set by candidates, eta, min_draws, "
+                "rounds and draws)"
                 if halving
                 else "only for optimizer halving"
             )
@@ -582,6 +592,9 @@ def tune(
     val_runs = _study_runs(sc, spec, validate) if validate else []
     schedule: list[dict[str, int]] = []
     if halving:
+        n_rounds = _check_int("rounds", rounds, 1) if rounds is not None else 1
+        if n_rounds > MAX_ROUNDS:
+            raise ParameterError("rounds", f"must be <= {MAX_ROUNDS}, got {n_rounds}")
         schedule = halving_schedule(
             HALVING_CANDIDATES if candidates is None else candidates,
             HALVING_ETA if eta is None else eta,
@@ -605,7 +618,9 @@ def tune(
     x0 = space.unit_of(base)
     t0 = time.perf_counter()
     if halving:
-        found = _run_halving(ev, space, x0, schedule, seed, plain_fn, before_vals, progress)
+        found = _run_halving(
+            ev, space, x0, schedule, seed, plain_fn, before_vals, progress, n_rounds
+        )
         best_vals, best_score, before_score, history, own = found
     else:
         best_vals, best_score, before_score, history = _run_population(
@@ -629,8 +644,10 @@ def tune(
             candidates=schedule[0]["candidates"],
             eta=HALVING_ETA if eta is None else eta,
             min_draws=schedule[0]["draws"],
+            rounds=n_rounds,
             init="latin hypercube from the seed, member 0 = the scenario's setting",
-            runs_planned=sum(r["runs"] for r in schedule),
+            # at most: a later round's elites keep the runs they have
+            runs_planned=n_rounds * sum(r["runs"] for r in schedule),
         )
     else:
         settings.update(popsize=pop, maxiter=gens)
@@ -771,16 +788,22 @@ def _run_halving(
     plain_fn: PlainObjective | None,
     before_vals: dict[str, float],
     progress: Callable[[dict[str, float]], None] | None,
+    rounds: int = 1,
+    spread: float = HALVING_SPREAD,
 ) -> tuple[dict[str, float], Score, Score, list[dict[str, float]], bool]:
     from scipy.stats import qmc
 
     obj = ev.objective
     n0 = schedule[0]["candidates"]
     bounds = np.array(space.bounds())
-    unit = qmc.LatinHypercube(d=len(bounds), rng=np.random.default_rng(seed)).random(n0)
+    lo, span = bounds[:, 0], bounds[:, 1] - bounds[:, 0]
+    rng = np.random.default_rng(seed)
+    unit = qmc.LatinHypercube(d=len(bounds), rng=rng).random(n0)
     X = qmc.scale(unit, bounds[:, 0], bounds[:, 1])
     X[0] = x0
-    # member 0 is the scenario's own setting, unchanged ({}), and the "before"
+    # every candidate of every round, by index; member 0 is the scenario's own setting,
+    # unchanged ({}), and the "before"
+    xs: list[np.ndarray] = [X[i] for i in range(n0)]
     vals: list[dict[str, float]] = [{}] + [space.values(X[i]) for i in range(1, n0)]
     parts: list[list[RunPart]] = [[] for _ in range(n0)]
     off: list[RunPart | bool] = [False] * n0
@@ -791,50 +814,86 @@ def _run_halving(
             return obj.refused(d)
         return obj.from_parts(parts[i][:d], off[i])
 
-    alive = list(range(n0))
+    def add(x: np.ndarray) -> int:
+        xs.append(x)
+        vals.append(space.values(x))
+        parts.append([])
+        off.append(False)
+        refused.append(False)
+        return len(xs) - 1
+
     history: list[dict[str, float]] = []
-    for r, rung in enumerate(schedule):
-        d = rung["draws"]
-        # the survivors on the new draws (common random numbers: the same draws for all), and
-        # the before on them too once it is out, so that it ends on every tuning draw
-        todo = [i for i in (alive if 0 in alive else [*alive, 0]) if not refused[i]]
-        todo = [i for i in todo if len(parts[i]) < d]
-        with_ideal = r == 0 and ev.ideal is not None
-        reqs = [(vals[i], range(len(parts[i]), d), with_ideal) for i in todo]
-        if plain_fn is not None:
-            for i, (_, idx, _) in zip(todo, reqs, strict=True):
-                v = before_vals if i == 0 else vals[i]
-                parts[i] += [(float(plain_fn(v, k)), 0.0, math.nan) for k in idx]
-                ev.runs_made += len(idx)
-        else:
-            for i, g in zip(todo, ev.parts(reqs), strict=True):
-                if g is None:
-                    refused[i] = True
-                    continue
-                parts[i] += g[0]
-                if with_ideal:
-                    off[i] = g[1]
-        ev.evaluations += len(alive)
-        scores = [score(i, d) for i in alive]
-        J = np.array([s.value for s in scores])
-        order = np.argsort(J, kind="stable")  # ties: the earlier member
-        keep = schedule[r + 1]["candidates"] if r + 1 < len(schedule) else 1
-        entry = {
-            "generation": float(r),
-            "evaluations": float(ev.evaluations),
-            "best": float(J.min()),
-            "min": float(J.min()),
-            "median": float(np.median(J)),
-            "candidates": float(len(alive)),
-            "draws": float(d),
-            "runs": float(ev.runs_made),
-        }
-        history.append(entry)
-        if progress is not None:
-            progress(entry)
-        alive = [alive[int(k)] for k in order[:keep]]
-    win = alive[0]
     total = schedule[-1]["draws"]
+    winners: list[int] = []
+    members = list(range(n0))
+    for rnd in range(rounds):
+        alive = members
+        elites: list[int] = []
+        for r, rung in enumerate(schedule):
+            d = rung["draws"]
+            # the survivors on the new draws (common random numbers: the same draws for all,
+            # and a candidate of an earlier round keeps its runs), and the before on them too
+            # once it is out, so that it ends on every tuning draw
+            todo = [i for i in (alive if 0 in alive else [*alive, 0]) if not refused[i]]
+            no_off = [ev.ideal is not None and off[i] is False for i in range(len(xs))]
+            todo = [i for i in todo if len(parts[i]) < d or no_off[i]]
+            reqs = [(vals[i], range(len(parts[i]), d), no_off[i]) for i in todo]
+            if plain_fn is not None:
+                for i, (_, idx, _) in zip(todo, reqs, strict=True):
+                    v = before_vals if i == 0 else vals[i]
+                    parts[i] += [(float(plain_fn(v, k)), 0.0, math.nan) for k in idx]
+                    ev.runs_made += len(idx)
+            else:
+                for i, g, req in zip(todo, ev.parts(reqs), reqs, strict=True):
+                    if g is None:
+                        refused[i] = True
+                        continue
+                    parts[i] += g[0]
+                    if req[2]:
+                        off[i] = g[1]
+            ev.evaluations += len(alive)
+            scores = [score(i, d) for i in alive]
+            J = np.array([s.value for s in scores])
+            order = np.argsort(J, kind="stable")  # ties: the earlier member
+            keep = schedule[r + 1]["candidates"] if r + 1 < len(schedule) else 1
+            entry = {
+                "generation": float(len(history)),
+                "round": float(rnd),
+                "evaluations": float(ev.evaluations),
+                "best": float(J.min()),
+                "min": float(J.min()),
+                "median": float(np.median(J)),
+                "candidates": float(len(alive)),
+                "draws": float(d),
+                "runs": float(ev.runs_made),
+            }
+            history.append(entry)
+            if progress is not None:
+                progress(entry)
+            ranked = [alive[int(k)] for k in order]
+            if len(ranked) > 1 or not elites:
+                elites = ranked  # the last rung with a choice: the next round's elites
+            alive = ranked[:keep]
+        winners.append(alive[0])
+        if rnd + 1 == rounds:
+            break
+        # the next round: the elites (the round's winner first, then the others of the last
+        # rung with a choice, as ranked there) keep their runs; the rest are new, each drawn
+        # around an elite chosen with weight m - rank (irace's), normal with a standard
+        # deviation of spread / 2^rnd of each parameter's range, clipped to the range
+        elites = [alive[0]] + [i for i in elites if i != alive[0]]
+        elites = elites[: max(1, n0 - 1)]
+        m = len(elites)
+        w = np.arange(m, 0, -1, dtype=float)
+        sd = spread / 2.0**rnd * span
+        new = []
+        for _ in range(n0 - m):
+            e = elites[int(rng.choice(m, p=w / w.sum()))]
+            new.append(add(np.clip(xs[e] + sd * rng.standard_normal(len(lo)), lo, lo + span)))
+        members = elites + new
+    # the best of the rounds' winners, every one scored on all draws (ties: the earlier round)
+    Jw = [score(i, total).value for i in winners]
+    win = winners[int(np.argmin(Jw))]
     best_vals = before_vals if win == 0 else vals[win]
     return best_vals, score(win, total), score(0, total), history, win == 0
 
