@@ -47,8 +47,12 @@ def main() -> None:
     ap.add_argument("--draws", type=int, default=108, help="tuning draws of the last rung")
     ap.add_argument("--candidates", type=int, default=27)
     ap.add_argument("--eta", type=int, default=3)
+    ap.add_argument("--min-draws", type=int, help="draws of the first rung (D₀)")
     ap.add_argument("--validate", type=int, default=200, help="unseen (shipped) draws")
     ap.add_argument("--noise-off-weight", type=float, default=0.0)
+    ap.add_argument(
+        "--min-speed", type=float, help="the speed floor (m/s; default 0.9 u_d, SPEC §17)"
+    )
     ap.add_argument("--t-final", type=float, help="shorten every run (s)")
     ap.add_argument("--rounds", type=int, default=1, help="halving rounds (SPEC §17.1)")
     ap.add_argument(
@@ -66,7 +70,7 @@ def main() -> None:
     overrides = parse_overrides(args.set)
     if args.t_final is not None:
         overrides["simulation.t_final"] = args.t_final
-    sched = halving_schedule(args.candidates, args.eta, args.draws)
+    sched = halving_schedule(args.candidates, args.eta, args.draws, args.min_draws)
     planned = sum(r["runs"] for r in sched)
     print(f"tune_robust: {platform.processor() or platform.machine()}")
     print(
@@ -88,8 +92,9 @@ def main() -> None:
         draws=args.draws,
         candidates=args.candidates,
         eta=args.eta,
+        min_draws=args.min_draws,
         validate=args.validate,
-        objective=Objective(noise_off_weight=args.noise_off_weight),
+        objective=Objective(noise_off_weight=args.noise_off_weight, min_speed=args.min_speed),
         seed=args.seed,
     )
     wall = time.perf_counter() - t0
