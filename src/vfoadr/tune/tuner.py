@@ -12,7 +12,9 @@ whose first member is the scenario's own setting, no polishing and a fixed numbe
 (``tol = 0``), so the work is known before it starts and the same seed gives the same result.
 ``optimizer="cma"`` runs CMA-ES instead (needs ``pip install cma``), and
 ``optimizer="halving"`` successive halving over the draws (:func:`halving_schedule`: many
-candidates on a few draws, the best third on three times as many, ..., the last rung on all).
+candidates on a few draws, the best third on three times as many, ..., the last rung on all),
+with ``rounds`` > 1 iterated: each later round races the last round's elites, which keep their
+runs, against new candidates drawn around them in a box that halves every round.
 
 With ``validate = N`` the tuning draws are drawn from the study re-seeded (the master seed plus
 :data:`TUNE_SEED_OFFSET`, or ``tune_seed``) and the best candidate and the scenario's own setting
@@ -84,7 +86,9 @@ class TuneResult:
         The searched parameters' values in the scenario (a group: the mean of its entries).
     history : list of dict
         Per generation (0: the initial population): ``generation``, ``evaluations`` (so far),
-        ``best`` (so far), ``median`` and ``min`` (of this generation).
+        ``best`` (so far), ``median`` and ``min`` (of this generation); with halving per rung
+        (numbered on across rounds) ``best`` of the rung, and ``candidates``, ``draws``,
+        ``runs`` (so far) and ``round``.
     settings : dict
         Optimizer, seed, popsize, maxiter, the objective's description, runs per candidate.
     seconds : float
