@@ -341,8 +341,8 @@ def test_tune_sets_the_speed_floor_from_the_controllers_desired_speed(monkeypatc
         Objective(min_speed=math.inf)
 
 
-def _rounds_run(rounds, seed=4):
-    f, calls = _recording(lambda v, d: _bowl(v) * (1.0 + Z[d]))
+def _rounds_run(rounds, seed=4, cost=None):
+    f, calls = _recording(cost or (lambda v, d: _bowl(v) * (1.0 + Z[d])))
     marks = []  # (round, calls so far) after each rung
     r = tune(
         "paper-helix",
@@ -422,17 +422,7 @@ def test_the_result_is_the_best_round_winner_not_the_last():
 
     last_is_worse = []
     for seed in range(4):
-        f, calls = _recording(cost)
-        r = tune(
-            "paper-helix",
-            params="k_p,T_eps",
-            objective=f,
-            optimizer="halving",
-            draws=27,
-            candidates=9,
-            rounds=4,
-            seed=seed,
-        )
+        r, calls, _ = _rounds_run(4, seed, cost)
         full = list(dict.fromkeys(k for k, d in calls if d == 26))  # the before and winners
         brute = {
             c: float(np.percentile([cost({"k_p": c[0], "T_eps": c[1]}, d) for d in range(27)], 95))

@@ -99,4 +99,5 @@ def test_a_small_halving_tuning_reports_the_unseen_draws(tmp_path, capsys):
     assert len(doc["schedule"]) == 2 and "noise_off" in doc
     assert doc["settings"]["rounds"] == 2 and [h["round"] for h in doc["history"]] == [0, 0, 1, 1]
     report = (out / "report.md").read_text("utf-8")
-    assert "## Unseen draws" in report and "Each of the 2 rounds (their elites keep their runs)" in report
+    assert "## Unseen draws" in report
+    assert "Each of the 2 rounds (their elites keep their runs)" in report
