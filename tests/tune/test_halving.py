@@ -448,3 +448,22 @@ def test_bad_rounds_are_refused(kw, needle):
         tune("paper-helix", params="k_p", objective=lambda v, d: 0.0, optimizer="halving", **kw)
     with pytest.raises(ParameterError, match="only for optimizer halving"):
         tune("paper-helix", params="k_p", objective=lambda v: 0.0, rounds=2)
+
+
+def test_a_one_rung_schedule_keeps_a_third_as_elites():
+    # D₀ = D: the one rung ranks all n₀ = 9; the next rounds keep the best 9 // 3 = 3 and
+    # draw 6 new candidates each (not 1)
+    f, calls = _recording(lambda v, d: _bowl(v) + Z[d])
+    tune(
+        "paper-helix",
+        params="k_p,T_eps",
+        objective=f,
+        optimizer="halving",
+        draws=3,
+        candidates=9,
+        min_draws=3,
+        rounds=3,
+        seed=2,
+    )
+    assert len({k for k, _ in calls}) == 9 + 2 * 6
+    assert max(Counter(calls).values()) == 1

@@ -623,7 +623,16 @@ def tune(
     t0 = time.perf_counter()
     if halving:
         found = _run_halving(
-            ev, space, x0, schedule, seed, plain_fn, before_vals, progress, n_rounds
+            ev,
+            space,
+            x0,
+            schedule,
+            seed,
+            plain_fn,
+            before_vals,
+            progress,
+            n_rounds,
+            HALVING_ETA if eta is None else eta,
         )
         best_vals, best_score, before_score, history, own = found
     else:
@@ -793,6 +802,7 @@ def _run_halving(
     before_vals: dict[str, float],
     progress: Callable[[dict[str, float]], None] | None,
     rounds: int = 1,
+    eta: int = HALVING_ETA,
     spread: float = HALVING_SPREAD,
 ) -> tuple[dict[str, float], Score, Score, list[dict[str, float]], bool]:
     from scipy.stats import qmc
@@ -882,11 +892,11 @@ def _run_halving(
         if rnd + 1 == rounds:
             break
         # the next round: the elites (the round's winner first, then the others of the last
-        # rung with a choice, as ranked there) keep their runs; the rest are new, each drawn
+        # rung with a choice, as ranked there, at most n₀ // η) keep their runs; the rest are new, each drawn
         # around an elite chosen with weight m - rank (irace's), normal with a standard
         # deviation of spread / 2^rnd of each parameter's range, clipped to the range
         elites = [alive[0]] + [i for i in elites if i != alive[0]]
-        elites = elites[: max(1, n0 - 1)]
+        elites = elites[: max(1, n0 // eta)]  # a one-rung schedule ranks all n₀
         m = len(elites)
         w = np.arange(m, 0, -1, dtype=float)
         sd = spread / 2.0**rnd * span
