@@ -892,9 +892,9 @@ def _run_halving(
         if rnd + 1 == rounds:
             break
         # the next round: the elites (the round's winner first, then the others of the last
-        # rung with a choice, as ranked there, at most n₀ // η) keep their runs; the rest are new, each drawn
-        # around an elite chosen with weight m - rank (irace's), normal with a standard
-        # deviation of spread / 2^rnd of each parameter's range, clipped to the range
+        # rung with a choice, as ranked there, at most n₀ // η) keep their runs; the rest are
+        # new, each drawn around an elite chosen with weight m - rank (irace's), normal with a
+        # standard deviation of spread / 2^rnd of each parameter's range, clipped to the range
         elites = [alive[0]] + [i for i in elites if i != alive[0]]
         elites = elites[: max(1, n0 // eta)]  # a one-rung schedule ranks all n₀
         m = len(elites)
