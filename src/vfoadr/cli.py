@@ -24,7 +24,8 @@ __all__ = ["EXIT_CODES", "format_metrics_table", "main"]
 EXIT_CODES = {
     0: "success",
     1: "the work ran but did not succeed: a run stopped early (pitch singularity, divergence), "
-    "a path failed its check, or no run of a study completed",
+    "a run lost its path or crawled (its outputs are written and say so), a path failed its "
+    "check, or no run of a study completed",
     2: "bad input: one line on stderr names the field or argument, what was wrong and what is "
     "allowed; nothing is written",
     70: "internal error (a bug): one line names a report file holding the traceback and the "
@@ -218,6 +219,9 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             say(f"wrote {write_run_mcap(run, args.rosbag, bag=True)}/")
     if run.error is not None:
         print(f"vfoadr: run stopped: {run.error}", file=err)
+        return 1
+    if run.lost:
+        print(f"vfoadr: run failed: {run.lost}", file=err)
         return 1
     return 0
 

@@ -17,9 +17,11 @@ from typing import Any
 
 import numpy as np
 
+from ..core.status import LOST_CAUSES
 from ..engine import check_velocity_source, run_case
 from ..errors import ParameterError, SimulationError
 from ..progress import ProgressMeter
+from ..simulation.path_metrics import nav_cross_error
 from .baselines import get_baseline, parse_controllers
 
 __all__ = [
@@ -40,7 +42,11 @@ __all__ = [
 #: Columns of :meth:`Comparison.table`: name → (label, unit, description).
 COLUMNS: dict[str, tuple[str, str, str]] = {
     "controller": ("controller", "", "controller name"),
-    "status": ("status", "", "ok, or when and why the run stopped"),
+    "status": (
+        "status",
+        "",
+        "ok, or when and why the run stopped, lost its path or crawled (SPEC §6.2)",
+    ),
     "distance_mean": ("mean d", "m", "mean distance to the path over the window"),
     "distance_rms": ("RMS d", "m", "RMS distance to the path over the window"),
     "distance_max": ("max d", "m", "largest distance to the path over the window"),
@@ -58,6 +64,13 @@ NAV_COLUMNS: dict[str, tuple[str, str, str]] = {
         "m",
         "RMS of the position the controller read minus the true one (logged nav_error) over "
         "the window: the navigation's error floor",
+    ),
+    "nav_cross_mean": (
+        "nav δp⊥",
+        "m",
+        "mean over the window of the part of that error across the path (at the true "
+        "position's foot point): what a controller that held its estimate on the path would "
+        "be off it",
     ),
 }
 
@@ -335,11 +348,12 @@ def compare(
         m = {
             **_metrics(result, twin, window, threshold),
             "controller": b.name,
-            "status": "ok" if error is None else _short_status(error),
+            "status": _run_status(result, error),
             "e_p_mean": _paper_e_p(result, window),
         }
         if built.navigation is not None:
             m["nav_position_rms"] = _nav_position_rms(result, window)
+            m["nav_cross_mean"] = nav_cross_error(result, twin, window)
         cmp.runs.append(ControllerRun(b.name, result, m, error))
     return cmp
 
@@ -427,6 +441,20 @@ def _short_status(error: SimulationError) -> str:
     return f"stopped at {error.time:.4g} s ({error.cause})"
 
 
+def _run_status(result: Any, error: SimulationError | None) -> str:
+    # ok; a stop; or a run that went on to its end having lost its path or crawled
+    if error is not None:
+        return _short_status(error)
+    if result.attrs.get("status") == "lost":
+        return f"{result.attrs['lost_reason']} at {float(result.attrs['lost_time']):.4g} s"
+    return "ok"
+
+
+def _is_lost(status: Any) -> Any:
+    # the status cells of the runs that lost their path or crawled
+    return status.astype(str).str.startswith(LOST_CAUSES)
+
+
 def _paper_e_p(result: Any, window: tuple[float, float]) -> float:
     # the core's own window mean of ‖e_p‖ (every sample, not the decimated log)
     from ..core.metrics import window_label
@@ -455,14 +483,14 @@ class StudyComparison:
     rows: Any
 
     def summary(self) -> Any:
-        """Per controller: runs, stopped runs, median and 95th percentile of the window's mean
-        distance, median mean ‖Γτ‖, median convergence time.
+        """Per controller: runs, stopped runs, runs that lost their path, median and 95th
+        percentile of the window's mean distance, median mean ‖Γτ‖, median convergence time.
 
         Returns
         -------
         pandas.DataFrame
-            One row per controller: ``controller``, ``runs``, ``stopped``,
-            ``dist_mean_median`` and ``dist_mean_p95`` (m), ``tau_mean_median`` (N, N m) and
+            One row per controller: ``controller``, ``runs``, ``stopped``, ``lost`` (lost the
+            path or crawled, SPEC §6.2; not in the statistics), ``dist_mean_median`` and ``dist_mean_p95`` (m), ``tau_mean_median`` (N, N m) and
             ``t_conv_median`` (s), the statistics over the runs that completed (NaN when none
             did).
         """
@@ -477,7 +505,8 @@ class StudyComparison:
                 {
                     "controller": name,
                     "runs": len(g),
-                    "stopped": int((g["status"] != "ok").sum()),
+                    "stopped": int(((g["status"] != "ok") & ~_is_lost(g["status"])).sum()),
+                    "lost": int(_is_lost(g["status"]).sum()),
                     "dist_mean_median": float(d.median()) if len(d) else math.nan,
                     "dist_mean_p95": float(d.quantile(0.95)) if len(d) else math.nan,
                     "tau_mean_median": float(ok["tau_mean"].astype(float).median())
@@ -503,6 +532,7 @@ class StudyComparison:
             "controller",
             "runs",
             "stopped",
+            "lost",
             "median d (m)",
             "p95 d (m)",
             "median ‖Γτ‖",
@@ -510,7 +540,7 @@ class StudyComparison:
         ]
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for _, r in s.iterrows():
-            cells = [r["controller"], str(r["runs"]), str(r["stopped"])]
+            cells = [r["controller"], str(r["runs"]), str(r["stopped"]), str(r["lost"])]
             cells += [
                 _cell(r[k])
                 for k in ("dist_mean_median", "dist_mean_p95", "tau_mean_median", "t_conv_median")
@@ -689,18 +719,22 @@ def compare_study(
             window = _window(b)
             m = _metrics(res, twin, window, threshold)
             status = "ok" if br.status[k] == "completed" else f"{br.status[k]}: {br.reasons[k]}"
-            rows.append(
-                {
-                    "run": r.index,
-                    **m,
-                    "controller": name,
-                    "status": status,
-                    "e_p_mean": _paper_e_p(res, window),
-                }
-            )
+            if br.status[k] in LOST_CAUSES:
+                status = _run_status(res, None)
+            row = {
+                "run": r.index,
+                **m,
+                "controller": name,
+                "status": status,
+                "e_p_mean": _paper_e_p(res, window),
+            }
+            if b.navigation is not None:
+                row["nav_position_rms"] = _nav_position_rms(res, window)
+                row["nav_cross_mean"] = nav_cross_error(res, twin, window)
+            rows.append(row)
         if progress is not None:
             progress.close()
-    cols = ["run", *COLUMNS]
+    cols = ["run", *COLUMNS, *(c for c in NAV_COLUMNS if rows and c in rows[0])]
     return StudyComparison(study.study.name, cases.names, pd.DataFrame(rows)[cols])
 
 

@@ -34,8 +34,10 @@ from vfoadr.core.measured import REACH as M_REACH
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
 from vfoadr.core.metrics import add_speed as metrics_add_speed
+from vfoadr.core.metrics import arrived as metrics_arrived
 from vfoadr.core.metrics import path_speed
 from vfoadr.core.metrics import reset as metrics_reset
+from vfoadr.core.metrics import watch as metrics_watch
 from vfoadr.core.nav_none import LOGGED as NAV_LOGGED
 from vfoadr.core.nav_none import STATE as NAV_STATE
 from vfoadr.core.nav_none import init as nav_init
@@ -257,6 +259,10 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         v_path = path_speed(Pm, pt if moved else pe, x)
         metrics_add_speed(Pm, t, v_path, m_true)
         metrics_add_speed(Pm, t, v_path, m_view)
+        # has the run lost its path, or is it crawling? (of the true state; SPEC §6.2)
+        metrics_watch(Pm, t, tout, v_path, m_true)
+        # a mission with an end is over once the true position passes its goal
+        done = metrics_arrived(Pm, t, x, m_true)
         # the plant turns the command into what it applies over the step (a copy for the rigid
         # body; allocation and saturation for an actuated vehicle) and says what it logs
         plant_command(Pp, grid, t, x, out, ua, lg)
@@ -265,7 +271,7 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         for i in range(6):
             eta[M_DELIVERED + 1 + i] = out[i] if PLANT_DELIVERED < 0 else lg[PLANT_DELIVERED + i]
         eta[M_DELIVERED] = 1.0
-        if want_log and (k % decimation == 0 or k == n) and rows < log.shape[0]:
+        if want_log and (k % decimation == 0 or k == n or done) and rows < log.shape[0]:
             for i in range(12):
                 log[rows, i] = x[i]
             for i in range(CTRL_LOGGED):
@@ -293,6 +299,9 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
                 log[rows, c0 + 18] = (dw + math.pi) % (2.0 * math.pi) - math.pi
             log[rows, c0 + N_VIEW] = t
             rows += 1
+        if done:
+            t_stop = t
+            break
         if k == n:
             break
         env_hook(Pp, t, x)

@@ -28,10 +28,12 @@ __all__ = [
     "ROW",
     "add",
     "add_speed",
+    "arrived",
     "decode",
     "pack",
     "path_speed",
     "reset",
+    "watch",
     "window_label",
 ]
 
@@ -43,9 +45,30 @@ MAX_WINDOWS = 4
 
 ROW = Layout(
     "Metrics",
-    [("N_WIN", 1), ("WIN", 2 * MAX_WINDOWS), ("SUP", 2), ("T_OFF", 1), ("SIGMA", 1)],
+    [
+        ("N_WIN", 1),
+        ("WIN", 2 * MAX_WINDOWS),
+        ("SUP", 2),
+        ("T_OFF", 1),
+        ("SIGMA", 1),
+        # the path watch (:func:`watch`, SPEC §6.2): settling time, lost distance and time,
+        # crawl speed and time (a distance or a time <= 0: that check is off)
+        ("SETTLE", 1),
+        ("LOST_D", 1),
+        ("LOST_T", 1),
+        ("CRAWL_V", 1),
+        ("CRAWL_T", 1),
+        # the end of a mission (:func:`arrived`): on (1) or off (0), the goal, the direction of
+        # the last leg (a unit vector)
+        ("END", 1),
+        ("END_P", 3),
+        ("END_D", 3),
+    ],
 )
-#: Accumulator: 7 sums and a count per window, 2 sups, 2 freeze counts, the sums of v_path.
+#: Accumulator: 7 sums and a count per window, 2 sups, 2 freeze counts, the sums of v_path,
+#: then the path watch's state: since when ‖e_p‖ is above the lost distance, when the path was
+#: lost and ‖e_p‖ then, the current crawl block's start, speed sum and count, when the run was
+#: found crawling and the block's mean speed then, when it arrived (-1: not, or not yet).
 ACC = Layout(
     "MetricsAcc",
     [
@@ -54,6 +77,15 @@ ACC = Layout(
         ("SUP", 2),
         ("FREEZES", 2),
         ("SPEED", MAX_WINDOWS),
+        ("LOST_SINCE", 1),
+        ("LOST_AT", 1),
+        ("LOST_VAL", 1),
+        ("CRAWL_T0", 1),
+        ("CRAWL_SUM", 1),
+        ("CRAWL_N", 1),
+        ("CRAWL_AT", 1),
+        ("CRAWL_VAL", 1),
+        ("ARRIVED_AT", 1),
     ],
 )
 R = ROW.at
@@ -68,6 +100,11 @@ def reset(m):  # type: ignore[no-untyped-def]
         m[i] = 0.0
     m[A.SUP] = -math.inf
     m[A.SUP + 1] = -math.inf
+    m[A.LOST_SINCE] = -1.0
+    m[A.LOST_AT] = -1.0
+    m[A.CRAWL_T0] = -1.0
+    m[A.CRAWL_AT] = -1.0
+    m[A.ARRIVED_AT] = -1.0
 
 
 @kernel
@@ -138,7 +175,64 @@ def add_speed(P, t, v, m):  # type: ignore[no-untyped-def]
             m[A.SPEED + wi] += v
 
 
-def pack(windows: Any, t_off: float, sigma: float = 1.0) -> NDArray[np.float64]:
+@kernel
+def watch(P, t, out, v, m):  # type: ignore[no-untyped-def]
+    """The path watch at time t: has the run lost its path, or is it crawling? (SPEC §6.2).
+
+    After the settling time ``P[SETTLE]`` (t > settle): the path is lost when the true ‖e_p‖
+    (``out``, COMMON head) stays above ``LOST_D`` for ``LOST_T`` seconds without a break; the
+    run crawls when the mean speed along the path ``v`` over a block of ``CRAWL_T`` seconds
+    (consecutive blocks from the settling time) is below ``CRAWL_V``. Each records the first
+    time it happened and the value then, in ``m``; neither changes the run.
+    """
+    if not t > P[R.SETTLE]:
+        return
+    if P[R.LOST_D] > 0.0 and m[A.LOST_AT] < 0.0:
+        ep = math.sqrt(out[C.E_P] * out[C.E_P] + out[C.E_P + 1] * out[C.E_P + 1])
+        if ep > P[R.LOST_D]:
+            if m[A.LOST_SINCE] < 0.0:
+                m[A.LOST_SINCE] = t
+            if t - m[A.LOST_SINCE] >= P[R.LOST_T]:
+                m[A.LOST_AT] = t
+                m[A.LOST_VAL] = ep
+        else:
+            m[A.LOST_SINCE] = -1.0
+    if P[R.CRAWL_T] > 0.0 and m[A.CRAWL_AT] < 0.0:
+        if m[A.CRAWL_T0] < 0.0:
+            m[A.CRAWL_T0] = t
+        m[A.CRAWL_SUM] += v
+        m[A.CRAWL_N] += 1.0
+        if t - m[A.CRAWL_T0] >= P[R.CRAWL_T]:
+            mean = m[A.CRAWL_SUM] / m[A.CRAWL_N]
+            if mean < P[R.CRAWL_V]:
+                m[A.CRAWL_AT] = t
+                m[A.CRAWL_VAL] = mean
+            m[A.CRAWL_T0] = t
+            m[A.CRAWL_SUM] = 0.0
+            m[A.CRAWL_N] = 0.0
+
+
+@kernel
+def arrived(P, t, x, m):  # type: ignore[no-untyped-def]
+    """Whether a mission with an end (``P[END]``) is over at time t: the true position ``x``
+    has passed the plane through the goal normal to the last leg, (p − p_end)·d ≥ 0.
+
+    The first such time is recorded in ``m``; the loop ends the run there.
+    """
+    if P[R.END] == 0.0:
+        return False
+    s = 0.0
+    for i in range(3):
+        s += (x[i] - P[R.END_P + i]) * P[R.END_D + i]
+    if s >= 0.0:
+        m[A.ARRIVED_AT] = t
+        return True
+    return False
+
+
+def pack(
+    windows: Any, t_off: float, sigma: float = 1.0, watch: Any = None, end: Any = None
+) -> NDArray[np.float64]:
     """The metrics row of the averaging windows, the sup window and the freeze-count time.
 
     Parameters
@@ -149,11 +243,19 @@ def pack(windows: Any, t_off: float, sigma: float = 1.0) -> NDArray[np.float64]:
         Freezes are counted separately after this time (s).
     sigma : float
         The path's direction of motion (±1): the sign of the speed along the path.
+    watch : PathWatch, optional
+        The lost-path and crawl criteria (:class:`vfoadr.simulation.metrics.PathWatch`:
+        ``settle``, ``lost_distance``, ``lost_time``, ``crawl_speed``, ``crawl_time``); None:
+        nothing is watched.
+    end : (array_like, array_like), optional
+        The goal of a mission and the direction of its last leg (a path's ``end``); None: the
+        run goes to its horizon.
 
     Returns
     -------
     ndarray, shape (ROW.size,)
-        The window count, the windows' bounds, the sup window, ``t_off`` and ``sigma``.
+        The window count, the windows' bounds, the sup window, ``t_off``, ``sigma``, the watch
+        and the end.
 
     Raises
     ------
@@ -175,6 +277,22 @@ def pack(windows: Any, t_off: float, sigma: float = 1.0) -> NDArray[np.float64]:
     ROW.put(P, "SUP", windows.sup)
     P[R.T_OFF] = t_off
     P[R.SIGMA] = sigma
+    if watch is not None:
+        P[R.SETTLE] = watch.settle
+        P[R.LOST_D] = watch.lost_distance
+        P[R.LOST_T] = watch.lost_time
+        P[R.CRAWL_V] = watch.crawl_speed
+        P[R.CRAWL_T] = watch.crawl_time
+    if end is not None:
+        goal, d = (np.asarray(v, dtype=float).reshape(3) for v in end)
+        n = float(np.linalg.norm(d))
+        if not (np.all(np.isfinite(goal)) and math.isfinite(n) and n > 0.0):
+            from ..errors import ParameterError
+
+            raise ParameterError("path.end", "needs a finite goal and a non-zero direction")
+        P[R.END] = 1.0
+        ROW.put(P, "END_P", goal)
+        ROW.put(P, "END_D", d / n)
     return P
 
 
@@ -194,7 +312,9 @@ def window_label(t1: float, t2: float) -> str:
     return f"({t1:g}, {t2:g}]"
 
 
-def decode(m: NDArray[np.float64], windows: Any, speed: bool = True) -> dict[str, Any]:
+def decode(
+    m: NDArray[np.float64], windows: Any, speed: bool = True, watch: bool = True
+) -> dict[str, Any]:
     """The accumulator as the metrics dict of ``result.attrs["metrics"]`` (NaN where empty).
 
     Parameters
@@ -206,14 +326,21 @@ def decode(m: NDArray[np.float64], windows: Any, speed: bool = True) -> dict[str
     speed : bool
         Whether the accumulator holds the speed along the path (:func:`add_speed`); False
         leaves ``v_path`` out of the window means (an accumulator fed without the path).
+    watch : bool
+        Whether the accumulator holds the path watch (:func:`watch`, :func:`arrived`); False
+        leaves ``watch`` out (an accumulator fed from a log).
 
     Returns
     -------
     dict
         ``window_means`` (per window label, the mean of each of :data:`LABELS` and of
         ``v_path``, the speed along the path, m/s), ``sup``
-        (``e_2pi``, ``e_p`` and its ``window`` label), ``freeze_count`` and
-        ``freeze_after_t_off``.
+        (``e_2pi``, ``e_p`` and its ``window`` label), ``freeze_count``,
+        ``freeze_after_t_off`` and, with ``watch``, ``watch``: ``lost_time`` and ``lost_e_p``
+        (when the path was lost and the true ‖e_p‖ then), ``crawl_time`` and ``crawl_v_path``
+        (when the run was found crawling and its block's mean speed along the path),
+        ``arrived_time`` (when a mission with an end reached it), each None where it did not
+        happen.
     """
     means = {}
     for wi, (t1, t2) in enumerate(windows.averages):
@@ -225,7 +352,7 @@ def decode(m: NDArray[np.float64], windows: Any, speed: bool = True) -> dict[str
             row["v_path"] = float(m[A.SPEED + wi] / c) if c else math.nan
         means[window_label(t1, t2)] = row
     sup = [float(v) if v != -math.inf else math.nan for v in m[A.SUP : A.SUP + 2]]
-    return {
+    out: dict[str, Any] = {
         "window_means": means,
         "sup": {
             "e_2pi": sup[0],
@@ -235,3 +362,17 @@ def decode(m: NDArray[np.float64], windows: Any, speed: bool = True) -> dict[str
         "freeze_count": int(m[A.FREEZES]),
         "freeze_after_t_off": int(m[A.FREEZES + 1]),
     }
+    if watch:
+        out["watch"] = {
+            "lost_time": _when(m[A.LOST_AT]),
+            "lost_e_p": float(m[A.LOST_VAL]) if m[A.LOST_AT] >= 0.0 else None,
+            "crawl_time": _when(m[A.CRAWL_AT]),
+            "crawl_v_path": float(m[A.CRAWL_VAL]) if m[A.CRAWL_AT] >= 0.0 else None,
+            "arrived_time": _when(m[A.ARRIVED_AT]),
+        }
+    return out
+
+
+def _when(v: float) -> float | None:
+    # the accumulator's -1 for "never"
+    return float(v) if v >= 0.0 else None

@@ -13,6 +13,9 @@ from ._jit import kernel
 
 __all__ = [
     "COS_THETA_MIN",
+    "LOST_CAUSES",
+    "LOST_CRAWL",
+    "LOST_PATH",
     "STATUS_CONTROLLER",
     "STATUS_NAMES",
     "STATUS_NONFINITE",
@@ -21,6 +24,8 @@ __all__ = [
     "output_status",
     "state_status",
     "stop_message",
+    "watch_cause",
+    "watch_message",
 ]
 
 #: The run stops when ``|cos θ|`` falls below this (SPEC §1, Remark 1 of the paper).
@@ -38,6 +43,72 @@ STATUS_NAMES = {
     STATUS_NONFINITE: "non-finite",
     STATUS_CONTROLLER: "controller-non-finite",
 }
+
+
+#: A run that reached its horizon but lost its path (SPEC §6.2): its status is ``"lost"`` and
+#: its cause one of these, distinct from ``"completed"`` and from a stop.
+LOST_PATH = "lost-path"
+LOST_CRAWL = "crawl"
+LOST_CAUSES = (LOST_PATH, LOST_CRAWL)
+
+
+def watch_cause(watch: dict | None) -> tuple[str, float, float] | None:
+    """Why a run that ran to its end failed, from its metrics' ``watch`` entry.
+
+    Parameters
+    ----------
+    watch : dict or None
+        ``metrics["watch"]`` (:func:`vfoadr.core.metrics.decode`).
+
+    Returns
+    -------
+    (cause, time, value) or None
+        :data:`LOST_PATH` with the time and the true ‖e_p‖ then, or :data:`LOST_CRAWL` with the
+        time and the block's mean speed along the path, whichever happened first; None when
+        neither did.
+    """
+    if not watch:
+        return None
+    found = []
+    if watch.get("lost_time") is not None:
+        found.append((float(watch["lost_time"]), LOST_PATH, float(watch["lost_e_p"])))
+    if watch.get("crawl_time") is not None:
+        found.append((float(watch["crawl_time"]), LOST_CRAWL, float(watch["crawl_v_path"])))
+    if not found:
+        return None
+    t, cause, value = min(found)
+    return cause, t, value
+
+
+def watch_message(cause: str, t: float, value: float, watch: object = None) -> str:
+    """The one-line reason of a run that lost its path or crawled.
+
+    Parameters
+    ----------
+    cause : str
+        :data:`LOST_PATH` or :data:`LOST_CRAWL`.
+    t : float
+        When it was found (s).
+    value : float
+        The true ‖e_p‖ then (lost path), or the block's mean speed along the path (crawl).
+    watch : PathWatch, optional
+        The criteria, for the thresholds in the message.
+
+    Returns
+    -------
+    str
+    """
+    if cause == LOST_PATH:
+        lim = ""
+        if watch is not None:
+            d, dt = getattr(watch, "lost_distance"), getattr(watch, "lost_time")
+            lim = f" above {d:g} for {dt:g} s"
+        return f"lost the path at t = {t:.2f} s: true ‖e_p‖ {value:.3g}{lim}"
+    lim = ""
+    if watch is not None:
+        v, dt = getattr(watch, "crawl_speed"), getattr(watch, "crawl_time")
+        lim = f" below {v:.3g} m/s (half the desired speed) over {dt:g} s"
+    return f"crawling at t = {t:.2f} s: mean speed along the path {value:.3g} m/s{lim}"
 
 
 @kernel

@@ -20,7 +20,14 @@ from numpy.typing import ArrayLike, NDArray
 from ..core import metrics as core_metrics
 from ..core import nav_none, rigid_body, sensor, vfo_adr
 from ..core.sensor_suite_params import SensorSuite
-from ..core.status import STATUS_NAMES, STATUS_OK, STATUS_SINGULAR, stop_message
+from ..core.status import (
+    STATUS_NAMES,
+    STATUS_OK,
+    STATUS_SINGULAR,
+    stop_message,
+    watch_cause,
+    watch_message,
+)
 from ..environment import (
     ConstantCurrent,
     ConstantWrench,
@@ -31,7 +38,7 @@ from ..errors import DivergenceError, ParameterError, SingularityError
 from ..measurement import MeasurementNoise
 from ..progress import NoProgress, ProgressMeter
 from ..simulation.integrators import _check_common, check_decimation
-from ..simulation.metrics import Windows
+from ..simulation.metrics import PathWatch, Windows
 from ..simulation.results import SimulationResult
 from ._codegen import CompiledLoop, compile_path, python_loop, warm_up
 from ._components import DEFAULT, Components
@@ -95,6 +102,10 @@ class Case:
         :class:`~vfoadr.core.nav_eskf_params.NavFilter`), between the sensor and the controller;
         its ``navigation_module`` names the module it selects. None: the controller reads the
         sensor's measured vector as it is.
+    watch : PathWatch, None or "default"
+        When the run has lost its path or is crawling (judged on the true state; SPEC §6.2);
+        ``"default"``: :meth:`PathWatch.default` for the vehicle, the controller's ``u_d`` and
+        the windows; None: not watched.
     """
 
     vehicle: Any
@@ -108,6 +119,7 @@ class Case:
     measurement: Any = None
     components: Components = DEFAULT
     navigation: Any = None
+    watch: Any = "default"
 
 
 @dataclass
@@ -120,7 +132,9 @@ class BatchResult:
         Table-2 metrics of each run (same layout as ``result.attrs["metrics"]``), of the errors
         at the true pose.
     status : list of str
-        ``"completed"`` or the stop cause (:data:`vfoadr.core.status.STATUS_NAMES`).
+        ``"completed"``, the stop cause (:data:`vfoadr.core.status.STATUS_NAMES`), or for a run
+        that ran to its end but lost its path, ``"lost-path"`` or ``"crawl"``
+        (:data:`vfoadr.core.status.LOST_CAUSES`).
     stop_time : ndarray
         Time each run ended (its horizon when completed).
     results : list of SimulationResult or None
@@ -132,7 +146,7 @@ class BatchResult:
     cache_hits : list of bool
         Per compiled loop used, whether its machine code came from the disk cache.
     reasons : list of str or None
-        The one-line stop reason of each run (None when completed).
+        The one-line reason of each run that stopped or lost its path (None when completed).
     engines : list of str
         ``"fast"`` (compiled loop) or ``"python"`` per run.
     metrics_view : list of dict
@@ -232,6 +246,7 @@ class _Packed:
     windows: Windows
     n_steps: int
     t_off: float
+    watch: PathWatch | None = None
 
 
 def check_velocity_source(case: Case) -> None:
@@ -330,13 +345,28 @@ def _pack(c: Case) -> _Packed:
             check(c.navigation, meas)
     check_velocity_source(c)
     Pn = nav.pack(c.navigation)
-    Pm = core_metrics.pack(windows, t_off, float(getattr(c.path, "sigma", 1)))
+    watch = c.watch
+    if isinstance(watch, str):
+        if watch != "default":
+            raise ParameterError("watch", f"must be a PathWatch, None or 'default', got {watch!r}")
+        watch = PathWatch.default(
+            str(getattr(c.vehicle, "name", "")), getattr(c.params, "u_d", None), windows
+        )
+    elif watch is not None and not isinstance(watch, PathWatch):
+        raise ParameterError("watch", f"must be a PathWatch, None or 'default', got {watch!r}")
+    Pm = core_metrics.pack(
+        windows,
+        t_off,
+        float(getattr(c.path, "sigma", 1)),
+        watch,
+        getattr(c.path, "end", None),
+    )
     Pr = np.zeros(14)
     Pr[0] = h
     Pr[1] = n
     Pr[2:8] = eta0
     Pr[8:14] = nu0
-    return _Packed((Pp, Pc, Ps, Pn, Pm, Pr), grid, windows, n, t_off)
+    return _Packed((Pp, Pc, Ps, Pn, Pm, Pr), grid, windows, n, t_off, watch)
 
 
 def _loop_of(c: Case, engine: str) -> CompiledLoop:
@@ -520,10 +550,19 @@ def run_batch(
     metrics = [core_metrics.decode(acc[b, :na], packed[b].windows) for b in range(B)]
     metrics_view = [core_metrics.decode(acc[b, na:], packed[b].windows) for b in range(B)]
     names = [STATUS_NAMES[int(s)] for s in status]
-    reasons = [
+    reasons: list[str | None] = [
         None if s == STATUS_OK else stop_message(names[b], float(t_stop[b]))
         for b, s in enumerate(status)
     ]
+    # a run that ran to its end (or its goal) but lost its path or crawled says so
+    lost: list[tuple[str, float, float] | None] = [None] * B
+    for b in range(B):
+        if status[b] == STATUS_OK:
+            lost[b] = watch_cause(metrics[b].get("watch"))
+        if lost[b] is not None:
+            cause, tw, value = lost[b]  # type: ignore[misc]
+            names[b] = cause
+            reasons[b] = watch_message(cause, tw, value, packed[b].watch)
     engines = ["fast" if lp.compiled else "python" for lp in loops]
     results = None
     if log:
@@ -536,7 +575,9 @@ def run_batch(
                 "t_final": c.t_final,
                 "engine": engines[b],
                 "integrator": "rk4",
-                "status": "completed" if status[b] == STATUS_OK else "stopped",
+                "status": (
+                    "stopped" if status[b] != STATUS_OK else "lost" if lost[b] else "completed"
+                ),
                 "metrics": metrics[b],
                 "metrics_view": metrics_view[b],
                 "t_off": packed[b].t_off,
@@ -544,6 +585,13 @@ def run_batch(
             if status[b] != STATUS_OK:
                 attrs["stop_reason"] = names[b]
                 attrs["stop_time"] = float(t_stop[b])
+            elif lost[b] is not None:
+                attrs["lost_reason"] = names[b]
+                attrs["lost_time"] = lost[b][1]  # type: ignore[index]
+                attrs["lost_message"] = reasons[b]
+            arrived = metrics[b]["watch"]["arrived_time"]
+            if arrived is not None:
+                attrs["arrived_time"] = arrived
             results.append(_log_to_result(logs[b], int(rows[b]), attrs, components_of(c)))
     return BatchResult(
         metrics, names, t_stop, results, compile_s, run_s, hits, reasons, engines, metrics_view
@@ -573,7 +621,9 @@ def run_case(
     Returns
     -------
     SimulationResult
-        The labelled signals of the run (decimated) with its metrics in ``attrs``.
+        The labelled signals of the run (decimated) with its metrics in ``attrs``; a run that
+        lost its path or crawled is returned (``attrs["status"]`` ``"lost"``, with
+        ``lost_reason``, ``lost_time`` and ``lost_message``), not raised.
 
     Raises
     ------
@@ -594,7 +644,7 @@ def run_case(
     res = br.results[0]
     res.attrs["compile_seconds"] = br.compile_seconds
     st = br.status[0]
-    if st != "completed":
+    if st != "completed" and res.attrs["status"] == "stopped":
         t = float(br.stop_time[0])
         msg = br.reasons[0] or st
         cls = SingularityError if st == STATUS_NAMES[STATUS_SINGULAR] else DivergenceError

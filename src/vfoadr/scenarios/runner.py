@@ -68,8 +68,22 @@ class ScenarioRun:
 
     @property
     def completed(self) -> bool:
-        """Whether the run reached its horizon."""
+        """Whether the run reached its horizon (or its goal), lost or not."""
         return self.error is None
+
+    @property
+    def lost(self) -> str | None:
+        """The one-line reason when the run ran to its end but lost its path or crawled."""
+        if self.error is not None or self.result.attrs.get("status") != "lost":
+            return None
+        return str(self.result.attrs.get("lost_message"))
+
+    @property
+    def status(self) -> str:
+        """``"completed"``, ``"stopped"`` (ended early) or ``"lost"`` (lost its path or crawled)."""
+        if self.error is not None:
+            return "stopped"
+        return "lost" if self.lost else "completed"
 
 
 ENGINES = _ENGINES
@@ -162,6 +176,7 @@ def run_scenario(
         "decimation": b.decimation,
         "windows": b.windows,
         "navigation": b.navigation,
+        "watch": b.watch,
     }
     try:
         result = simulate_closed_loop(*args, **common, progress=progress, engine=which)
@@ -263,12 +278,16 @@ def write_outputs(
         The files written (at their final location).
     """
     out = Path(outdir)
+    attrs = run.result.attrs
     status = {
         "scenario": run.scenario.name,
-        "status": "completed" if run.completed else "stopped",
+        "status": run.status,
         "stop_reason": None if run.error is None else run.error.cause,
         "stop_time": None if run.error is None else run.error.time,
-        "message": None if run.error is None else str(run.error),
+        "lost_reason": attrs.get("lost_reason") if run.lost else None,
+        "lost_time": attrs.get("lost_time") if run.lost else None,
+        "arrived_time": attrs.get("arrived_time"),
+        "message": str(run.error) if run.error is not None else run.lost,
         "engine": run.engine,
     }
     with output_folder(out, status) as tmp:

@@ -50,6 +50,7 @@ __all__ = [
     "SensorsSpec",
     "SimulationSpec",
     "VehicleSpec",
+    "WatchSpec",
 ]
 
 
@@ -781,6 +782,64 @@ class OutputSpec(_Model):
     csv: bool = Field(False, description="write the logged signals to results.csv")
 
 
+class WatchSpec(_Model):
+    """``[watch]``: when a run has lost its path or is crawling (SPEC §6.2).
+
+    Each key left out takes the vehicle's default (:data:`vfoadr.vehicles.limits.WATCH`; the
+    settling time: the start of the first averaging window; the crawl speed: half of u_d).
+    """
+
+    enabled: bool = Field(True, description="judge the run (false: never lost, never crawling)")
+    settle: NonNegNum | None = Field(
+        None, description="settling time (s): nothing is judged before it; default the start "
+        "of the first averaging window"
+    )
+    lost_distance: NonNegNum | None = Field(
+        None, description="true ‖e_p‖ above which the vehicle is off its path (m); 0: no "
+        "lost-path check; default the vehicle's (REMUS 100: 2 m, the paper's vehicles: 0.5 m)"
+    )
+    lost_time: NonNegNum | None = Field(
+        None, description="how long ‖e_p‖ must stay above it (s); default the vehicle's "
+        "(REMUS 100: 10 s, the paper's vehicles: 5 s)"
+    )
+    crawl_speed: NonNegNum | None = Field(
+        None, description="smallest mean speed along the path over a block (m/s); default half "
+        "of the controller's u_d"
+    )
+    crawl_time: NonNegNum | None = Field(
+        None, description="length of a crawl block (s); 0: no crawl check; default the "
+        "vehicle's (REMUS 100: 20 s, the paper's vehicles: 10 s)"
+    )
+
+    def resolve(self, vehicle: str, u_d: float | None, windows: Any) -> Any:
+        """The :class:`~vfoadr.simulation.metrics.PathWatch` of a run, or None when disabled.
+
+        Parameters
+        ----------
+        vehicle : str
+            Vehicle name (its defaults).
+        u_d : float or None
+            The controller's desired speed (m/s).
+        windows : Windows
+            The run's metric windows.
+
+        Returns
+        -------
+        PathWatch or None
+        """
+        from ..simulation.metrics import PathWatch
+
+        if not self.enabled:
+            return None
+        base = PathWatch.default(vehicle, u_d, windows)
+        given = {
+            k: float(v)
+            for k, v in self.model_dump(exclude={"enabled"}).items()
+            if v is not None
+        }
+        return dataclasses.replace(base, **given)
+
+
 class Scenario(_Model):
     """A complete scenario (TOML top level).
 
@@ -818,6 +877,10 @@ class Scenario(_Model):
     )
     output: OutputSpec = Field(
         default_factory=OutputSpec, description="which files a CLI run writes"
+    )
+    watch: WatchSpec = Field(
+        default_factory=WatchSpec,
+        description="when a run has lost its path or is crawling (defaults: the vehicle's)",
     )
 
     def build(self) -> BuiltScenario:
@@ -915,6 +978,10 @@ class Scenario(_Model):
             navigation = self.navigation.build(self.simulation.h, sensors)
         windows = Windows(averages=averages, sup=sup, t_off=params.t_off)
         try:
+            watch = self.watch.resolve(self.vehicle.name, params.u_d, windows)
+        except ParameterError as exc:
+            raise ScenarioError(f"{exc.name}: {exc.problem}") from None
+        try:
             env = _environment(self.disturbances, self.simulation.t_final)
         except ParameterError as exc:
             raise ScenarioError(f"disturbances.{exc.name}: {exc.problem}") from None
@@ -933,6 +1000,7 @@ class Scenario(_Model):
             notes=notes,
             sensors=sensors,
             navigation=navigation,
+            watch=watch,
         )
 
 
@@ -1063,6 +1131,8 @@ class BuiltScenario:
         applies.
     navigation : NavFilter or None
         The ``[navigation]`` filter's settings; ``None``: the controller reads the sensors.
+    watch : PathWatch or None
+        The ``[watch]`` criteria of a lost path and a crawl; ``None``: not watched.
     """
 
     scenario: Scenario
@@ -1081,6 +1151,8 @@ class BuiltScenario:
     sensors: Any = None
     #: The ``[navigation]`` filter's settings (None: the controller reads the sensors).
     navigation: Any = None
+    #: The ``[watch]`` criteria (None: not watched).
+    watch: Any = None
 
     @property
     def components(self) -> Any:
@@ -1130,6 +1202,7 @@ class BuiltScenario:
             self.measurement_model(),
             comp,
             self.navigation,
+            self.watch,
         )
 
     def measurement_model(self) -> Any:

@@ -42,6 +42,7 @@ def simulate_closed_loop(
     progress: ProgressMeter | None = None,
     engine: str = "auto",
     navigation: object = None,
+    watch: object = "default",
 ) -> SimulationResult:
     """Simulate the VFO-ADR closed loop.
 
@@ -77,12 +78,17 @@ def simulate_closed_loop(
         A navigation filter between the sensors (a
         :class:`~vfoadr.core.sensor_suite_params.SensorSuite` ``measurement``) and the
         controller (:class:`~vfoadr.core.nav_eskf_params.NavFilter`); default none.
+    watch : PathWatch, None or "default"
+        When the run has lost its path or is crawling (:class:`~vfoadr.simulation.metrics.
+        PathWatch`, judged on the true state); ``"default"`` (default): the vehicle's criteria;
+        None: not watched.
 
     Returns
     -------
     SimulationResult
         The signals of :data:`CLOSED_LOOP_SIGNALS`; ``result.attrs["metrics"]`` holds the
-        metrics accumulated over every sample.
+        metrics accumulated over every sample; a run that lost its path or crawled is returned
+        with ``attrs["status"] == "lost"`` and the reason in ``attrs["lost_message"]``.
 
     Raises
     ------
@@ -92,6 +98,16 @@ def simulate_closed_loop(
         For a bad argument.
     """
     case = Case(
-        vehicle, path, params, eta0, nu0, t_final, env, windows, measurement, navigation=navigation
+        vehicle,
+        path,
+        params,
+        eta0,
+        nu0,
+        t_final,
+        env,
+        windows,
+        measurement,
+        navigation=navigation,
+        watch=watch,
     )
     return run_case(case, decimation=decimation, engine=engine, progress=progress)

@@ -23,6 +23,7 @@ from .results import SimulationResult
 __all__ = [
     "METRIC_LABELS",
     "PAPER_TABLE2",
+    "PathWatch",
     "Windows",
     "distance_to_path",
     "table2_metrics",
@@ -135,6 +136,73 @@ class Windows:
                 )
 
 
+@dataclass(frozen=True)
+class PathWatch:
+    """When a run has lost its path or is crawling (SPEC §6.2); judged on the true state.
+
+    After ``settle`` seconds, the path is lost once the true ‖e_p‖ stays above
+    ``lost_distance`` for ``lost_time`` seconds without a break; the run crawls once its mean
+    speed along the path over a block of ``crawl_time`` seconds (consecutive blocks from
+    ``settle``) is below ``crawl_speed``. Either marks the run (status ``lost-path`` or
+    ``crawl``, with the time and the value) without changing it. :meth:`default` gives the
+    criteria that fit a built-in vehicle.
+
+    Parameters
+    ----------
+    settle : float
+        Settling time (s): nothing is judged before it.
+    lost_distance : float
+        ‖e_p‖ above which the vehicle is off its path (m; the surfaces' level-set values,
+        about the distance for gradients of unit length); 0 turns the check off.
+    lost_time : float
+        How long it must stay off (s).
+    crawl_speed : float
+        Smallest mean speed along the path of a block (m/s).
+    crawl_time : float
+        Length of a block (s); 0 turns the check off.
+    """
+
+    settle: float
+    lost_distance: float
+    lost_time: float
+    crawl_speed: float
+    crawl_time: float
+
+    def __post_init__(self) -> None:
+        import math
+
+        for name in ("settle", "lost_distance", "lost_time", "crawl_speed", "crawl_time"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
+                raise ParameterError(f"watch.{name}", f"must be a finite number >= 0, got {v!r}")
+
+    @classmethod
+    def default(cls, vehicle: str, u_d: float | None, windows: Windows) -> PathWatch:
+        """The criteria that fit a vehicle (:data:`vfoadr.vehicles.limits.WATCH`).
+
+        Parameters
+        ----------
+        vehicle : str
+            Vehicle name.
+        u_d : float or None
+            Desired speed (m/s); the crawl speed is half of it (None: no crawl check).
+        windows : Windows
+            The run's metric windows: the settling time is the start of the first averaging
+            window (where the scenario's author judges the transient over).
+
+        Returns
+        -------
+        PathWatch
+        """
+        from ..vehicles.limits import watch_of
+
+        lost_d, lost_t, crawl_t = watch_of(vehicle)
+        settle = float(min(a for a, _ in windows.averages))
+        if u_d is None or not u_d:
+            return cls(settle, lost_d, lost_t, 0.0, 0.0)
+        return cls(settle, lost_d, lost_t, 0.5 * abs(float(u_d)), crawl_t)
+
+
 def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> dict[str, Any]:
     """Table-2 metrics computed from a logged closed-loop result.
 
@@ -169,7 +237,7 @@ def table2_metrics(result: SimulationResult, windows: Windows | None = None) -> 
     for k, t in enumerate(result.t):
         core.add(P, float(t), rows[k], m)
     # the speed along the path needs the path: the loop's (result.attrs["metrics"]) has it
-    return core.decode(m, w, speed=False)
+    return core.decode(m, w, speed=False, watch=False)
 
 
 def distance_to_path(result: SimulationResult, path: Any) -> Array:

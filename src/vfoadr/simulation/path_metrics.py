@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from ..paths._base import Path
     from ..paths.twin import ParametricTwin
 
-__all__ = ["common_metrics", "track_path", "twin_for_result"]
+__all__ = ["common_metrics", "nav_cross_error", "track_path", "twin_for_result"]
 
 Array = NDArray[np.float64]
 
@@ -256,3 +256,41 @@ def common_metrics(
         "stop_reason": result.attrs.get("stop_reason") if stopped else None,
         "stop_time": float(stop_time) if stopped and stop_time is not None else math.nan,
     }
+
+
+def nav_cross_error(
+    result: SimulationResult, twin: ParametricTwin, window: tuple[float, float]
+) -> float:
+    """Mean over a window of the part of the navigation's position error across the path.
+
+    With δp = p̂ − p the error of the position the controller read (the logged ``nav_error``)
+    and t̂ the path's unit tangent at the true position's foot point,
+    δp⊥ = δp − (t̂ᵀ δp) t̂; the result is the mean of ‖δp⊥‖ over the logged samples with
+    t0 < t <= t1. A controller that held its estimate on the path would sit this far off it
+    (SPEC §6.2): the cost of the navigation, which the controller cannot remove.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A closed-loop run with ``eta`` and ``nav_error``.
+    twin : ParametricTwin
+        The path's twin.
+    window : (float, float)
+        Window (t0, t1] (s).
+
+    Returns
+    -------
+    float
+        Mean ‖δp⊥‖ (m); 0 for a run whose controller read the true position, NaN when the run
+        logged no ``nav_error`` or no sample in the window.
+    """
+    t = np.asarray(result.t, dtype=float)
+    sel = (t > float(window[0])) & (t <= float(window[1]))
+    if "nav_error" not in result or not np.any(sel):
+        return math.nan
+    s_star, _ = track_path(result, twin)
+    tan = np.asarray(twin.tangent(s_star[sel]), dtype=float)
+    dp = np.asarray(result["nav_error"], dtype=float)[sel, :3]
+    along = np.sum(dp * tan, axis=1, keepdims=True)
+    cross = dp - along * tan
+    return float(np.mean(np.linalg.norm(cross, axis=1)))

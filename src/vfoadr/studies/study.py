@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._json import finite_or_none
+from ..core.status import LOST_CAUSES
 from ..errors import ScenarioError
 from ..progress import NoProgress, ProgressMeter
 from .execute import run_chunk
@@ -55,6 +56,9 @@ class StudyOutcome:
         (the CLI exits non-zero then).
     stopped : int
         Runs that stopped early (pitch singularity, blow-up).
+    lost : int
+        Runs that ran to their end but lost their path or crawled (status ``lost-path`` or
+        ``crawl``, SPEC §6.2).
     invalid : int
         Runs whose drawn scenario was invalid.
     damaged : list of str
@@ -78,7 +82,8 @@ class StudyOutcome:
         status = table["status"] if len(table) else []
         self.completed = int(sum(s == "completed" for s in status))
         self.invalid = int(sum(s == "invalid" for s in status))
-        self.stopped = len(status) - self.completed - self.invalid
+        self.lost = int(sum(s in LOST_CAUSES for s in status))
+        self.stopped = len(status) - self.completed - self.invalid - self.lost
 
 
 def resume_plan(root: str | Path) -> StudyPlan:
@@ -252,11 +257,13 @@ def _metric_stats(table: Any, m: str) -> dict[str, Any]:
     ok = np.isfinite(x)
     status = table["status"].to_numpy(dtype=object)
     invalid = status == "invalid"
-    stopped = (status != "completed") & ~invalid & ~ok
+    lost = np.isin(status, LOST_CAUSES)
+    stopped = (status != "completed") & ~invalid & ~ok & ~lost
     return {
         **_percentiles(x),
         "n": int(ok.sum()),
         "stopped": int(stopped.sum()),
+        "lost": int(lost.sum()),
         "invalid": int(invalid.sum()),
     }
 
@@ -270,8 +277,10 @@ def reduce_study(
     named in the summary's notes.
 
     Each metric of the summary has its percentiles over the runs that gave it a finite value
-    (``n``; a run that stopped after the metric's window ended counts), ``stopped``: the runs
-    that stopped before giving it a value, and ``invalid``: the runs whose scenario was invalid.
+    (``n``; a run that stopped after the metric's window ended counts, and so does a run that
+    lost its path), ``stopped``: the runs that stopped before giving it a value, ``lost``: the
+    runs that lost their path or crawled (SPEC §6.2), and ``invalid``: the runs whose scenario
+    was invalid.
 
     Parameters
     ----------
@@ -289,7 +298,7 @@ def reduce_study(
     summary : dict
         As written to ``summary.json``: ``study``, ``runs_planned``, ``runs_done``,
         ``status`` (count per status), ``metrics`` (per key metric column: percentiles,
-        ``n``, ``stopped``, ``invalid``), ``worst`` (up to five runs) and ``notes``.
+        ``n``, ``stopped``, ``lost``, ``invalid``), ``worst`` (up to five runs) and ``notes``.
     table : pandas.DataFrame
         One row per readable run record, sorted by index (also written as ``runs.csv``).
     files : list of Path
@@ -392,7 +401,7 @@ def format_summary(summary: dict[str, Any]) -> str:
         + "; metrics of the true state (SPEC §19)"
     ]
     cols = ("p5", "p50", "p95", "max", "mean")
-    counts = (("n", "runs"), ("stopped", "stopped"), ("invalid", "invalid"))
+    counts = (("n", "runs"), ("stopped", "stopped"), ("lost", "lost"), ("invalid", "invalid"))
     lines.append(
         f"{'metric':14s}"
         + "".join(f"{c:>10s}" for c in cols)
