@@ -151,6 +151,8 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .scenarios.runner import choose_engine
 
     scenario = load_scenario(args.scenario, parse_overrides(args.set or []))
+    if args.seeds is not None:
+        return _run_seeds(args, scenario, out, err)
     outdir = Path(args.out) if args.out else default_output("", scenario.name)
     # everything that can be checked is checked before the run
     b = scenario.build()
@@ -222,6 +224,66 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return 1
     if run.lost:
         print(f"vfoadr: run failed: {run.lost}", file=err)
+        return 1
+    return 0
+
+
+def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: TextIO) -> int:
+    # vfoadr run SCENARIO --seeds N: the scenario over N sensor seeds in one batch
+    import json
+
+    from ._json import finite_or_none
+    from .edges import default_output
+    from .errors import ParameterError
+    from .scenarios.ensemble import ensemble_scenarios, run_ensemble
+    from .scenarios.preflight import check_output_dir, check_size, output_folder, run_estimate
+
+    for flag, given in (("--mcap", args.mcap), ("--rosbag", args.rosbag)):
+        if given:
+            raise ParameterError(flag, "writes one run; it does not go with --seeds")
+    if args.engine not in ("auto", "fast", "python"):
+        raise ParameterError("--engine", f"unknown engine {args.engine!r}")
+    name = scenario.name  # type: ignore[attr-defined]
+    outdir = Path(args.out) if args.out else default_output("", f"{name}-seeds")
+    # everything that can be checked is checked before the runs: the seeds, each run's build,
+    # the size of the batch, the output folder
+    key, values, scenarios = ensemble_scenarios(scenario, args.seeds)  # type: ignore[arg-type]
+    b = scenarios[0].build()
+    est = run_estimate(b)
+    check_size(est, allow_large=args.allow_large)
+    replacing = check_output_dir(outdir)
+    say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
+    say(
+        f"scenario {name}: {len(values)} runs, {key} = {values[0]} … {values[-1]}; "
+        f"{b.vehicle.name} on {b.path.name}, {b.t_final:g} s at h = {b.params.h:g} s "
+        f"({est.steps} steps each), one batch"
+    )
+    if replacing:
+        say(f"note: replacing the earlier vfoadr output in {outdir}/")
+    t0 = time.perf_counter()
+    ens = run_ensemble(scenario, args.seeds, engine=args.engine)  # type: ignore[arg-type]
+    say(f"  ran {len(values)} runs in {time.perf_counter() - t0:.1f} s")
+    status = {"scenario": name, "kind": "ensemble", "runs": len(values), "lost": ens.lost}
+    with output_folder(outdir, status) as tmp:
+        (tmp / "ensemble.json").write_text(
+            json.dumps(finite_or_none(ens.to_dict()), indent=2, allow_nan=False) + "\n", "utf-8"
+        )
+        rows = ens.rows()
+        with open(tmp / "ensemble.csv", "w", newline="", encoding="utf-8") as fh:
+            import csv
+
+            writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows({k: "" if v is None else v for k, v in r.items()} for r in rows)
+    if not args.quiet:
+        print(ens.text(), file=out)
+    say(f"wrote {outdir}/: ensemble.json, ensemble.csv")
+    if ens.lost or ens.stopped:
+        print(
+            f"vfoadr: {ens.lost} of {len(values)} runs lost their path or crawled, "
+            f"{ens.stopped} stopped early",
+            file=err,
+        )
         return 1
     return 0
 
@@ -543,6 +605,18 @@ def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return 0
 
 
+def _seed_count(text: str) -> int:
+    # --seeds N: a whole number of runs (argparse turns the ValueError into one usage line)
+    from .scenarios.ensemble import MAX_SEEDS
+
+    t = text.strip()
+    if not t.isdigit() or not 1 <= int(t) <= MAX_SEEDS:
+        raise argparse.ArgumentTypeError(
+            f"give a whole number of runs from 1 to {MAX_SEEDS}, got {text!r}"
+        )
+    return int(t)
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="vfoadr",
@@ -585,6 +659,14 @@ def _parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="also write the run as a rosbag2 bag folder (DIR/DIR_0.mcap and metadata.yaml, for "
         "ros2 bag info/play); DIR must not exist",
+    )
+    r.add_argument(
+        "--seeds",
+        type=_seed_count,
+        metavar="N",
+        help="run the scenario over N sensor seeds (from its own) in one batch and print the "
+        "median and the worst of each metric and how many runs lost their path (writes "
+        "ensemble.json and ensemble.csv to vfoadr-out/<scenario name>-seeds)",
     )
     r.set_defaults(func=_cmd_run)
 

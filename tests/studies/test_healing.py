@@ -556,7 +556,7 @@ def test_summary_counts_stopped_and_invalid_runs_per_metric(tmp_path):
     run1 = next(line for line in text.splitlines() if line.startswith("  run    1"))
     assert "damping_scale" in run1 and "whole number of steps" in run1, text
     header = next(line for line in text.splitlines() if line.startswith("metric"))
-    assert header.split()[-3:] == ["runs", "stopped", "invalid"]
+    assert header.split()[-4:] == ["runs", "stopped", "lost", "invalid"]
     assert (tmp_path / "o" / "summary.txt").read_text() == text + "\n"
     assert text.splitlines()[0].endswith("metrics of the true state (SPEC §19)")
 

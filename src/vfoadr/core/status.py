@@ -97,6 +97,7 @@ def watch_message(cause: str, t: float, value: float, watch: object = None) -> s
     Returns
     -------
     str
+        One line naming what happened, when, the value then and the thresholds.
     """
     if cause == LOST_PATH:
         lim = ""
@@ -107,7 +108,7 @@ def watch_message(cause: str, t: float, value: float, watch: object = None) -> s
     lim = ""
     if watch is not None:
         v, dt = getattr(watch, "crawl_speed"), getattr(watch, "crawl_time")
-        lim = f" below {v:.3g} m/s (half the desired speed) over {dt:g} s"
+        lim = f" below {v:.3g} m/s over {dt:g} s"
     return f"crawling at t = {t:.2f} s: mean speed along the path {value:.3g} m/s{lim}"
 
 

@@ -60,10 +60,15 @@ class Path(ABC):
         The label.
     sigma : int
         +1 or -1; the tangent is ``sigma * w / |w|`` with ``w = grad s1 x grad s2``.
+    end : (ndarray, ndarray) or None
+        The goal of a path that ends (a waypoint route: its last waypoint) and the direction
+        of its last leg; a run ends once it passes the plane through the goal normal to that
+        direction (SPEC §6.2). None (default): the path goes on, the run to its horizon.
     """
 
     name: str
     sigma: int
+    end: tuple[np.ndarray, np.ndarray] | None = None
 
     def __init__(self, name: str, sigma: int = 1) -> None:
         if not isinstance(name, str) or not name:

@@ -71,7 +71,9 @@ def waypoint_path(
     Returns
     -------
     ExpressionPath
-        With ``sigma`` set so that the path's tangent points from each waypoint to the next.
+        With ``sigma`` set so that the path's tangent points from each waypoint to the next,
+        and ``end`` (the last waypoint and the direction of the last leg): a run on it ends
+        once it passes the last waypoint.
 
     Raises
     ------
@@ -108,4 +110,6 @@ def waypoint_path(
     tangent = np.cross(grad[0], grad[1])
     if float(tangent @ (pts[:, 1] - pts[:, 0])) < 0.0:
         path = ExpressionPath(s1, s2, params={"r": float(radius)}, name=name, sigma=-1)
+    # the route ends at its last waypoint: a run is over once it passes it along the last leg
+    path.end = (pts[:, -1].copy(), pts[:, -1] - pts[:, -2])
     return path

@@ -786,13 +786,15 @@ class WatchSpec(_Model):
     """``[watch]``: when a run has lost its path or is crawling (SPEC §6.2).
 
     Each key left out takes the vehicle's default (:data:`vfoadr.vehicles.limits.WATCH`; the
-    settling time: the start of the first averaging window; the crawl speed: half of u_d).
+    settling time: the start of the first averaging window, or the vehicle's shortest when
+    later; the crawl speed: half of u_d).
     """
 
     enabled: bool = Field(True, description="judge the run (false: never lost, never crawling)")
     settle: NonNegNum | None = Field(
         None, description="settling time (s): nothing is judged before it; default the start "
-        "of the first averaging window"
+        "of the first averaging window, or the vehicle's shortest (REMUS 100: 60 s, the "
+        "paper's vehicles: 20 s) when later"
     )
     lost_distance: NonNegNum | None = Field(
         None, description="true ‖e_p‖ above which the vehicle is off its path (m); 0: no "
@@ -826,6 +828,7 @@ class WatchSpec(_Model):
         Returns
         -------
         PathWatch or None
+            The vehicle's criteria with the keys given here; None with ``enabled = false``.
         """
         from ..simulation.metrics import PathWatch
 

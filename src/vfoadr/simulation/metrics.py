@@ -188,7 +188,8 @@ class PathWatch:
             Desired speed (m/s); the crawl speed is half of it (None: no crawl check).
         windows : Windows
             The run's metric windows: the settling time is the start of the first averaging
-            window (where the scenario's author judges the transient over).
+            window (where the scenario's author judges the transient over), or the vehicle's
+            shortest settling time when that is later.
 
         Returns
         -------
@@ -196,8 +197,8 @@ class PathWatch:
         """
         from ..vehicles.limits import watch_of
 
-        lost_d, lost_t, crawl_t = watch_of(vehicle)
-        settle = float(min(a for a, _ in windows.averages))
+        lost_d, lost_t, crawl_t, settle_min = watch_of(vehicle)
+        settle = max(float(min(a for a, _ in windows.averages)), settle_min)
         if u_d is None or not u_d:
             return cls(settle, lost_d, lost_t, 0.0, 0.0)
         return cls(settle, lost_d, lost_t, 0.5 * abs(float(u_d)), crawl_t)

@@ -22,22 +22,24 @@ MAX_SPEED = {"remus100": 2.6, "remus100-actuated": 2.6}
 DEFAULT_MAX_SPEED = 10.0
 
 #: When a run of each built-in vehicle has lost its path or is crawling (SPEC §6.2):
-#: (lost distance in m, lost time in s, crawl time in s). REMUS 100: more than 2 m off (about
-#: a hull length and a quarter; the actuator-aware runs stay within 0.3 m under auv-nav) for
-#: 10 s (15 m of travel at 1.5 m/s), blocks of 20 s for the crawl. The paper's vehicles (indoor,
-#: 0.1 m/s, a helix of radius 1 m): more than 0.5 m off for 5 s, blocks of 10 s.
+#: (lost distance in m, lost time in s, crawl time in s, shortest settling time in s). REMUS
+#: 100: more than 2 m off (about a hull length and a quarter; the actuator-aware runs stay
+#: within 0.3 m under auv-nav) for 10 s (15 m of travel at 1.5 m/s), blocks of 20 s for the
+#: crawl, nothing judged in the first 60 s (its helix starts 3 m off). The paper's vehicles
+#: (indoor, 0.1 m/s, a helix of radius 1 m): more than 0.5 m off for 5 s, blocks of 10 s,
+#: nothing judged in the first 20 s.
 WATCH = {
-    "remus100": (2.0, 10.0, 20.0),
-    "remus100-actuated": (2.0, 10.0, 20.0),
-    "paper-airship": (0.5, 5.0, 10.0),
-    "paper-ellipsoid": (0.5, 5.0, 10.0),
+    "remus100": (2.0, 10.0, 20.0, 60.0),
+    "remus100-actuated": (2.0, 10.0, 20.0, 60.0),
+    "paper-airship": (0.5, 5.0, 10.0, 20.0),
+    "paper-ellipsoid": (0.5, 5.0, 10.0, 20.0),
 }
 #: The same for a vehicle without its own entry.
-DEFAULT_WATCH = (1.0, 10.0, 20.0)
+DEFAULT_WATCH = (1.0, 10.0, 20.0, 20.0)
 
 
-def watch_of(vehicle: str) -> tuple[float, float, float]:
-    """The lost distance (m), lost time (s) and crawl time (s) of a vehicle (:data:`WATCH`).
+def watch_of(vehicle: str) -> tuple[float, float, float, float]:
+    """The lost distance, lost time, crawl time and shortest settling time of a vehicle.
 
     Parameters
     ----------
@@ -47,7 +49,7 @@ def watch_of(vehicle: str) -> tuple[float, float, float]:
     Returns
     -------
     tuple of float
-        Its entry of :data:`WATCH`, else :data:`DEFAULT_WATCH`.
+        Its entry of :data:`WATCH` (m, s, s, s), else :data:`DEFAULT_WATCH`.
     """
     return WATCH.get(vehicle, DEFAULT_WATCH)
 
