@@ -117,9 +117,9 @@ def test_kernel_edges_break_settle_and_off():
 
 def test_bad_criteria_are_refused():
     for bad in (-1.0, math.nan, math.inf):
-        with pytest.raises(ParameterError, match="watch.lost_time"):
+        with pytest.raises(ParameterError, match=r"watch\.lost_time"):
             PathWatch(0.0, 1.0, bad, 0.0, 0.0)
-    with pytest.raises(ScenarioError, match="watch.lost_distance"):
+    with pytest.raises(ScenarioError, match=r"watch\.lost_distance"):
         load_scenario("paper-helix", parse_overrides(["watch.lost_distance=-1"]))
 
 
@@ -168,7 +168,8 @@ def test_a_run_forced_off_its_path_is_lost_with_the_time_and_the_distance():
     ep = np.linalg.norm(run.result["e_p"], axis=1)
     sel = (t > t_lost - 5.0 + 1e-9) & (t <= t_lost)
     assert 40.0 + 5.0 <= t_lost < 100.0 and np.all(ep[sel] > 0.5)
-    assert run.metrics["watch"]["lost_e_p"] == pytest.approx(ep[np.argmin(abs(t - t_lost))], rel=0.05)
+    at = ep[np.argmin(abs(t - t_lost))]
+    assert run.metrics["watch"]["lost_e_p"] == pytest.approx(at, rel=0.05)
     assert "lost the path at t = " in attrs["lost_message"]
 
 
@@ -197,8 +198,16 @@ def test_a_run_held_back_crawls():
 
 def test_cli_says_it_failed_in_one_line_and_exits_1(tmp_path, capsys):
     rc = main(
-        ["run", "paper-helix", "-o", str(tmp_path / "o"), "--no-figures", "-q",
-         "--set", "disturbances.wrench=[0, 0.5, 0, 0, 0, 0]"]
+        [
+            "run",
+            "paper-helix",
+            "-o",
+            str(tmp_path / "o"),
+            "--no-figures",
+            "-q",
+            "--set",
+            "disturbances.wrench=[0, 0.5, 0, 0, 0, 0]",
+        ]
     )
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 1
@@ -237,8 +246,13 @@ def test_a_waypoint_mission_ends_at_its_last_waypoint():
     np.testing.assert_array_equal(goal, [6.0, 1.0, 0.5])
     np.testing.assert_array_equal(d, [3.0, 0.0, 0.5])
     res = simulate_closed_loop(
-        paper_ellipsoid(), path, ControllerParams(h=2e-3), [0, 0, 0, 0, 0, 0.3],
-        t_final=150.0, decimation=7, windows=Windows(((1.0, 2.0),), (1.0, 2.0)),
+        paper_ellipsoid(),
+        path,
+        ControllerParams(h=2e-3),
+        [0, 0, 0, 0, 0, 0.3],
+        t_final=150.0,
+        decimation=7,
+        windows=Windows(((1.0, 2.0),), (1.0, 2.0)),
     )
     t_end = res.attrs["arrived_time"]
     # about 6.6 m at the paper's 0.1 m/s; the arrival sample is logged whatever the decimation
@@ -268,8 +282,19 @@ def test_ensemble_of_seeds(tmp_path, capsys):
     assert rows[(last, "e_p")]["worst_seed"] == ens.seeds[int(np.argmax(ep))]
     assert rows[(last, "v_path")]["worst"] == min(v)
     assert ens.lost == 0 and ens.stopped == 0
-    rc = main(["run", "paper-helix-mocap", "--seeds", "3", "-o", str(tmp_path / "e"), "-q",
-               "--set", "simulation.t_final=20"])
+    rc = main(
+        [
+            "run",
+            "paper-helix-mocap",
+            "--seeds",
+            "3",
+            "-o",
+            str(tmp_path / "e"),
+            "-q",
+            "--set",
+            "simulation.t_final=20",
+        ]
+    )
     assert rc == 0
     data = json.loads((tmp_path / "e" / "ensemble.json").read_text())
     assert data["seeds"] == ens.seeds and data["lost"] == 0
@@ -283,7 +308,7 @@ def test_ensemble_refusals(tmp_path, capsys):
         (["run", "paper-helix", "--seeds", "3"], "nothing random"),
         (["run", "paper-helix-mocap", "--seeds", "0"], "--seeds"),
         (["run", "paper-helix-mocap", "--seeds", "2.5"], "--seeds"),
-        (["run", "paper-helix-mocap", "--seeds", "3", "--mcap", str(tmp_path / "x.mcap")], "--mcap"),
+        (["run", "paper-helix-mocap", "--seeds", "3", "--mcap", str(tmp_path / "m")], "--mcap"),
     ):
         rc = main([*argv, "-o", str(tmp_path / "o")])
         err = capsys.readouterr().err.strip().splitlines()

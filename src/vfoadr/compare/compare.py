@@ -490,7 +490,8 @@ class StudyComparison:
         -------
         pandas.DataFrame
             One row per controller: ``controller``, ``runs``, ``stopped``, ``lost`` (lost the
-            path or crawled, SPEC §6.2; not in the statistics), ``dist_mean_median`` and ``dist_mean_p95`` (m), ``tau_mean_median`` (N, N m) and
+            path or crawled, SPEC §6.2; not in the statistics), ``dist_mean_median`` and
+            ``dist_mean_p95`` (m), ``tau_mean_median`` (N, N m) and
             ``t_conv_median`` (s), the statistics over the runs that completed (NaN when none
             did).
         """

@@ -8,6 +8,7 @@ same thing whichever way it was started.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from ._jit import kernel
 
@@ -80,7 +81,7 @@ def watch_cause(watch: dict | None) -> tuple[str, float, float] | None:
     return cause, t, value
 
 
-def watch_message(cause: str, t: float, value: float, watch: object = None) -> str:
+def watch_message(cause: str, t: float, value: float, watch: Any = None) -> str:
     """The one-line reason of a run that lost its path or crawled.
 
     Parameters
@@ -102,12 +103,12 @@ def watch_message(cause: str, t: float, value: float, watch: object = None) -> s
     if cause == LOST_PATH:
         lim = ""
         if watch is not None:
-            d, dt = getattr(watch, "lost_distance"), getattr(watch, "lost_time")
+            d, dt = watch.lost_distance, watch.lost_time
             lim = f" above {d:g} for {dt:g} s"
         return f"lost the path at t = {t:.2f} s: true ‖e_p‖ {value:.3g}{lim}"
     lim = ""
     if watch is not None:
-        v, dt = getattr(watch, "crawl_speed"), getattr(watch, "crawl_time")
+        v, dt = watch.crawl_speed, watch.crawl_time
         lim = f" below {v:.3g} m/s over {dt:g} s"
     return f"crawling at t = {t:.2f} s: mean speed along the path {value:.3g} m/s{lim}"
 

@@ -154,7 +154,8 @@ class Ensemble:
             ``seed``, ``status``, ``reason`` and ``"<key> <window>"`` per window and signal.
         """
         out = []
-        for seed, st, why, m in zip(self.seeds, self.status, self.reasons, self.metrics, strict=True):
+        runs = zip(self.seeds, self.status, self.reasons, self.metrics, strict=True)
+        for seed, st, why, m in runs:
             row: dict[str, Any] = {"seed": seed, "status": st, "reason": why}
             for w, vals in m["window_means"].items():
                 for k in ("e_p", "tau", "v_path"):

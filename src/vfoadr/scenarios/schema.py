@@ -792,25 +792,30 @@ class WatchSpec(_Model):
 
     enabled: bool = Field(True, description="judge the run (false: never lost, never crawling)")
     settle: NonNegNum | None = Field(
-        None, description="settling time (s): nothing is judged before it; default the start "
+        None,
+        description="settling time (s): nothing is judged before it; default the start "
         "of the first averaging window, or the vehicle's shortest (REMUS 100: 60 s, the "
-        "paper's vehicles: 20 s) when later"
+        "paper's vehicles: 20 s) when later",
     )
     lost_distance: NonNegNum | None = Field(
-        None, description="true ‖e_p‖ above which the vehicle is off its path (m); 0: no "
-        "lost-path check; default the vehicle's (REMUS 100: 2 m, the paper's vehicles: 0.5 m)"
+        None,
+        description="true ‖e_p‖ above which the vehicle is off its path (m); 0: no "
+        "lost-path check; default the vehicle's (REMUS 100: 2 m, the paper's vehicles: 0.5 m)",
     )
     lost_time: NonNegNum | None = Field(
-        None, description="how long ‖e_p‖ must stay above it (s); default the vehicle's "
-        "(REMUS 100: 10 s, the paper's vehicles: 5 s)"
+        None,
+        description="how long ‖e_p‖ must stay above it (s); default the vehicle's "
+        "(REMUS 100: 10 s, the paper's vehicles: 5 s)",
     )
     crawl_speed: NonNegNum | None = Field(
-        None, description="smallest mean speed along the path over a block (m/s); default half "
-        "of the controller's u_d"
+        None,
+        description="smallest mean speed along the path over a block (m/s); default half "
+        "of the controller's u_d",
     )
     crawl_time: NonNegNum | None = Field(
-        None, description="length of a crawl block (s); 0: no crawl check; default the "
-        "vehicle's (REMUS 100: 20 s, the paper's vehicles: 10 s)"
+        None,
+        description="length of a crawl block (s); 0: no crawl check; default the "
+        "vehicle's (REMUS 100: 20 s, the paper's vehicles: 10 s)",
     )
 
     def resolve(self, vehicle: str, u_d: float | None, windows: Any) -> Any:
@@ -836,9 +841,7 @@ class WatchSpec(_Model):
             return None
         base = PathWatch.default(vehicle, u_d, windows)
         given = {
-            k: float(v)
-            for k, v in self.model_dump(exclude={"enabled"}).items()
-            if v is not None
+            k: float(v) for k, v in self.model_dump(exclude={"enabled"}).items() if v is not None
         }
         return dataclasses.replace(base, **given)
 
