@@ -25,7 +25,7 @@ def result_of(positions: np.ndarray, **signals: np.ndarray) -> SimulationResult:
     eta = np.c_[positions, np.zeros((n, 3))]
     specs = {"eta": ETA, "tau": TAU, "saturated": SAT}
     data = {"eta": eta, **signals}
-    return SimulationResult(T[:n].copy(), data, {k: specs[k] for k in data})
+    return SimulationResult(T[:n].copy(), data, {k: specs[k] for k in data if k in specs})
 
 
 def circle_run() -> tuple[SimulationResult, np.ndarray, np.ndarray]:
@@ -178,3 +178,28 @@ def test_bad_arguments_are_refused_in_one_line() -> None:
     bad[4, 1] = np.nan
     with pytest.raises(ParameterError, match="sample 4"):
         common_metrics(result_of(bad), line_twin())
+
+
+def test_nav_cross_error_on_a_circle_against_the_closed_form(circle_twin) -> None:
+    from vfoadr.simulation.path_metrics import nav_cross_error
+
+    nav = Signal("nav_error", tuple("abcdefghijkl"), ("m",) * 12, "read minus true")
+
+    # on the circle at angle a (clockwise), with a position error of radial ρ, tangential τ and
+    # vertical ζ parts: the part across the path has length √(ρ² + ζ²), whatever τ is
+    a = 0.3 * T
+    p = np.c_[R * np.cos(-a), R * np.sin(-a), np.full(T.size, DEPTH)]
+    rho, tau, zeta = 0.2 * np.sin(T), 0.5 + 0.1 * T, 0.1 * np.cos(2 * T)
+    radial = np.c_[np.cos(-a), np.sin(-a), np.zeros(T.size)]
+    tangent = np.c_[np.sin(-a), -np.cos(-a), np.zeros(T.size)]
+    dp = rho[:, None] * radial + tau[:, None] * tangent + np.c_[0 * T, 0 * T, zeta]
+    err = np.c_[dp, np.zeros((T.size, 9))]
+    res = result_of(p, nav_error=err)
+    res.specs["nav_error"] = nav
+    exact = np.hypot(rho, zeta)
+    sel = (T > 10.0) & (T <= 40.0)
+    got = nav_cross_error(res, circle_twin, (10.0, 40.0))
+    assert got == pytest.approx(float(np.mean(exact[sel])), rel=1e-5)
+    # no navigation error logged: NaN; an empty window: NaN
+    assert math.isnan(nav_cross_error(result_of(p), circle_twin, (10.0, 40.0)))
+    assert math.isnan(nav_cross_error(res, circle_twin, (100.0, 200.0)))

@@ -118,7 +118,9 @@ class SimulationResult:
     Notes
     -----
     ``result["eta"]`` returns the (N, 6) array, ``result.signal("eta", "z")`` one component.
-    ``status`` is ``"completed"`` or ``"stopped"``, with ``stop_reason`` set in the latter case.
+    ``status`` is ``"completed"``, ``"stopped"`` (with ``stop_reason``) or ``"lost"`` (the run
+    reached its end but lost its path or crawled; ``lost_reason``, ``lost_time``,
+    ``lost_message``; SPEC §6.2).
     """
 
     t: Array
@@ -137,7 +139,7 @@ class SimulationResult:
 
     @property
     def status(self) -> str:
-        """``"completed"`` or ``"stopped"``."""
+        """``"completed"``, ``"stopped"`` or ``"lost"``."""
         return str(self.attrs.get("status", "completed"))
 
     def signal(self, name: str, component: str) -> Array:
