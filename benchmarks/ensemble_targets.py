@@ -51,8 +51,10 @@ def part_helix(seeds: int, sets: list[str]) -> None:
     ideal = run_scenario(load_scenario("remus-helix", parse_overrides(sets)))
     last = list(ideal.metrics["window_means"])[-1]
     w = ideal.metrics["window_means"][last]
-    print(f"## remus-helix (ideal sensing) {last}: ‖e_p‖ {w['e_p']:.4f}, ‖Γτ‖ {w['tau']:.2f}, "
-          f"v_path {w['v_path']:.3f}, {ideal.status}")
+    print(
+        f"## remus-helix (ideal sensing) {last}: ‖e_p‖ {w['e_p']:.4f}, ‖Γτ‖ {w['tau']:.2f}, "
+        f"v_path {w['v_path']:.3f}, {ideal.status}"
+    )
     _ensemble("remus-helix-nav", seeds, sets)
 
 
@@ -123,15 +125,18 @@ def part_mocap(seeds: int, sets: list[str]) -> None:
         load_scenario("paper-helix-mocap", parse_overrides([*sets, 'sensors.suite="ideal"']))
     )
     for w, v in ideal.metrics["window_means"].items():
-        print(f"## paper-helix-mocap settings, ideal sensing {w}: ‖e_p‖ {v['e_p']:.4f}, "
-              f"‖Γτ‖ {v['tau']:.3f}, v_path {v['v_path']:.3f}")
+        print(
+            f"## paper-helix-mocap settings, ideal sensing {w}: ‖e_p‖ {v['e_p']:.4f}, "
+            f"‖Γτ‖ {v['tau']:.3f}, v_path {v['v_path']:.3f}"
+        )
     _ensemble("paper-helix-mocap", seeds, sets)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--part", choices=("helix", "robustness", "compare", "mocap", "all"),
-                    default="all")
+    ap.add_argument(
+        "--part", choices=("helix", "robustness", "compare", "mocap", "all"), default="all"
+    )
     ap.add_argument("--seeds", type=int, default=None, help="seeds (default 50 helix, else 20)")
     ap.add_argument("--set", action="append", default=[], help="an override for every run")
     args = ap.parse_args()

@@ -316,3 +316,60 @@ def test_ensemble_refusals(tmp_path, capsys):
         assert rc == 2 and what in err[-1] and err[-1].startswith("vfoadr"), err
         assert not any("Traceback" in e for e in err)
         assert not (tmp_path / "o").exists()
+
+
+def test_the_tuners_objective_counts_a_lost_run_as_a_stop():
+    from vfoadr.tune.objective import Objective
+
+    ok = run_scenario(_paper())
+    lost = run_scenario(_paper("disturbances.wrench=[0, 0.5, 0, 0, 0, 0]"))
+    br = run_batch([ok.built.case(), lost.built.case()])
+    obj = Objective(statistic="mean", min_speed=0.0)
+    s = obj.score(br.metrics, br.status)
+    assert br.status[1] == "lost-path" and s.stopped == 1
+    # J: ρ for the lost run plus the completed run's e + λ u (the mean over the one done)
+    w = ok.metrics["window_means"]["(90, 100]"]
+    assert s.value == pytest.approx(10.0 + w["e_p"] + 0.01 * w["tau"], rel=1e-12)
+
+
+STUDY = """
+[study]
+name = "lost-or-not"
+base = "paper-helix"
+runs = 2
+seed = 3
+
+[overrides]
+"simulation.t_final" = 30.0
+
+[[vary]]
+param = "watch.lost_distance"
+dist = "list"
+values = [0.5, 1e-9]
+"""
+
+
+def test_a_study_counts_the_lost_runs(tmp_path):
+    from vfoadr.studies import format_summary, load_study, plan_study, run_study
+    from vfoadr.studies.execute import SerialExecutor
+
+    f = tmp_path / "s.toml"
+    f.write_text(STUDY)
+    out = run_study(plan_study(load_study(f)), tmp_path / "o", SerialExecutor(), figures=False)
+    t = out.table.sort_values("index").reset_index(drop=True)
+    assert list(t["status"]) == ["completed", "lost-path"]
+    assert t["reason"][1].startswith("lost the path at t = ")
+    assert (out.completed, out.lost, out.stopped, out.invalid) == (1, 1, 0, 0)
+    for st in out.summary["metrics"].values():
+        assert (st["n"], st["lost"], st["stopped"]) == (2, 1, 0)
+    assert "lost-path: 1" in format_summary(out.summary)
+
+
+def test_a_comparison_shows_a_lost_run_in_its_status_column():
+    from vfoadr.compare import compare
+
+    b = _paper("disturbances.wrench=[0, 0.5, 0, 0, 0, 0]").build()
+    cmp = compare(b, ["vfo-adr"])
+    (run,) = cmp.runs
+    assert run.error is None and run.metrics["status"].startswith("lost-path at 45 s")
+    assert "lost-path at 45 s" in cmp.text()

@@ -25,6 +25,7 @@ each completed run whose window mean of the speed along the path v_i (``v_path``
 below v_min adds ρ (1 − v_i / v_min): a run at a seventh of the speed weighs almost as a
 stopped one, so the search cannot buy small errors by slowing the vehicle down (the command
 scaling of SPEC §5.1 does that when ν̄_c is noisy). The noise-off run gets the same term.
+A run that lost its path or crawled (SPEC §6.2) counts as a stopped one.
 """
 
 from __future__ import annotations
@@ -247,14 +248,16 @@ class Objective:
         metrics : dict
             The run's metrics, as an entry of :attr:`vfoadr.engine.BatchResult.metrics`.
         status : str
-            ``"completed"`` or the stop cause.
+            ``"completed"``, the stop cause, or ``"lost-path"`` / ``"crawl"`` for a run that
+            lost its path (SPEC §6.2).
 
         Returns
         -------
         tuple of float or None
             ``(e, u, v)``, the means of ‖e_p‖, ‖Γτ‖ and the speed along the path over the
             metric window (v NaN when the metrics have none); None when the status is not
-            ``"completed"`` or the mean of ‖e_p‖ or ‖Γτ‖ is not finite.
+            ``"completed"`` (a stop, or a lost path: each weighs ρ) or the mean of ‖e_p‖ or
+            ‖Γτ‖ is not finite.
         """
         w = list(metrics["window_means"].values())[self.window]
         if status != "completed" or not (math.isfinite(w["e_p"]) and math.isfinite(w["tau"])):
