@@ -14,6 +14,7 @@ from pydantic import ValidationError
 
 from ..edges import MAX_ERROR_LINES, capped_lines, is_present, parse_toml, read_input_text
 from ..errors import ScenarioError
+from .presets import strip_preset
 from .schema import Scenario
 
 __all__ = [
@@ -193,7 +194,11 @@ def scenario_from_dict(
     data : mapping
         The scenario tables.
     overrides : mapping, optional
-        Dotted keys to set before validation (``{"simulation.h": 0.002}``).
+        Dotted keys to set before validation (``{"simulation.h": 0.002}``). A
+        ``controller.preset`` among them switches the controller's base: the table's keys that
+        hold its old preset's values are dropped first
+        (:func:`~vfoadr.scenarios.presets.strip_preset`), so that a resolved table (a
+        ``scenario.json``, a study's base) takes the new preset's.
     source : str
         Name of the origin, for messages.
 
@@ -208,6 +213,9 @@ def scenario_from_dict(
         With one line per invalid field.
     """
     d = copy.deepcopy(dict(data))
+    if overrides and "controller.preset" in overrides and isinstance(d.get("controller"), dict):
+        # a new base: the keys that hold the old preset's values are the old preset's
+        d["controller"] = strip_preset(d["controller"])
     for k, v in (overrides or {}).items():
         _set_dotted(d, k, v)
     try:

@@ -24,6 +24,7 @@ from pydantic import (
     Field,
     WithJsonSchema,
     create_model,
+    model_serializer,
     model_validator,
 )
 
@@ -33,6 +34,7 @@ from ..core.sensor_suite_params import CHANNELS, ImuChannel, SensorChannel
 from ..core.vfo_adr_params import ControllerParams
 from ..edges import PathName
 from ..errors import ParameterError, PathError, ScenarioError
+from .presets import controller_preset, preset_names
 
 __all__ = [
     "BuiltScenario",
@@ -389,8 +391,43 @@ if TYPE_CHECKING:  # generated below; a type checker sees a plain table
     ScheduleSpec = _Model
     ScalingSpec = _Model
 else:
-    ControllerSpec = params_model(ControllerParams, "ControllerSpec", exclude=("h",))
-    ControllerSpec.__doc__ = "``[controller]``: VFO-ADR gains (defaults: the paper's Table 1)."
+    _ControllerTable = params_model(ControllerParams, "ControllerSpec", exclude=("h",))
+
+    class ControllerSpec(_ControllerTable):
+        """``[controller]``: VFO-ADR gains (defaults: the paper's Table 1).
+
+        ``preset`` names a block of :mod:`vfoadr.scenarios.presets` whose values are the base of
+        the table: the keys the file gives override them (a sub-table key by key).
+        """
+
+        preset: Annotated[
+            str | None,
+            WithJsonSchema(
+                {"anyOf": [{"type": "string", "enum": list(preset_names())}, {"type": "null"}]}
+            ),
+        ] = Field(
+            None,
+            description="a named controller block as the base of this table (vfoadr list); the "
+            "keys given here override it",
+        )
+
+        @model_validator(mode="before")
+        @classmethod
+        def _apply_preset(cls, data: Any) -> Any:
+            from .presets import with_preset
+
+            if isinstance(data, dict):
+                return with_preset(data)
+            return data
+
+        @model_serializer(mode="wrap")
+        def _dump(self, handler: Any) -> Any:
+            # no preset: the table dumps as before the key existed
+            out = handler(self)
+            if self.preset is None and isinstance(out, dict):
+                out.pop("preset", None)
+            return out
+
     ScheduleSpec = ControllerSpec.model_fields["schedule"].annotation
     ScalingSpec = ControllerSpec.model_fields["scaling"].annotation
 
@@ -894,6 +931,13 @@ class Scenario(_Model):
         except TypeError as exc:
             raise ScenarioError(f"path.params: {exc}") from None
         c = self.controller
+        preset = getattr(c, "preset", None)
+        if preset is not None and controller_preset(preset).vehicle != self.vehicle.name:
+            raise ScenarioError(
+                f"controller.preset: {preset!r} is the block of vehicle "
+                f"{controller_preset(preset).vehicle}, not of {self.vehicle.name} (give the "
+                "controller keys instead)"
+            )
         try:
             params = params_from_model(ControllerParams, c, h=self.simulation.h)
         except ParameterError as exc:
