@@ -6,11 +6,13 @@ Usage (from the repository root)::
     python benchmarks/eso_delivered.py --scenarios helix     # remus-helix only
 
 Runs VFO-ADR on REMUS 100 with propeller, rudder and stern planes (SPEC §14) several ways
-(:data:`ROWS`): today's ESO (known input: the commanded Γτ), the option ``eso_delivered`` on the
-fins' moments (known input: the plant's ``tau_act`` in M and N, SPEC §14.7) alone, with the
-command limit ``command_limit`` (Γτ clipped to the box the allocation can deliver at the measured
-speed, SPEC §14.8), at the higher attitude ω_o they make possible, the limit alone, and the
-recommended settings (:data:`RECOMMENDED`, found by sweeps over k_p, t_switch, ω_o, K, k_θ, k_ψ).
+(:data:`ROWS`), each row a change of the scenarios' earlier controller block (the preset
+``remus100-legacy``; the scenarios' own is now ``remus100-aware``, the last row): today's ESO
+(known input: the commanded Γτ), the option ``eso_delivered`` on the fins' moments (known input:
+the plant's ``tau_act`` in M and N, SPEC §14.7) alone, with the command limit ``command_limit``
+(Γτ clipped to the box the allocation can deliver at the measured speed, SPEC §14.8), at the
+higher attitude ω_o they make possible, the limit alone, and the recommended settings
+(:data:`RECOMMENDED`, found by sweeps over k_p, t_switch, ω_o, K, k_θ, k_ψ).
 Prints, from the true state, on ``remus-helix`` and ``remus-waypoints``: the convergence time
 (true distance to the path below 0.5 m for good), the fraction of the first 60 s with a fin
 (rudder or stern planes) saturated, the mean true distance and mean ‖Γτ‖ over the scenario's
@@ -63,6 +65,7 @@ from vfoadr.compare import compare, load_comparison
 from vfoadr.compare.compare import reference_twin
 from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario
+from vfoadr.scenarios.presets import controller_preset
 from vfoadr.simulation.path_metrics import common_metrics
 
 #: ``eso_delivered`` weights per body axis (X, Y, Z, K, M, N): none (today's ESO); the fins'
@@ -75,16 +78,45 @@ def _omega(attitude: float) -> tuple[float, ...]:
     return (2.0,) * 3 + (attitude,) * 3
 
 
-#: The recommended settings on top of a scenario's: the option on M, N with the limit, attitude
-#: ω_o = 16 rad/s, k_p = 0.7, k_ψ = 2, δ_p switched on at 10 s (the schedule's other fields kept).
-RECOMMENDED: dict[str, Any] = {
-    "eso_delivered": MN,
-    "command_limit": 1.0,
-    "omega_o": _omega(16.0),
-    "k_p": 0.7,
-    "k_psi": 2.0,
-    "t_switch": 10.0,
-}
+#: The preset each row starts from: the REMUS scenarios' settings before the actuator-aware ones
+#: became their default (their block is now ``remus100-aware``, :mod:`vfoadr.scenarios.presets`).
+BASE_PRESET = "remus100-legacy"
+#: The preset whose settings :data:`RECOMMENDED` are.
+AWARE_PRESET = "remus100-aware"
+
+
+def preset_changes(base: str, other: str) -> dict[str, Any]:
+    """The keys in which preset ``other`` differs from ``base``, as a row's changes.
+
+    Parameters
+    ----------
+    base, other : str
+        Names of :data:`vfoadr.scenarios.presets.CONTROLLER_PRESETS`.
+
+    Returns
+    -------
+    dict
+        Top-level keys as tuples of floats or floats; the schedule's changed ``t_switch`` as
+        ``t_switch`` (the one schedule field a preset changes here).
+    """
+    a, b = controller_preset(base).table(), controller_preset(other).table()
+    out: dict[str, Any] = {}
+    for key, value in b.items():
+        if key == "schedule":
+            for sub, v in value.items():
+                if v != a[key][sub]:
+                    if sub != "t_switch":
+                        raise ValueError(f"schedule.{sub}: only t_switch is a row's change")
+                    out["t_switch"] = float(v)
+        elif value != a.get(key):
+            out[key] = tuple(float(x) for x in value) if isinstance(value, list) else float(value)
+    return out
+
+
+#: The recommended settings on top of the legacy ones, from the preset registry (the REMUS
+#: scenarios' own block): the option on M, N with the limit, attitude ω_o = 16 rad/s, k_p = 0.7,
+#: k_ψ = 2, δ_p switched on at 10 s (the schedule's other fields kept).
+RECOMMENDED: dict[str, Any] = preset_changes(BASE_PRESET, AWARE_PRESET)
 
 #: (label, controller changes); ``t_switch`` stands for the schedule's field.
 ROWS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -128,7 +160,7 @@ def controller_changes(params: Any, changes: dict[str, Any]) -> dict[str, Any]:
 
 def scenario_table(name: str, threshold: float) -> tuple[list[str], float]:
     """The rows of one scenario run in one batch; the lines to print and the wall time."""
-    b = load_scenario(name).build()
+    b = load_scenario(name, {"controller.preset": BASE_PRESET}).build()
     cases = [b.case(b.params.with_(**controller_changes(b.params, ch))) for _, ch in ROWS]
     t0 = time.perf_counter()
     res = run_batch(cases, log=True, decimation=1)
@@ -160,7 +192,7 @@ def compare_table() -> tuple[list[str], float]:
     got = load_comparison("remus-compare")
     assert got is not None
     spec, scen = got
-    b = load_scenario(scen, dict(spec.set)).build()
+    b = load_scenario(scen, {**spec.set, "controller.preset": BASE_PRESET}).build()
     t0 = time.perf_counter()
     base = compare(b, "alos,gvf", threshold=spec.threshold, tuning=spec.tuning)
     lines = [

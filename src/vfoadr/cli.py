@@ -536,6 +536,12 @@ def _cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
     print("comparisons: " + ", ".join(builtin_comparisons()), file=out)
     print("controllers: " + ", ".join(baseline_names()), file=out)
+    from .scenarios.presets import CONTROLLER_PRESETS, preset_names
+
+    print("presets:   " + ", ".join(preset_names()) + " ([controller] preset = ...)", file=out)
+    for name in preset_names():
+        p = CONTROLLER_PRESETS[name]
+        print(f"  {name} ({p.vehicle}): {p.description}", file=out)
     return 0
 
 
@@ -687,7 +693,9 @@ def _parser() -> argparse.ArgumentParser:
     cp.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
     cp.set_defaults(func=_cmd_compare)
 
-    ls = sub.add_parser("list", help="list built-in scenarios, vehicles and paths")
+    ls = sub.add_parser(
+        "list", help="list built-in scenarios, vehicles, paths and controller presets"
+    )
     ls.set_defaults(func=_cmd_list)
 
     # vfoadr tune (vfoadr.tune.cli)
