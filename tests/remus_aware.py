@@ -1,14 +1,12 @@
-"""The recommended actuator-aware REMUS settings (docs/guide/remus.md), as ``--set`` overrides.
+"""The REMUS 100's controller presets as ``--set`` overrides, for the tests.
 
-One list for the tests; ``tests/test_remus_aware_settings.py`` checks that the benchmark, the
-comparison file, the built-in study and the guide's command say the same.
+The settings live in one place, :mod:`vfoadr.scenarios.presets`: ``remus100-aware`` is the REMUS
+scenarios' own block (the actuator-aware settings of docs/guide/remus.md), ``remus100-legacy`` the
+block they had before. ``tests/test_remus_aware_settings.py`` checks that the scenarios, the
+comparison files, the studies and the benchmark take them from there.
 """
 
-RECOMMENDED = [
-    "controller.eso_delivered=[0, 0, 0, 0, 1, 1]",
-    "controller.command_limit=1",
-    "controller.omega_o=[2, 2, 2, 16, 16, 16]",
-    "controller.k_p=0.7",
-    "controller.k_psi=2",
-    "controller.schedule.t_switch=10",
-]
+#: The actuator-aware settings (the REMUS scenarios' default, named).
+RECOMMENDED = ["controller.preset=remus100-aware"]
+#: The REMUS scenarios' settings before the actuator-aware ones became their default.
+LEGACY = ["controller.preset=remus100-legacy"]
