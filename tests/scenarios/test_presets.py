@@ -51,11 +51,12 @@ def test_the_files_keys_override_the_preset_and_set_overrides_both():
     data["controller"] = {"preset": "remus100-aware", "k_p": 0.5, "schedule": {"t_switch": 15.0}}
     p = scenario_from_dict(data).build().params
     assert p.k_p == 0.5 and p.k_psi == 2.0  # the file's key; the preset's
-    assert (p.schedule.t_switch, p.schedule.time_constant) == (15.0, 3.0)  # key by key
+    # key by key: the preset's δ_p 1 and δ_o 0, not the table's defaults 0.8 and 1
+    assert (p.schedule.t_switch, p.schedule.delta_p, p.schedule.delta_o) == (15.0, 1.0, 0.0)
     sets = {"controller.k_p": 0.9, "controller.schedule.delta_o": 0.25}
     q = scenario_from_dict(data, sets).build().params
     assert q.k_p == 0.9 and q.k_psi == 2.0
-    assert (q.schedule.t_switch, q.schedule.delta_o, q.schedule.time_constant) == (15.0, 0.25, 3.0)
+    assert (q.schedule.t_switch, q.schedule.delta_o, q.schedule.delta_p) == (15.0, 0.25, 1.0)
     # the file's own keys survive a switch of the base
     r = scenario_from_dict(data, {"controller.preset": "remus100-legacy"}).build().params
     assert r.k_p == 0.5 and r.k_psi == 1.0 and r.schedule.t_switch == 15.0 and r.command_limit == 0
