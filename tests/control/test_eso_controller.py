@@ -240,4 +240,5 @@ def test_schema_keys_are_the_declared_fields():
     from vfoadr.scenarios.schema import ControllerSpec
 
     declared = {f.name for f in dataclasses.fields(ControllerParams) if f.init} - {"h"}
-    assert set(ControllerSpec.model_fields) == declared
+    # and the table's own key: the named block it starts from (vfoadr.scenarios.presets)
+    assert set(ControllerSpec.model_fields) == declared | {"preset"}
