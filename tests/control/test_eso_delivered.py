@@ -15,7 +15,9 @@ MN = (0.0, 0.0, 0.0, 0.0, 1.0, 1.0)
 
 
 def _runs(name, changes, t_final):
-    b = load_scenario(name).build()
+    # a REMUS scenario from its block before the actuator-aware one (the changes are from it)
+    base = {"controller.preset": "remus100-legacy"} if name.startswith("remus") else {}
+    b = load_scenario(name, base).build()
     cases = [
         dataclasses.replace(b.case(b.params.with_(**ch)), t_final=t_final, windows=None)
         for ch in changes

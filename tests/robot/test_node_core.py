@@ -188,12 +188,15 @@ def test_actuator_hook_carries_set_points(scenario):
 
 def test_actuated_vehicle_gets_the_plants_allocation():
     # in calm water the plant allocates at the body velocity: the node, fed the simulated
-    # samples, must give the set-points the simulation logged
+    # samples, must give the set-points the simulation logged (bit for bit without the
+    # actuator-aware options, whose blocks the node takes from its own actuator model: those are
+    # compared within bounds below, _remus)
     from vfoadr.robot.node import PlantAllocator
 
     sc = load_scenario(
         "remus-helix",
         {
+            "controller.preset": "remus100-legacy",
             "simulation.t_final": 20.0,
             "simulation.decimation": 1,
             "metrics.windows": [[5, 10], [10, 20]],

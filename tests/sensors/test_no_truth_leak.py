@@ -38,9 +38,14 @@ READS_NU = ("vfo-measured-nu", "alos", "gvf")
 GARBAGE = "nu_garbage_sensor"
 
 
+#: The REMUS block before the actuator-aware one: the default's command_limit reads ν, so where
+#: nothing measures ν VFO-ADR with it is refused (the command_limit cases below check that).
+LEGACY = {"controller.preset": "remus100-legacy"}
+
+
 def _cases(suite, nav):
     b = load_scenario(
-        "remus-helix-nav", {**SHORT, "sensors.suite": suite, "navigation.filter": nav}
+        "remus-helix-nav", {**SHORT, **LEGACY, "sensors.suite": suite, "navigation.filter": nav}
     ).build()
     twin = reference_twin(b)
     pairs = []
@@ -124,7 +129,7 @@ ETA_NOISE = {"disturbances.noise.white_std": [1e-4, 1e-4, 1e-4, 5e-5, 5e-5, 5e-5
 
 
 def _noise_cases(names=CONTROLLERS):
-    b = load_scenario("remus-helix", {**SHORT, **ETA_NOISE}).build()
+    b = load_scenario("remus-helix", {**SHORT, **ETA_NOISE, **LEGACY}).build()
     twin = reference_twin(b)
     out = {}
     for name in names:

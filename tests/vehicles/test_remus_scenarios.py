@@ -34,13 +34,18 @@ def test_remus_helix_converges_on_the_compiled_engine():
     R, k = sc.path.params["R"], sc.path.params["k"]
     late = r.t >= 150.0
     dist = np.array([helix_distance(p, R, k) for p in r["eta"][late, :3]])
-    # stated bound: closer than 0.5 m to the helix for t >= 150 s (about 0.13 m measured)
+    # stated bound: closer than 0.5 m to the helix for t >= 150 s (with the scenario's
+    # actuator-aware block, remus100-aware: 0.049 m measured; with remus100-legacy about 0.13 m)
     assert dist.max() < 0.5
     assert helix_distance(r["eta"][0, :3], R, k) == pytest.approx(3.0, abs=1e-6)
-    # what it took: the fins saturated during the approach, roll was never asked for
+    # what it took: the rudder saturated during the approach, roll was never asked for
     alloc = r["alloc"]
     assert alloc[~late, 1].any() and not alloc[:, 3].any()
-    assert not alloc[r.t >= 200.0, :3].any()
+    # the propeller never at its limit, the stern planes off theirs once on the path; the rudder
+    # still touches its limit in 4.5 % of the logged samples of (200, 300] s (the command box is
+    # taken at the measured velocity, without the current; remus100-legacy leaves it off)
+    assert not alloc[:, 0].any() and not alloc[late, 2].any()
+    assert 0.0 < np.mean(alloc[r.t >= 200.0, 1] != 0.0) < 0.1
     assert np.abs(r["eta"][:, 3]).max() < 0.1  # roll held by the restoring moment
     assert np.all(np.abs(r["actuators"][:, 1:]) <= math.radians(15.0) + 1e-12)
 
