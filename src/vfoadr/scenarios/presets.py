@@ -163,6 +163,7 @@ def controller_preset(name: Any) -> ControllerPreset:
     Returns
     -------
     ControllerPreset
+        The registered preset of that name.
 
     Raises
     ------
