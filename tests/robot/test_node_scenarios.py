@@ -22,18 +22,37 @@ from vfoadr.scenarios import builtin_scenarios, load_scenario, parse_overrides, 
 STEPS = 20
 
 
-def _short(name):
+#: Scenarios whose own controller block (remus100-aware: eso_delivered, command_limit) takes the
+#: node's actuator model in MSS's 0.5 m/s current, which the node does not know: its delivered
+#: force is then an estimate (SPEC §14.9; measured 5.6e-4 and 8.1e-4 m in η over the 20 steps).
+#: The lock-step premise is checked exactly on their block without those options.
+ESTIMATED = {"remus-waypoints": 1e-2, "remus-waypoints-nav": 1e-2}
+
+
+def _short(name, extra=()):
     h = load_scenario(name).build().params.h
     T = STEPS * h
-    sets = [f"simulation.t_final={T!r}", "simulation.decimation=1"]
+    sets = [f"simulation.t_final={T!r}", "simulation.decimation=1", *extra]
     sets += [f"metrics.windows=[[0.0, {T / 2!r}], [{T / 2!r}, {T!r}]]", f"metrics.sup=[0.0, {T!r}]"]
     return load_scenario(name, parse_overrides(sets))
+
+
+def _lockstep(sc):
+    b = sc.build()
+    node = ControllerNode.from_built(b)
+    sim = SimVehicle(b)
+    while not sim.done:
+        sim.apply(node.on_sample(sim.measure()).tau)
+    return sim.result(), run_scenario(sc, built=b).result
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", builtin_scenarios())
 def test_the_node_starts_where_run_starts(name):
-    sc = _short(name)
+    if name in ESTIMATED:
+        got, ref = _lockstep(_short(name))
+        assert np.abs(got["eta"] - ref["eta"]).max() < ESTIMATED[name]
+    sc = _short(name, ["controller.preset=remus100-legacy"] if name in ESTIMATED else [])
     b = sc.build()
     node = ControllerNode.from_built(b)
     assert node.start_eta is not None and np.array_equal(node.start_eta, b.eta0)
