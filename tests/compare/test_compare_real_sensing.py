@@ -30,7 +30,7 @@ REAL = {
         "remus-compare",
         "remus-helix-nav",
         "sensors: auv-nav; navigation filter: eskf",
-        "remus-robustness-nav-aware",
+        "remus-robustness-nav",
     ),
     "paper-compare-mocap": (
         "paper-compare",
