@@ -189,8 +189,10 @@ def test_mss_demo_alos_follows_the_waypoints_with_the_propeller_ramp():
     cmp = compare(b, spec.controllers, threshold=spec.threshold, tuning=spec.tuning)
     (run,) = cmp.runs
     assert run.error is None
-    # the last leg, (1300, 1400] s: within 0.2 m of the route (the polyline there is straight)
-    assert run.metrics["distance_max"] < 0.2, run.metrics
+    # the last leg, (1000, 1100] s, up to the goal at about 1080 s, where the run ends (SPEC
+    # §6.2): within 0.3 m of the route (measured 0.243; the polyline there is straight)
+    assert run.metrics["distance_max"] < 0.3, run.metrics
+    assert run.metrics["status"] == "ok" and 1070 < run.result.attrs["arrived_time"] < 1090
     # it reached the last leg: along-track speed about the ramped propeller's 2 m/s
     assert 1.8 < run.metrics["along_track_speed"] < 2.2
     n = run.result["actuators"][:, 0]
