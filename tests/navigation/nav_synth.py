@@ -129,7 +129,8 @@ class Run:
     quat: np.ndarray  # filter's q̂ (n, 4)
     est_pos: np.ndarray
     est_vel: np.ndarray
-    cov: np.ndarray  # (n, 15, 15) after the step
+    cov: np.ndarray  # (n, 15, 15) after the step: the estimated states' block
+    cov_full: np.ndarray  # (n, NT, NT): with the consider states (SPEC §18.9)
     logged: np.ndarray  # (n, LOGGED)
     ns: np.ndarray  # final state
 
@@ -150,7 +151,7 @@ def _drive(P, M, h, ns, head, cov, xs, logged):  # type: ignore[no-untyped-def]
         nav.step(P, k, k * h, eta, ns)
         for i in range(16):
             head[k, i] = eta[i]
-        for i in range(225):
+        for i in range(nav.NT * nav.NT):
             cov[k, i] = ns[nav.S.COV + i]
         for i in range(16):
             xs[k, i] = ns[nav.S.POS + i]
@@ -252,7 +253,7 @@ def run(params: np.ndarray, M: np.ndarray, truth: dict[str, np.ndarray], h: floa
     n1 = M.shape[0]
     ns = np.zeros(nav.STATE.size)
     head = np.zeros((n1, 16))
-    cov = np.zeros((n1, 225))
+    cov = np.zeros((n1, nav.NT * nav.NT))
     xs = np.zeros((n1, 16))
     logged = np.zeros((n1, nav.LOGGED))
     drive(params, M.copy(), h, ns, head, cov, xs, logged)
@@ -265,10 +266,24 @@ def run(params: np.ndarray, M: np.ndarray, truth: dict[str, np.ndarray], h: floa
         xs[:, 6:10],
         xs[:, 0:3],
         xs[:, 3:6],
-        cov.reshape(n1, 15, 15),
+        cov.reshape(n1, nav.NT, nav.NT)[:, : nav.N, : nav.N],
+        cov.reshape(n1, nav.NT, nav.NT),
         logged,
         ns,
     )
+
+
+def set_cov(ns: np.ndarray, P: np.ndarray) -> None:
+    """ns's covariance ← P (n × n, n ≤ NT), the rest 0 (the stored matrix has row stride NT)."""
+    full = np.zeros((nav.NT, nav.NT))
+    full[: P.shape[0], : P.shape[1]] = P
+    ns[nav.S.COV : nav.S.COV + nav.NT * nav.NT] = full.ravel()
+
+
+def get_cov(ns: np.ndarray, n: int = nav.N) -> np.ndarray:
+    """The first n rows and columns of ns's covariance."""
+    full = ns[nav.S.COV : nav.S.COV + nav.NT * nav.NT].reshape(nav.NT, nav.NT)
+    return full[:n, :n].copy()
 
 
 def errors(r: Run) -> np.ndarray:

@@ -10,6 +10,7 @@ through the correction it makes with a known gain.
 
 import numpy as np
 import pytest
+from nav_synth import get_cov, set_cov
 from scipy.spatial.transform import Rotation
 
 from vfoadr.core import nav_eskf as nav
@@ -57,7 +58,7 @@ def _state(prior: np.ndarray) -> np.ndarray:
     ns[nav.S.QUAT : nav.S.QUAT + 4] = (w, x, y, z)
     ns[nav.S.CL] = 1.0
     ns[nav.S.MODE] = 1.0
-    ns[nav.S.COV : nav.S.COV + 225] = prior.ravel()
+    set_cov(ns, prior)
     return ns
 
 
@@ -89,7 +90,7 @@ def test_update_rows_are_the_jacobians(name: str) -> None:
     eta[b + Y : b + Y + y_true.size] = y_true
     ns = _state(prior)
     UPDATES[name](P, 1, eta, ns)
-    post = ns[nav.S.COV : nav.S.COV + 225].reshape(15, 15)
+    post = get_cov(ns)
     info = np.linalg.inv(post) - np.linalg.inv(prior)
     Rinv = np.diag(1.0 / SIG[name] ** 2)
     np.testing.assert_allclose(info, H.T @ Rinv @ H, rtol=1e-6, atol=1e-6 * np.abs(info).max())

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from nav_synth import set_cov
 
 from vfoadr.core import nav_eskf as nav
 from vfoadr.core import nav_none
@@ -88,7 +89,7 @@ def test_contract_names_and_logged_layout() -> None:
     # the logged covariance is the (δp, δv, δθ) block, upper triangle, row by row
     ns = np.zeros(nav.STATE.size)
     A = np.arange(225.0).reshape(15, 15)
-    ns[nav.S.COV : nav.S.COV + 225] = (A + A.T).ravel()
+    set_cov(ns, A + A.T)
     ns[nav.S.NIS : nav.S.NIS + 12] = np.arange(12.0) + 0.5
     lg = np.zeros(nav.LOGGED)
     nav.log(nav.pack(None), ns, lg)

@@ -73,6 +73,11 @@ NBUF = 10
 #: Error-state dimension and the offsets of its blocks.
 N = 15
 EP, EV, ET, EA, EG = 0, 3, 6, 9, 12
+#: Consider states (Schmidt 1966; SPEC §18.9): the constant offsets of the position fixes (OP)
+#: and of the DVL (OD), carried in the covariance and never estimated; NT rows in all.
+NC = 6
+NT = N + NC
+OP, OD = N, N + 3
 #: Aiding channels with a NIS record, in the order they are applied.
 CHANNEL_NIS = ("position", "depth", "attitude", "dvl")
 
@@ -92,12 +97,15 @@ STATE = Layout(
         ("QUAT", 4),
         ("BA", 3),
         ("BG", 3),
-        ("COV", N * N),
+        # the covariance of (δx, c), NT × NT (row stride NT); with CONSIDER 0 only its first N
+        # rows and columns are used
+        ("COV", NT * NT),
+        ("CONSIDER", 1),
         # work space of the updates and the covariance propagation
-        ("DX", N),
-        ("PH", N),
+        ("DX", NT),
+        ("PH", NT),
         ("HROW", 6),
-        ("WORK", N * N),
+        ("WORK", NT * NT),
         ("FM", 36),
         # the nominal state (p, v, q) at a sample's time
         ("XS", NBUF),
@@ -315,6 +323,12 @@ def _propagate_cov(P, eta, ns):  # type: ignore[no-untyped-def]
     (stage 2); the bias block is unchanged. The blocks of F at ns[FM]: F_vθ = −R[f̂]×
     (inertial) or F_pθ = −R[v_d]× (kinematic) at 0, F_va = −R at 9, F_θθ = −[ω̂]× at 18; with
     F_pv = I (inertial) and F_θg = −I.
+
+    With consider states (ns[CONSIDER] = 1, SPEC §18.9) the same rows are computed over all NT
+    columns: the offsets are constant (their rows of Φ are the identity, no noise), so P_cc
+    keeps its value and P_xc ← Φ P_xc. In the kinematic mode the held DVL velocity drives the
+    position, so its offset enters F too: F_pc = −R on (δp, c_dvl) (the F_va block at 9 holds
+    −R in both modes).
     """
     n = ns[S.COUNT]
     if n == 0.0:
@@ -346,35 +360,45 @@ def _propagate_cov(P, eta, ns):  # type: ignore[no-untyped-def]
     ns[f + 24], ns[f + 25], ns[f + 26] = wy, -wx, 0.0
     c = S.COV
     w = S.WORK
+    nt = NT if ns[S.CONSIDER] != 0.0 else N
+    # the kinematic mode's F_pc (only with consider states: without them nothing changes)
+    dvl_in_f = (not inertial) and nt > N
     # stage 1: rows δp, δv, δθ of B = Φ P (all columns), into the work space
-    for j in range(N):
-        t0 = ns[c + N * ET + j]
-        t1 = ns[c + N * (ET + 1) + j]
-        t2 = ns[c + N * (ET + 2) + j]
-        a0 = ns[c + N * EA + j]
-        a1 = ns[c + N * (EA + 1) + j]
-        a2 = ns[c + N * (EA + 2) + j]
+    for j in range(nt):
+        t0 = ns[c + NT * ET + j]
+        t1 = ns[c + NT * (ET + 1) + j]
+        t2 = ns[c + NT * (ET + 2) + j]
+        a0 = ns[c + NT * EA + j]
+        a1 = ns[c + NT * (EA + 1) + j]
+        a2 = ns[c + NT * (EA + 2) + j]
         for i in range(3):
             fo = f + 3 * i
             mt = ns[fo] * t0 + ns[fo + 1] * t1 + ns[fo + 2] * t2
-            pv = ns[c + N * (EV + i) + j]
+            pv = ns[c + NT * (EV + i) + j]
             if inertial:
                 fa = f + 9 + 3 * i
                 ma = ns[fa] * a0 + ns[fa + 1] * a1 + ns[fa + 2] * a2
-                ns[w + N * (EV + i) + j] = pv + dt * (mt + ma)
-                ns[w + N * (EP + i) + j] = ns[c + N * (EP + i) + j] + dt * pv
+                ns[w + NT * (EV + i) + j] = pv + dt * (mt + ma)
+                ns[w + NT * (EP + i) + j] = ns[c + NT * (EP + i) + j] + dt * pv
             else:
-                ns[w + N * (EV + i) + j] = pv
-                ns[w + N * (EP + i) + j] = ns[c + N * (EP + i) + j] + dt * mt
+                ns[w + NT * (EV + i) + j] = pv
+                if dvl_in_f:
+                    fa = f + 9 + 3 * i
+                    mt += (
+                        ns[fa] * ns[c + NT * OD + j]
+                        + ns[fa + 1] * ns[c + NT * (OD + 1) + j]
+                        + ns[fa + 2] * ns[c + NT * (OD + 2) + j]
+                    )
+                ns[w + NT * (EP + i) + j] = ns[c + NT * (EP + i) + j] + dt * mt
             ft = f + 18 + 3 * i
             mw = ns[ft] * t0 + ns[ft + 1] * t1 + ns[ft + 2] * t2
-            ns[w + N * (ET + i) + j] = ns[c + N * (ET + i) + j] + dt * (
-                mw - ns[c + N * (EG + i) + j]
+            ns[w + NT * (ET + i) + j] = ns[c + NT * (ET + i) + j] + dt * (
+                mw - ns[c + NT * (EG + i) + j]
             )
     # stage 2: C = B Φᵀ; columns δp, δv, δθ of rows δp, δv, δθ (upper triangle), the rest of
-    # those rows is B's (Φᵀ is the identity on the bias columns)
+    # those rows is B's (Φᵀ is the identity on the bias and consider columns)
     for i in range(9):
-        bi = w + N * i
+        bi = w + NT * i
         bt0, bt1, bt2 = ns[bi + ET], ns[bi + ET + 1], ns[bi + ET + 2]
         ba0, ba1, ba2 = ns[bi + EA], ns[bi + EA + 1], ns[bi + EA + 2]
         for j in range(i, 9):
@@ -384,7 +408,15 @@ def _propagate_cov(P, eta, ns):  # type: ignore[no-untyped-def]
                 if inertial:
                     v = ns[bi + EP + jj] + dt * ns[bi + EV + jj]
                 else:
-                    v = ns[bi + EP + jj] + dt * (ns[fo] * bt0 + ns[fo + 1] * bt1 + ns[fo + 2] * bt2)
+                    mt = ns[fo] * bt0 + ns[fo + 1] * bt1 + ns[fo + 2] * bt2
+                    if dvl_in_f:
+                        fa = fo + 9
+                        mt += (
+                            ns[fa] * ns[bi + OD]
+                            + ns[fa + 1] * ns[bi + OD + 1]
+                            + ns[fa + 2] * ns[bi + OD + 2]
+                        )
+                    v = ns[bi + EP + jj] + dt * mt
             elif j < 6:
                 v = ns[bi + EV + jj]
                 if inertial:
@@ -402,23 +434,23 @@ def _propagate_cov(P, eta, ns):  # type: ignore[no-untyped-def]
                 v = ns[bi + ET + jj] + dt * (
                     ns[ft] * bt0 + ns[ft + 1] * bt1 + ns[ft + 2] * bt2 - ns[bi + EG + jj]
                 )
-            ns[c + N * i + j] = v
-            ns[c + N * j + i] = v
-        for j in range(9, N):
+            ns[c + NT * i + j] = v
+            ns[c + NT * j + i] = v
+        for j in range(9, nt):
             v = ns[bi + j]
-            ns[c + N * i + j] = v
-            ns[c + N * j + i] = v
+            ns[c + NT * i + j] = v
+            ns[c + NT * j + i] = v
     # Q_d: white noise per sample σ at period T is a density σ √T (SPEC)
     T = P[R.IMU_PERIOD]
     if inertial:
         _add_rotated(ns, c, EV, rm, P, R.ACCEL_STD, T * dt)
         for i in range(3):
-            ns[c + N * (EA + i) + EA + i] += P[R.ACCEL_DRIFT + i] ** 2 * dt
+            ns[c + NT * (EA + i) + EA + i] += P[R.ACCEL_DRIFT + i] ** 2 * dt
     else:
         _add_rotated(ns, c, EP, rm, P, R.DVL_STD, P[R.DVL_PERIOD] * dt)
     for i in range(3):
-        ns[c + N * (ET + i) + ET + i] += P[R.GYRO_STD + i] ** 2 * T * dt
-        ns[c + N * (EG + i) + EG + i] += P[R.GYRO_DRIFT + i] ** 2 * dt
+        ns[c + NT * (ET + i) + ET + i] += P[R.GYRO_STD + i] ** 2 * T * dt
+        ns[c + NT * (EG + i) + EG + i] += P[R.GYRO_DRIFT + i] ** 2 * dt
 
 
 @kernel
@@ -429,40 +461,78 @@ def _add_rotated(ns, c, e, rm, P, sd, scale):  # type: ignore[no-untyped-def]
             a = 0.0
             for m in range(3):
                 a += ns[rm + 3 * i + m] * ns[rm + 3 * j + m] * P[sd + m] ** 2
-            ns[c + N * (e + i) + e + j] += a * scale
+            ns[c + NT * (e + i) + e + j] += a * scale
 
 
 @kernel
-def _scalar_update(ns, j0, n, r, var):  # type: ignore[no-untyped-def]
+def _scalar_update(ns, j0, n, jc, r, var):  # type: ignore[no-untyped-def]
     """One scalar measurement with H non-zero on [j0, j0 + n) (ns[HROW]): δx, P; returns NIS.
 
     Sequential scalar updates of a channel with diagonal R equal its vector update; the
     increments δx accumulate (the innovation is taken against the state plus δx).
+
+    jc ≥ 0: the measurement also reads the consider state jc with H_c = 1 (the channel's
+    constant offset). Within a channel the update is the full filter's on (δx, δc), the
+    consider part included, so that the channel's scalars together are its vector update; the
+    Schmidt step (SPEC §18.9: c not corrected, P_cc as before) is taken once per channel, at the
+    injection (:func:`_inject`). Without consider states (ns[CONSIDER] = 0) the arithmetic is
+    the plain filter's, operation for operation.
     """
     c = S.COV
     hr = S.HROW
-    for i in range(N):
+    nt = NT if ns[S.CONSIDER] != 0.0 else N
+    if nt == N:
+        jc = -1
+    for i in range(nt):
         s = 0.0
         for j in range(n):
-            s += ns[c + N * i + j0 + j] * ns[hr + j]
+            s += ns[c + NT * i + j0 + j] * ns[hr + j]
+        if jc >= 0:
+            s += ns[c + NT * i + jc]
         ns[S.PH + i] = s
     sv = var
     hdx = 0.0
     for j in range(n):
         sv += ns[hr + j] * ns[S.PH + j0 + j]
         hdx += ns[hr + j] * ns[S.DX + j0 + j]
+    if jc >= 0:
+        # S gains H_c (P_cx H_xᵀ + P_cc H_cᵀ); the innovation is against the offset's
+        # increment within this channel (its estimate is 0 before and after the channel)
+        sv += ns[S.PH + jc]
+        hdx += ns[S.DX + jc]
     nu = r - hdx
     gain = nu / sv
     inv = 1.0 / sv
-    for i in range(N):
+    for i in range(nt):
         ns[S.DX + i] += ns[S.PH + i] * gain
-    for i in range(N):
+    for i in range(nt):
         a = ns[S.PH + i] * inv
-        for j in range(i, N):
-            v = ns[c + N * i + j] - a * ns[S.PH + j]
-            ns[c + N * i + j] = v
-            ns[c + N * j + i] = v
+        for j in range(i, nt):
+            v = ns[c + NT * i + j] - a * ns[S.PH + j]
+            ns[c + NT * i + j] = v
+            ns[c + NT * j + i] = v
     return nu * nu * inv
+
+
+@kernel
+def _consider_reset(P, ns):  # type: ignore[no-untyped-def]
+    """The Schmidt step after a channel's updates (SPEC §18.9): δc ← 0, P_cc ← its prior.
+
+    The channel's sequential updates were the full filter's, whose x-rows of gain and whose
+    blocks P_xx, P_xc are those of the Schmidt–Kalman update of the channel's vector; the
+    consider part is then restored: the offsets are not estimated, their covariance stays
+    diag(offset std²).
+    """
+    if ns[S.CONSIDER] == 0.0:
+        return
+    c = S.COV
+    for i in range(N, NT):
+        ns[S.DX + i] = 0.0
+        for j in range(N, NT):
+            ns[c + NT * i + j] = 0.0
+    for i in range(3):
+        ns[c + NT * (OP + i) + OP + i] = P[R.POSITION_OFFSET_STD + i] ** 2
+        ns[c + NT * (OD + i) + OD + i] = P[R.DVL_OFFSET_STD + i] ** 2
 
 
 @kernel
@@ -566,7 +636,8 @@ def _update_position(P, k, eta, ns):  # type: ignore[no-untyped-def]
     for a in range(3):
         ns[S.HROW] = 1.0
         sd = P[R.POSITION_STD + a]
-        nis += _scalar_update(ns, EP + a, 1, eta[B_POS + Y + a] - ns[S.XS + a], sd * sd)
+        nis += _scalar_update(ns, EP + a, 1, OP + a, eta[B_POS + Y + a] - ns[S.XS + a], sd * sd)
+    _consider_reset(P, ns)
     _inject(ns)
     _record_nis(ns, 0, nis, 3.0)
 
@@ -577,7 +648,8 @@ def _update_depth(P, k, eta, ns):  # type: ignore[no-untyped-def]
         return
     ns[S.HROW] = 1.0
     sd = P[R.DEPTH_STD]
-    nis = _scalar_update(ns, EP + 2, 1, eta[B_DEP + Y] - ns[S.XS + 2], sd * sd)
+    nis = _scalar_update(ns, EP + 2, 1, -1, eta[B_DEP + Y] - ns[S.XS + 2], sd * sd)
+    _consider_reset(P, ns)
     _inject(ns)
     _record_nis(ns, 1, nis, 1.0)
 
@@ -604,7 +676,8 @@ def _update_attitude(P, k, eta, ns):  # type: ignore[no-untyped-def]
             ns[hr], ns[hr + 1], ns[hr + 2] = 0.0, sf / ct, cf / ct
             r = _wrap(eta[B_ATT + Y + 2] - psi)
         sd = P[R.ATTITUDE_STD + a]
-        nis += _scalar_update(ns, ET, 3, r, sd * sd)
+        nis += _scalar_update(ns, ET, 3, -1, r, sd * sd)
+    _consider_reset(P, ns)
     _inject(ns)
     _record_nis(ns, 2, nis, 3.0)
 
@@ -635,7 +708,8 @@ def _update_dvl(P, k, eta, ns):  # type: ignore[no-untyped-def]
             ns[hr + 3], ns[hr + 4], ns[hr + 5] = -u1, u0, 0.0
             r = eta[B_DVL + Y + 2] - u2
         sd = P[R.DVL_STD + a]
-        nis += _scalar_update(ns, EV, 6, r, sd * sd)
+        nis += _scalar_update(ns, EV, 6, OD + a, r, sd * sd)
+    _consider_reset(P, ns)
     _inject(ns)
     _record_nis(ns, 3, nis, 3.0)
 
@@ -670,6 +744,41 @@ def _output(eta, ns):  # type: ignore[no-untyped-def]
 
 
 @kernel
+def _init_consider(P, eta, ns):  # type: ignore[no-untyped-def]
+    """The consider block at the start (SPEC §18.9): P_cc = diag(offset stds²), and the initial
+    errors' correlation with the offsets of the samples that made the initial state.
+
+    A position initialised from a fix p̂ = p + c_p + n has δp = −c_p − n: P_pc = −P_cc (the
+    depth channel's z carries no offset); a velocity v̂ = R(q̂) v_d has δv = −R c_dvl − R n:
+    P_vc = −R P_cc (inertial mode). No consider state (every offset std 0): CONSIDER = 0, and the
+    filter is the plain one.
+    """
+    nz = False
+    for i in range(3):
+        if P[R.POSITION_OFFSET_STD + i] != 0.0 or P[R.DVL_OFFSET_STD + i] != 0.0:
+            nz = True
+    ns[S.CONSIDER] = 1.0 if nz else 0.0
+    if not nz:
+        return
+    c = S.COV
+    for i in range(3):
+        vp = P[R.POSITION_OFFSET_STD + i] ** 2
+        vd = P[R.DVL_OFFSET_STD + i] ** 2
+        ns[c + NT * (OP + i) + OP + i] = vp
+        ns[c + NT * (OD + i) + OD + i] = vd
+        if eta[B_POS + ON] != 0.0 and not (i == 2 and eta[B_DEP + ON] != 0.0):
+            ns[c + NT * (EP + i) + OP + i] = -vp
+            ns[c + NT * (OP + i) + EP + i] = -vp
+    if ns[S.MODE] != 0.0 and eta[B_DVL + ON] != 0.0:
+        m = S.RM
+        for i in range(3):
+            for j in range(3):
+                v = -ns[m + 3 * i + j] * P[R.DVL_OFFSET_STD + j] ** 2
+                ns[c + NT * (EV + i) + OD + j] = v
+                ns[c + NT * (OD + j) + EV + i] = v
+
+
+@kernel
 def init(P, eta, ns):  # type: ignore[no-untyped-def]
     """Initial state from the first measured vector: pose from the position, depth and attitude
     blocks (the head where a block is off), velocity from the DVL (else 0), biases 0, the
@@ -693,12 +802,13 @@ def init(P, eta, ns):  # type: ignore[no-untyped-def]
         _kinematic_velocity(eta, ns)
     c = S.COV
     for i in range(3):
-        ns[c + N * (EP + i) + EP + i] = P[R.INIT_POSITION_STD + i] ** 2
-        ns[c + N * (ET + i) + ET + i] = P[R.INIT_ATTITUDE_STD + i] ** 2
-        ns[c + N * (EG + i) + EG + i] = P[R.INIT_GYRO_BIAS_STD + i] ** 2
+        ns[c + NT * (EP + i) + EP + i] = P[R.INIT_POSITION_STD + i] ** 2
+        ns[c + NT * (ET + i) + ET + i] = P[R.INIT_ATTITUDE_STD + i] ** 2
+        ns[c + NT * (EG + i) + EG + i] = P[R.INIT_GYRO_BIAS_STD + i] ** 2
         if ns[S.MODE] != 0.0:
-            ns[c + N * (EV + i) + EV + i] = P[R.INIT_VELOCITY_STD + i] ** 2
-            ns[c + N * (EA + i) + EA + i] = P[R.INIT_ACCEL_BIAS_STD + i] ** 2
+            ns[c + NT * (EV + i) + EV + i] = P[R.INIT_VELOCITY_STD + i] ** 2
+            ns[c + NT * (EA + i) + EA + i] = P[R.INIT_ACCEL_BIAS_STD + i] ** 2
+    _init_consider(P, eta, ns)
     for j in range(NB):
         _shadow_write(j, ns)
 
@@ -737,7 +847,7 @@ def log(P, ns, lg):  # type: ignore[no-untyped-def]
     n = 0
     for i in range(9):
         for j in range(i, 9):
-            lg[n] = ns[S.COV + N * i + j]
+            lg[n] = ns[S.COV + NT * i + j]
             n += 1
     # grouped as SIGNALS describes them: the NIS of every channel, then the dofs, then the counts
     nc = len(CHANNEL_NIS)

@@ -73,6 +73,13 @@ class NavFilter:
         error (rad, body axes).
     init_accel_bias_std, init_gyro_bias_std : array_like, shape (3,)
         One-σ prior of the inertial biases (m/s², rad/s), estimated from 0.
+    position_offset_std, dvl_offset_std : array_like, shape (3,)
+        One-σ of the constant offset of the position fixes (m, NED) and of the DVL (m/s, body
+        axes): consider states of a Schmidt–Kalman filter (SPEC §18.9), carried in the
+        covariance and never estimated, so that the covariance admits the error they leave.
+        All 0 (the default): no consider state, the plain filter. With a position offset,
+        ``init_position_std`` must be at least it per axis (the first fix carries it), and with
+        a DVL offset every ``init_velocity_std`` at least its largest entry.
     """
 
     #: The navigation module these settings are for (the run builder selects it).
@@ -104,6 +111,12 @@ class NavFilter:
     init_attitude_std: tuple[float, ...] = _v3("initial attitude error one-σ", 0.02, "rad")
     init_accel_bias_std: tuple[float, ...] = _v3("accelerometer bias prior one-σ", 0.05, "m/s²")
     init_gyro_bias_std: tuple[float, ...] = _v3("gyro bias prior one-σ", 1e-3, "rad/s")
+    position_offset_std: tuple[float, ...] = _v3(
+        "constant offset of the position fixes, one-σ (a consider state)", 0.0, "m"
+    )
+    dvl_offset_std: tuple[float, ...] = _v3(
+        "constant offset of the DVL, one-σ (a consider state, body axes)", 0.0, "m/s"
+    )
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -111,6 +124,22 @@ class NavFilter:
         if c != int(c) or c > MAX_COV_EVERY:
             raise ParameterError(
                 "cov_every", f"must be an integer >= 1 and <= {MAX_COV_EVERY}, got {c!r}"
+            )
+        # the initial state is made from the first samples, which carry the offsets: the joint
+        # prior of (δx, c) (SPEC §18.9) is a covariance only if the initial stds cover them
+        op = np.asarray(self.position_offset_std, dtype=float)
+        if np.any(np.asarray(self.init_position_std, dtype=float) < op):
+            raise ParameterError(
+                "init_position_std",
+                f"must be at least position_offset_std {tuple(op)} per axis (the first fix "
+                f"carries the offset), got {self.init_position_std!r}",
+            )
+        od = float(np.max(self.dvl_offset_std))
+        if od > 0.0 and float(np.min(self.init_velocity_std)) < od:
+            raise ParameterError(
+                "init_velocity_std",
+                f"must be at least the largest dvl_offset_std {od!r} on every axis (the first "
+                f"DVL sample carries the offset), got {self.init_velocity_std!r}",
             )
 
     def with_(self, **changes: Any) -> NavFilter:
@@ -137,9 +166,13 @@ class NavFilter:
         periods are ``every · h``; the inertial bias priors are the magnitudes of the suite's
         constant biases (floored at 1e-4 rad/s and 1e-3 m/s²), their random walks the suite's
         drifts. The covariance is propagated at the inertial source's rate, at most every 10 ms.
-        The filter does not model an aiding channel's constant bias or drift (a random walk on
-        the fixes themselves): with such a channel, raise its std (``position_std=...``) until
-        the logged NIS averages its dof (SPEC "Navigation filter", choosing the settings).
+        The constant biases of the position fixes and of the DVL become the one-σ of their
+        consider states (``position_offset_std``, ``dvl_offset_std``: the magnitudes, as for
+        the inertial biases; the suite's value is a calibration residual whose sign the
+        navigator does not know). The filter does not model a drift of an aiding channel (a
+        random walk on the fixes themselves), nor a constant bias of the depth or attitude
+        channels: with such a channel, raise its std (``position_std=...``) until the logged NIS
+        averages its dof (SPEC "Navigation filter", choosing the settings).
 
         Parameters
         ----------
@@ -187,6 +220,7 @@ class NavFilter:
         if suite.position is not None:
             kw["position_std"] = std(suite.position)
             kw["init_position_std"] = std(suite.position) + np.abs(suite.position.bias)
+            kw["position_offset_std"] = np.abs(np.asarray(suite.position.bias, dtype=float))
         if suite.depth is not None:
             kw["depth_std"] = float(std(suite.depth)[0])
         if suite.attitude is not None:
@@ -196,6 +230,7 @@ class NavFilter:
             kw["dvl_std"] = std(suite.dvl)
             kw["dvl_period"] = float(suite.dvl.every) * h
             kw["init_velocity_std"] = std(suite.dvl) + np.abs(suite.dvl.bias)
+            kw["dvl_offset_std"] = np.abs(np.asarray(suite.dvl.bias, dtype=float))
         else:
             kw["init_velocity_std"] = (1.0, 1.0, 1.0)
         kw.update(overrides)
