@@ -252,7 +252,9 @@ def test_for_suite_takes_the_offsets_and_refuses_a_prior_that_does_not_cover_the
     s = suite("auv-nav", 0.02)
     f = NavFilter.for_suite(s)
     np.testing.assert_array_equal(f.position_offset_std, np.abs(s.position.bias))
-    np.testing.assert_array_equal(f.dvl_offset_std, np.abs(s.dvl.bias))
+    # the DVL's offset is observable through the fixes on a turning path: not carried
+    assert np.any(np.asarray(s.dvl.bias) != 0)
+    assert np.all(np.asarray(f.dvl_offset_std) == 0)
     m = NavFilter.for_suite(suite("mocap-imu", 1e-3))
     assert np.all(np.asarray(m.position_offset_std) == 0)
     assert np.all(np.asarray(m.dvl_offset_std) == 0)

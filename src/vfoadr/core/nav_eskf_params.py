@@ -166,13 +166,18 @@ class NavFilter:
         periods are ``every · h``; the inertial bias priors are the magnitudes of the suite's
         constant biases (floored at 1e-4 rad/s and 1e-3 m/s²), their random walks the suite's
         drifts. The covariance is propagated at the inertial source's rate, at most every 10 ms.
-        The constant biases of the position fixes and of the DVL become the one-σ of their
-        consider states (``position_offset_std``, ``dvl_offset_std``: the magnitudes, as for
-        the inertial biases; the suite's value is a calibration residual whose sign the
-        navigator does not know). The filter does not model a drift of an aiding channel (a
-        random walk on the fixes themselves), nor a constant bias of the depth or attitude
-        channels: with such a channel, raise its std (``position_std=...``) until the logged NIS
-        averages its dof (SPEC "Navigation filter", choosing the settings).
+        The constant bias of the position fixes becomes the one-σ of its consider state
+        (``position_offset_std``: its magnitudes, as for the inertial biases; the suite's value
+        is a calibration residual whose sign the navigator does not know): nothing else sees
+        it, so no filter removes it, and the covariance carries it. The DVL's constant bias is
+        not carried by default (``dvl_offset_std`` 0): in body axes it turns with the heading,
+        the fixes see its effect, and carrying it as a consider state discards that
+        information: on ``remus-helix-nav`` it made the true position error 7–22 % larger
+        while the velocity NEES was already inside its bounds without it (SPEC §18.9). The
+        filter does not model a drift of an aiding channel (a random walk on the fixes
+        themselves), nor a constant bias of the depth or attitude channels: with such a
+        channel, raise its std (``position_std=...``) until the logged NIS averages its dof
+        (SPEC "Navigation filter", choosing the settings).
 
         Parameters
         ----------
@@ -230,7 +235,6 @@ class NavFilter:
             kw["dvl_std"] = std(suite.dvl)
             kw["dvl_period"] = float(suite.dvl.every) * h
             kw["init_velocity_std"] = std(suite.dvl) + np.abs(suite.dvl.bias)
-            kw["dvl_offset_std"] = np.abs(np.asarray(suite.dvl.bias, dtype=float))
         else:
             kw["init_velocity_std"] = (1.0, 1.0, 1.0)
         kw.update(overrides)
