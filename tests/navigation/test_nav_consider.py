@@ -262,3 +262,39 @@ def test_for_suite_takes_the_offsets_and_refuses_a_prior_that_does_not_cover_the
         NavFilter(position_offset_std=(2.0, 0.0, 0.0))
     with pytest.raises(ParameterError, match="init_velocity_std"):
         NavFilter(dvl_offset_std=(0.0, 0.0, 0.6))
+
+
+def _position_nees(sets: list[str], seeds: int) -> float:
+    """Mean position NEES over seeds 1…seeds of remus-helix-nav as shipped, over (200, 300]."""
+    from test_closed_loop_consistency import _cov, _errors
+
+    from vfoadr.engine import run_batch
+    from vfoadr.scenarios import load_scenario, parse_overrides
+
+    cases = [
+        load_scenario("remus-helix-nav", parse_overrides([*sets, f"sensors.seed={s}"]))
+        .build()
+        .case()
+        for s in range(1, seeds + 1)
+    ]
+    br = run_batch(cases, log=True, decimation=25)
+    out = []
+    for r in br.results:
+        t = np.asarray(r.t)
+        sel = (t > 200.0) & (t <= 300.0)
+        e, P = _errors(r)[sel, :3], _cov(r)[sel, :3, :3]
+        out.append(np.einsum("ki,ki->k", e, np.linalg.solve(P, e[:, :, None])[:, :, 0]).mean())
+    return float(np.mean(out))
+
+
+@pytest.mark.slow
+def test_auv_nav_position_nees_with_its_offsets_inside_the_bounds() -> None:
+    """``auv-nav`` as shipped, its fixes' 5-cm offset present, 20 sensor seeds: with the offset
+    carried (``for_suite``) the position NEES over (200, 300] is inside the 95 % bounds of 20
+    runs; without it (the plain filter) above them (measured 3.5 and 5.9; bounds 2.02–4.16)."""
+    from scipy.stats import chi2
+
+    n = 20
+    lo, hi = chi2.ppf([0.025, 0.975], 3 * n) / n
+    assert lo < _position_nees([], n) < hi
+    assert _position_nees(["navigation.position_offset_std=[0, 0, 0]"], n) > hi
