@@ -4,6 +4,7 @@ Usage (from the repository root)::
 
     python benchmarks/bench_navigation.py            # 10⁶ steps per timing, best of 5
     python benchmarks/bench_navigation.py --steps 200000 --repeat 3
+    python benchmarks/bench_navigation.py --offsets  # with the consider states (SPEC §18.9)
 
 A compiled loop of h = 1 ms steps sets each raw channel's FRESH flag at its own rate (and
 its AGE), resets the head's flags as the core loop does, and calls the navigation's ``step``;
@@ -13,7 +14,8 @@ their difference, the filter's cost per control step, and their ratio (best of `
 three sensor sets at the built-in suites' rates: ``auv-nav`` with a 100 Hz IMU, the same
 without an IMU (kinematic mode: DVL and gyros drive the filter), ``mocap`` (120 Hz frames,
 6 ms late) with a 1 kHz IMU. The samples are those of a vehicle at rest (the cost of a step
-does not depend on the values).
+does not depend on the values). ``--offsets`` gives the filter ``auv-nav``'s offset of the
+position fixes as a consider state (21 rows of covariance instead of 15).
 """
 
 from __future__ import annotations
@@ -94,11 +96,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--steps", type=int, default=1_000_000)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--offsets", action="store_true", help="carry the fixes' offset (consider)")
     args = ap.parse_args()
+    off = {"position_offset_std": (0.05, 0.05, 0.0)} if args.offsets else {}
     loops = {"empty": _loop(nav_none.step), "eskf": _loop(nav_eskf.step)}
     P = {
         "empty": nav_none.pack(None),
-        "eskf": nav_eskf.pack(NavFilter(h=H, cov_every=10, imu_period=0.01, dvl_period=0.2)),
+        "eskf": nav_eskf.pack(
+            NavFilter(h=H, cov_every=10, imu_period=0.01, dvl_period=0.2, **off)  # type: ignore[arg-type]
+        ),
     }
     print(
         f"{'sensor set':24s} {'empty ns/step':>14s} {'filter ns/step':>15s} {'added':>8s}"
