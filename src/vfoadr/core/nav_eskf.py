@@ -28,6 +28,12 @@ Each step k (t_k = k h):
    state; inject δx into the nominal state and reset the covariance (Solà eq. 287);
 4. write η̂ = (p̂, ZYX Euler angles of q̂ with ψ continuous), ν̂ = (R̂ᵀ v̂, ω_m − b̂_g) and the
    flags 1, 0, 1 into the head.
+
+Consider states (SPEC §18.9; ``NavFilter.position_offset_std``, ``dvl_offset_std``): the constant
+offsets of the position fixes and of the DVL may be carried in the covariance, 21 rows instead of
+15, as a Schmidt–Kalman filter does: they enter S and the gain of the estimated states and are
+never corrected, so that the covariance covers the error they leave. With every offset std 0 the
+covariance keeps its 15 rows and the arithmetic is the plain filter's.
 """
 
 from __future__ import annotations
