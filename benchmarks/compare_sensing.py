@@ -2,8 +2,8 @@
 
 Usage (from the repository root)::
 
-    python benchmarks/compare_sensing.py                       # both pairs, full length
-    python benchmarks/compare_sensing.py --pair remus           # remus-compare / remus-compare-nav
+    python benchmarks/compare_sensing.py                       # both pairs, 20 sensor seeds
+    python benchmarks/compare_sensing.py --pair remus --seeds 20
     python benchmarks/compare_sensing.py --pair paper --study-draws 20
 
 Pairs (each: the ideal-sensing comparison, then the same settings under real sensing, where every
@@ -14,14 +14,17 @@ controller reads the navigation filter's estimate, SPEC §19.1):
 - ``paper``: ``paper-compare`` (ideal) and ``paper-compare-mocap`` (``mocap-imu`` + ``eskf``);
   with ``--study-draws N`` the first N draws of ``paper-robustness-mocap-nav``.
 
-Printed per comparison: the table of every controller (mean true distance over the metric window,
-convergence time, the along-track speed ṡ (a small distance at a crawl is no result), mean
-‖Γτ‖, stops, and under a filter the RMS of its position error), the wall
-time of the five runs (best of ``--repeat``, and the first call's); per pair the ratio of
-VFO-ADR's mean true distance under real sensing to its ideal-sensing figure (the target of the
-real-sensing comparisons: at most 2). Every metric is of
-the true state. Wall time is of a shared machine: compare within one run. The study's wall time
-includes compiling its batch loop when that is not cached yet.
+Printed per pair: the ideal-sensing table of every controller (mean true distance over the metric
+window, convergence time, the along-track speed ṡ (a small distance at a crawl is no result),
+mean ‖Γτ‖, status) and the wall time of its runs (best of ``--repeat``, and the first call's);
+then the real-sensing comparison over ``--seeds`` sensor seeds (``sensors.seed`` = 1, 2, ...):
+per controller the median and the worst seed of the mean true distance d, ṡ (the slowest),
+‖Γτ‖, the filter's RMS position error and δp⊥ (its mean part across the path, SPEC §6.3), the
+runs that stopped or lost their path, and per seed the margin d − (d_ideal + c δp⊥) for c = 1.25
+and 1.1 (≤ 0: the controller loses nothing beyond what its navigation costs): its worst value
+and how many seeds exceed 0; the ratio of VFO-ADR's median and worst d to its ideal-sensing d.
+Every metric is of the true state. Wall time is of a shared machine: compare within one run.
+The study's wall time includes compiling its batch loop when that is not cached yet.
 """
 
 from __future__ import annotations
@@ -29,6 +32,8 @@ from __future__ import annotations
 import argparse
 import time
 from typing import Any
+
+import numpy as np
 
 from vfoadr.compare import compare, compare_study, load_comparison
 from vfoadr.compare.compare import sensing_of
@@ -92,6 +97,59 @@ def vfo_adr_distance(cmp: Any) -> float:
     return float(next(r for r in cmp.runs if r.name == "vfo-adr").metrics["distance_mean"])
 
 
+def seed_table(name: str, ideal: Any, sets: list[str], seeds: int) -> float:
+    """The comparison over sensor seeds 1..seeds, per controller; returns VFO-ADR's median d."""
+    per: dict[str, list[dict[str, Any]]] = {}
+    t0 = time.perf_counter()
+    for k in range(1, seeds + 1):
+        cmp, _, _ = run_comparison(name, [*sets, f"sensors.seed={k}"], repeat=1)
+        for r in cmp.runs:
+            per.setdefault(r.name, []).append(r.metrics)
+    wall = time.perf_counter() - t0
+    d0 = {r.name: float(r.metrics["distance_mean"]) for r in ideal.runs}
+    print(
+        f"\n## {name}: {sensing_of(cmp.built)}; window {cmp.window}; sensor seeds 1-{seeds} "
+        f"({wall:.0f} s); median / worst seed\n"
+    )
+    print(
+        "| controller | ideal d (m) | d (m) | ṡ (m/s) | mean ‖Γτ‖ | RMS nav δp (m) | nav δp⊥ (m) "
+        "| stopped / lost | d − (d_ideal + 1.25 δp⊥), worst (seeds > 0) | same, 1.1 |"
+    )
+    print("|---" * 10 + "|")
+    for ctrl, rows in per.items():
+        d, v, tau, rms, cross = (
+            np.array([float(m[key]) for m in rows])
+            for key in (
+                "distance_mean",
+                "along_track_speed",
+                "tau_mean",
+                "nav_position_rms",
+                "nav_cross_mean",
+            )
+        )
+        st = [m["status"] for m in rows]
+        stopped = sum(s.startswith("stopped") for s in st)
+        lost = sum(s.startswith(("lost-path", "crawl")) for s in st)
+        m125 = d - (d0[ctrl] + 1.25 * cross)
+        m11 = d - (d0[ctrl] + 1.1 * cross)
+
+        def mw(x: np.ndarray, low: bool = False) -> str:
+            return f"{np.nanmedian(x):.4g} / {(np.nanmin(x) if low else np.nanmax(x)):.4g}"
+
+        print(
+            f"| {ctrl} | {d0[ctrl]:.4g} | {mw(d)} | {mw(v, True)} | {mw(tau)} | {mw(rms)} | "
+            f"{mw(cross)} | {stopped} / {lost} | {np.nanmax(m125):+.4g} "
+            f"({int(np.sum(m125 > 0))}) | {np.nanmax(m11):+.4g} ({int(np.sum(m11 > 0))}) |"
+        )
+    dv = np.array([float(m["distance_mean"]) for m in per["vfo-adr"]])
+    print(
+        f"\nvfo-adr mean true distance over {seeds} seeds: median {np.median(dv):.4g} m, worst "
+        f"{dv.max():.4g} m; ideal {d0['vfo-adr']:.4g} m: {np.median(dv) / d0['vfo-adr']:.3g}× "
+        f"(worst {dv.max() / d0['vfo-adr']:.3g}×)"
+    )
+    return float(np.median(dv))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--pair", choices=[*PAIRS, "all"], default="all")
@@ -99,22 +157,16 @@ def main() -> None:
         "--set", action="append", default=[], metavar="KEY=VALUE", help="as for vfoadr compare"
     )
     ap.add_argument("--repeat", type=int, default=2, help="runs of each comparison (best wall)")
+    ap.add_argument("--seeds", type=int, default=20, help="sensor seeds of the real-sensing one")
     ap.add_argument(
         "--study-draws", type=int, default=0, help="also the first N draws of the pair's study"
     )
     args = ap.parse_args()
     for key in PAIRS if args.pair == "all" else [args.pair]:
-        ideal, real, study = PAIRS[key]
-        got = {}
-        for name in (ideal, real):
-            cmp, first, best = run_comparison(name, args.set, args.repeat)
-            print_comparison(name, cmp, first, best)
-            got[name] = vfo_adr_distance(cmp)
-        ratio = got[real] / got[ideal]
-        print(
-            f"\nvfo-adr mean true distance: {got[real]:.4g} m ({real}) / {got[ideal]:.4g} m "
-            f"({ideal}) = {ratio:.3g} (target <= 2)"
-        )
+        ideal_name, real, study = PAIRS[key]
+        ideal, first, best = run_comparison(ideal_name, args.set, args.repeat)
+        print_comparison(ideal_name, ideal, first, best)
+        seed_table(real, ideal, args.set, args.seeds)
         if args.study_draws > 0:
             spec = load_comparison(real)
             assert spec is not None

@@ -2,10 +2,9 @@
 
 Usage (from the repository root, with the test extras installed)::
 
-    python benchmarks/ensemble_targets.py                       # every part (about 15 min)
+    python benchmarks/ensemble_targets.py                       # every part (about 10 min)
     python benchmarks/ensemble_targets.py --part helix --seeds 50
     python benchmarks/ensemble_targets.py --part robustness     # the 200 draws of the study
-    python benchmarks/ensemble_targets.py --part compare --seeds 20
     python benchmarks/ensemble_targets.py --part mocap --seeds 20
 
 Every number is of the true state.
@@ -15,11 +14,8 @@ Every number is of the true state.
   ‖e_p‖ is the distance), ‖Γτ‖ and v_path, and the ideal run (``remus-helix``) beside them.
 - ``robustness``: the study ``remus-robustness-nav`` (200 draws of ±20 % model and a random
   current, each its own sensor seed): lost and stopped runs, median, p95 and max ‖e_p‖.
-- ``compare``: ``remus-compare-nav`` per seed, every controller: the mean true distance d over
-  the window, the mean navigation error across the path δp⊥ (``nav_cross_error``), the ideal
-  run's d (``remus-compare``), and the margin d − (d_ideal + 1.25 δp⊥), ≤ 0 where the
-  controller loses nothing beyond its navigation; per controller the worst margin and the count
-  of seeds above 0, and the same with 1.1.
+- the comparisons per seed (every controller, the margin to its navigation) are
+  ``benchmarks/compare_sensing.py``.
 - ``mocap``: ``paper-helix-mocap`` (``mocap-imu`` + the filter, its settings) over N seeds, with
   ‖e_p‖ over (40, 50] and (90, 100], ‖Γτ‖ and v_path; the ideal run beside.
 """
@@ -82,44 +78,6 @@ def part_robustness(sets: list[str]) -> None:
     )
 
 
-def part_compare(seeds: int, sets: list[str]) -> None:
-    from vfoadr.compare import compare
-    from vfoadr.compare.spec import load_comparison
-
-    def run(name: str, extra: list[str]) -> dict[str, dict]:
-        spec = load_comparison(name)
-        over = {**spec.set, **parse_overrides([*sets, *extra])}
-        b = load_scenario(spec.scenario, over).build()
-        cmp = compare(b, spec.controllers, threshold=spec.threshold, tuning=spec.tuning)
-        return {r.name: r.metrics for r in cmp.runs}
-
-    t0 = time.perf_counter()
-    ideal = run("remus-compare", [])
-    per: dict[str, list[tuple[int, float, float, str]]] = {k: [] for k in ideal}
-    for k in range(1, seeds + 1):
-        got = run("remus-compare-nav", [f"sensors.seed={k}"])
-        for name, m in got.items():
-            per[name].append((k, m["distance_mean"], m["nav_cross_mean"], m["status"]))
-    print(f"## remus-compare-nav per seed, {seeds} seeds ({time.perf_counter() - t0:.0f} s)")
-    print(
-        f"{'controller':16s}{'ideal d':>9s}{'med d':>9s}{'worst d':>9s}{'med δp⊥':>9s}"
-        f"{'worst margin 1.25':>19s}{'seeds > 0':>10s}{'worst margin 1.1':>18s}{'> 0':>5s}"
-        f"{'not ok':>8s}"
-    )
-    for name, rows in per.items():
-        d0 = ideal[name]["distance_mean"]
-        d = np.array([r[1] for r in rows])
-        x = np.array([r[2] for r in rows])
-        m125 = d - (d0 + 1.25 * x)
-        m11 = d - (d0 + 1.1 * x)
-        bad = sum(r[3] != "ok" for r in rows)
-        print(
-            f"{name:16s}{d0:9.4f}{np.median(d):9.4f}{np.max(d):9.4f}{np.median(x):9.4f}"
-            f"{np.max(m125):19.4f}{int(np.sum(m125 > 0)):10d}{np.max(m11):18.4f}"
-            f"{int(np.sum(m11 > 0)):5d}{bad:8d}"
-        )
-
-
 def part_mocap(seeds: int, sets: list[str]) -> None:
     ideal = run_scenario(
         load_scenario("paper-helix-mocap", parse_overrides([*sets, 'sensors.suite="ideal"']))
@@ -140,14 +98,12 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=None, help="seeds (default 50 helix, else 20)")
     ap.add_argument("--set", action="append", default=[], help="an override for every run")
     args = ap.parse_args()
-    parts = ("helix", "robustness", "compare", "mocap") if args.part == "all" else (args.part,)
+    parts = ("helix", "robustness", "mocap") if args.part == "all" else (args.part,)
     for p in parts:
         if p == "helix":
             part_helix(args.seeds or 50, args.set)
         elif p == "robustness":
             part_robustness(args.set)
-        elif p == "compare":
-            part_compare(args.seeds or 20, args.set)
         else:
             part_mocap(args.seeds or 20, args.set)
         print(flush=True)

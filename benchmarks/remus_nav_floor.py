@@ -4,6 +4,7 @@ Usage (from the repository root)::
 
     python benchmarks/remus_nav_floor.py                    # the shipped auv-nav, then better fixes
     python benchmarks/remus_nav_floor.py --std 0.5          # the shipped suite only
+    python benchmarks/remus_nav_floor.py --seeds 20         # sensor seeds per row (default 20)
 
 A controller that kept its navigation's estimate exactly on the path would leave the true
 position off it by the filter's position error δp = p̂ − p, less its part along the path: the
@@ -18,7 +19,8 @@ bias ``--bias`` as shipped, (0.05, −0.05, 0) m, or 0) the script runs VFO-ADR 
 ``vfoadr compare remus-compare-nav`` does (the comparison's ``[set]``) and prints, over the
 comparison's window (200, 300] s: VFO-ADR's mean true distance, the filter's RMS position error,
 the floor, and the ratio to VFO-ADR's mean distance with ideal sensing (``remus-compare``; the
-issue's target: at most 2). Every figure is of the true state.
+issue's target: at most 2), each as the median and the worst over ``--seeds`` sensor seeds
+(``sensors.seed`` = 1, 2, ...). Every figure is of the true state.
 """
 
 from __future__ import annotations
@@ -64,18 +66,27 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--std", type=float, action="append", help="USBL fix σ (m); repeatable")
     ap.add_argument("--bias", choices=["shipped", "0"], default="shipped")
+    ap.add_argument("--seeds", type=int, default=20, help="sensor seeds per row")
     args = ap.parse_args()
     stds = args.std or [0.5, 0.25, 0.1]
     ideal, _, _, win = vfo_adr("remus-compare", [])
     print(f"remus-compare (ideal sensing): VFO-ADR mean true distance {ideal:.4g} m, window {win}")
+    print(f"sensor seeds 1-{args.seeds}: median / worst")
     print("\n| USBL σ (m) | bias | mean d (m) | RMS nav δp (m) | floor ⊥ (m) | d / ideal |")
     print("|---|---|---|---|---|---|")
     for s in stds:
         sets = [f"sensors.position.std={s}"]
         if args.bias == "0":
             sets.append("sensors.position.bias=[0, 0, 0]")
-        d, rms, floor, _ = vfo_adr("remus-compare-nav", sets)
-        print(f"| {s:g} | {args.bias} | {d:.4g} | {rms:.4g} | {floor:.4g} | {d / ideal:.3g} |")
+        rows = np.array(
+            [
+                vfo_adr("remus-compare-nav", [*sets, f"sensors.seed={k}"])[:3]
+                for k in range(1, args.seeds + 1)
+            ]
+        )
+        d, rms, floor = rows.T
+        cells = [f"{np.median(x):.4g} / {x.max():.4g}" for x in (d, rms, floor, d / ideal)]
+        print(f"| {s:g} | {args.bias} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
