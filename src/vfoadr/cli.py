@@ -573,8 +573,15 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             print(sc.markdown(), file=out, end="")
     say(f"wrote {len(files)} files to {outdir}/: " + ", ".join(f.name for f in files))
     stopped = [r.name for r in cmp.runs if r.error is not None]
-    if stopped:
-        print(f"vfoadr: stopped early: {', '.join(stopped)}", file=err)
+    lost = [
+        f"{r.name} ({r.metrics['status']})"
+        for r in cmp.runs
+        if r.error is None and r.result.attrs.get("status") == "lost"
+    ]
+    if stopped or lost:
+        why = [f"stopped early: {', '.join(stopped)}"] if stopped else []
+        why += [f"lost the path or crawled: {', '.join(lost)}"] if lost else []
+        print(f"vfoadr: {'; '.join(why)}", file=err)
         return 1
     return 0
 

@@ -373,3 +373,23 @@ def test_a_comparison_shows_a_lost_run_in_its_status_column():
     (run,) = cmp.runs
     assert run.error is None and run.metrics["status"].startswith("lost-path at 45 s")
     assert "lost-path at 45 s" in cmp.text()
+
+
+def test_compare_cli_names_the_lost_controller_and_exits_1(tmp_path, capsys):
+    rc = main(
+        [
+            "compare",
+            "paper-helix",
+            "--controllers",
+            "vfo-adr",
+            "-o",
+            str(tmp_path / "c"),
+            "-q",
+            "--no-figures",
+            "--set",
+            "disturbances.wrench=[0, 0.5, 0, 0, 0, 0]",
+        ]
+    )
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 1 and err == ["vfoadr: lost the path or crawled: vfo-adr (lost-path at 45 s)"]
+    assert "lost-path at 45 s" in (tmp_path / "c" / "compare.md").read_text()
