@@ -212,7 +212,8 @@ def test_multirate_eso_on_a_held_delayed_stream_follows_the_paper_scenario():
         _held_case(multirate=2.0, T_eps=0.05),
     ]
     res = run_batch(cases, log=True, decimation=10)
-    assert res.status == ["completed"] * 3
+    # the held samples differentiated at 1 kHz: a crawl (SPEC §6.2), the remedy: at speed
+    assert res.status == ["crawl", "completed", "completed"]
     assert res.results is not None
     out = []
     for r in res.results:
@@ -261,7 +262,8 @@ def test_multirate_eso_with_the_mocap_suite_recovers_the_ideal_sensor():
         for ch in ({}, {"multirate": 1.0, "T_eps": 0.05})
     ]
     res = run_batch(cases)
-    assert res.status == ["completed"] * 2
+    # the raw frames crawl (SPEC §6.2); the multi-rate ESO follows at speed
+    assert res.status == ["crawl", "completed"]
     raw, mr = (r["window_means"]["(90, 100]"] for r in res.metrics)
     # the ideal sensor gives 0.0083 / 0.118 (Table 2 of this implementation)
     assert mr["e_p"] < 0.01 and mr["tau"] < 0.15

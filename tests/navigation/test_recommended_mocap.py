@@ -37,13 +37,15 @@ def _last_windows(sets_list):
     scs = [load_scenario("paper-helix-mocap", parse_overrides(s)) for s in sets_list]
     cases = [sc.build().case() for sc in scs]
     br = run_batch(cases, log=False)
-    assert br.status == ["completed"] * len(cases)
-    return [m["window_means"]["(90, 100]"] for m in br.metrics]
+    return [m["window_means"]["(90, 100]"] for m in br.metrics], br.status
 
 
 def test_the_recommended_settings_meet_the_targets_and_table1_crawls():
     seeds = [[f"sensors.seed={s}"] for s in (1, 4, 7)]
-    *noisy, ideal, t1_noisy, t1_ideal = _last_windows([*seeds, IDEAL, TABLE1, TABLE1 + IDEAL])
+    windows, status = _last_windows([*seeds, IDEAL, TABLE1, TABLE1 + IDEAL])
+    *noisy, ideal, t1_noisy, t1_ideal = windows
+    # the Table-1 gains under mocap-imu crawl, and the run says so (SPEC §6.2)
+    assert status == ["completed"] * 4 + ["crawl", "completed"]
     for w in noisy:
         assert w["e_p"] <= 0.005 and w["tau"] <= 0.3
         assert w["v_path"] >= 0.9 * 0.1  # at the path speed u_d = 0.1 m/s

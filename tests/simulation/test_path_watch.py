@@ -130,7 +130,7 @@ def test_vehicle_defaults():
     assert PathWatch.default("remus100", 1.5, Windows(((5.0, 10.0),), (5.0, 10.0))).settle == 60
     assert (w.crawl_speed, w.crawl_time) == (0.75, 20.0)
     w = PathWatch.default("paper-airship", 0.1, Windows())
-    assert (w.settle, w.lost_distance, w.lost_time, w.crawl_time) == (40.0, 0.5, 5.0, 10.0)
+    assert (w.settle, w.lost_distance, w.lost_time, w.crawl_time) == (40.0, 1.0, 10.0, 10.0)
     assert w.crawl_speed == pytest.approx(0.05)
 
 
@@ -163,11 +163,11 @@ def test_a_run_forced_off_its_path_is_lost_with_the_time_and_the_distance():
     attrs = run.result.attrs
     assert attrs["status"] == "lost" and attrs["lost_reason"] == "lost-path"
     t_lost = attrs["lost_time"]
-    # the criterion, checked on the logged true errors: above 0.5 for the 5 s before t_lost
+    # the criterion, checked on the logged true errors: above 1 for the 10 s before t_lost
     t = run.result.t
     ep = np.linalg.norm(run.result["e_p"], axis=1)
-    sel = (t > t_lost - 5.0 + 1e-9) & (t <= t_lost)
-    assert 40.0 + 5.0 <= t_lost < 100.0 and np.all(ep[sel] > 0.5)
+    sel = (t > t_lost - 10.0 + 1e-9) & (t <= t_lost)
+    assert 40.0 + 10.0 <= t_lost < 100.0 and np.all(ep[sel] > 1.0)
     at = ep[np.argmin(abs(t - t_lost))]
     assert run.metrics["watch"]["lost_e_p"] == pytest.approx(at, rel=0.05)
     assert "lost the path at t = " in attrs["lost_message"]
@@ -340,12 +340,12 @@ runs = 2
 seed = 3
 
 [overrides]
-"simulation.t_final" = 30.0
+"simulation.t_final" = 40.0
 
 [[vary]]
 param = "watch.lost_distance"
 dist = "list"
-values = [0.5, 1e-9]
+values = [1.0, 1e-9]
 """
 
 
@@ -371,8 +371,8 @@ def test_a_comparison_shows_a_lost_run_in_its_status_column():
     b = _paper("disturbances.wrench=[0, 0.5, 0, 0, 0, 0]").build()
     cmp = compare(b, ["vfo-adr"])
     (run,) = cmp.runs
-    assert run.error is None and run.metrics["status"].startswith("lost-path at 45 s")
-    assert "lost-path at 45 s" in cmp.text()
+    assert run.error is None and run.metrics["status"].startswith("lost-path at 50 s")
+    assert "lost-path at 50 s" in cmp.text()
 
 
 def test_compare_cli_names_the_lost_controller_and_exits_1(tmp_path, capsys):
@@ -391,5 +391,5 @@ def test_compare_cli_names_the_lost_controller_and_exits_1(tmp_path, capsys):
         ]
     )
     err = capsys.readouterr().err.strip().splitlines()
-    assert rc == 1 and err == ["vfoadr: lost the path or crawled: vfo-adr (lost-path at 45 s)"]
-    assert "lost-path at 45 s" in (tmp_path / "c" / "compare.md").read_text()
+    assert rc == 1 and err == ["vfoadr: lost the path or crawled: vfo-adr (lost-path at 50 s)"]
+    assert "lost-path at 50 s" in (tmp_path / "c" / "compare.md").read_text()

@@ -837,12 +837,12 @@ class WatchSpec(_Model):
     lost_distance: NonNegNum | None = Field(
         None,
         description="true ‖e_p‖ above which the vehicle is off its path (m); 0: no "
-        "lost-path check; default the vehicle's (REMUS 100: 2 m, the paper's vehicles: 0.5 m)",
+        "lost-path check; default the vehicle's (REMUS 100: 2 m, the paper's vehicles: 1 m)",
     )
     lost_time: NonNegNum | None = Field(
         None,
         description="how long ‖e_p‖ must stay above it (s); default the vehicle's "
-        "(REMUS 100: 10 s, the paper's vehicles: 5 s)",
+        "(REMUS 100: 10 s, the paper's vehicles: 10 s)",
     )
     crawl_speed: NonNegNum | None = Field(
         None,
