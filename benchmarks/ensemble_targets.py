@@ -80,7 +80,10 @@ def part_robustness(sets: list[str]) -> None:
 
 def part_mocap(seeds: int, sets: list[str]) -> None:
     ideal = run_scenario(
-        load_scenario("paper-helix-mocap", parse_overrides([*sets, 'sensors.suite="ideal"']))
+        load_scenario(
+            "paper-helix-mocap",
+            parse_overrides([*sets, "sensors.suite=ideal", "navigation.filter=none"]),
+        )
     )
     for w, v in ideal.metrics["window_means"].items():
         print(

@@ -40,7 +40,8 @@ OLD_BLOCK: dict[str, Any] = {
     "t_off": 0.0,
     "schedule": {"delta_p": 1.0, "delta_o": 0.0, "t_switch": 20.0, "time_constant": 3.0},
 }
-#: The actuator-aware settings as issue 28 and the old ``--set`` lists gave them.
+#: The actuator-aware settings as issue 28 and the old ``--set`` lists gave them, and the drift
+#: feed filtered over one USBL fix period (T_eps = 1 s, measured over sensor seeds: SPEC §14.5).
 AWARE_SETS = [
     "controller.eso_delivered=[0, 0, 0, 0, 1, 1]",
     "controller.command_limit=1",
@@ -48,6 +49,7 @@ AWARE_SETS = [
     "controller.k_p=0.7",
     "controller.k_psi=2",
     "controller.schedule.t_switch=10",
+    "controller.T_eps=1",
 ]
 #: The waypoint routes' speed (m/s), the one key their files keep.
 U_D = {"remus-waypoints": 2.0, "remus-waypoints-nav": 2.0}

@@ -42,10 +42,11 @@ def test_remus_helix_converges_on_the_compiled_engine():
     alloc = r["alloc"]
     assert alloc[~late, 1].any() and not alloc[:, 3].any()
     # the propeller never at its limit, the stern planes off theirs once on the path; the rudder
-    # still touches its limit in 4.5 % of the logged samples of (200, 300] s (the command box is
-    # taken at the measured velocity, without the current; remus100-legacy leaves it off)
+    # off its limit over (200, 300] s with the drift feed filtered (T_eps = 1 s; without it, 4.5 %
+    # of the logged samples: the command box is taken at the measured velocity, without the
+    # current)
     assert not alloc[:, 0].any() and not alloc[late, 2].any()
-    assert 0.0 < np.mean(alloc[r.t >= 200.0, 1] != 0.0) < 0.1
+    assert np.mean(alloc[r.t >= 200.0, 1] != 0.0) < 0.01
     assert np.abs(r["eta"][:, 3]).max() < 0.1  # roll held by the restoring moment
     assert np.all(np.abs(r["actuators"][:, 1:]) <= math.radians(15.0) + 1e-12)
 

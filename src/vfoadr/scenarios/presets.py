@@ -110,6 +110,10 @@ _REMUS_AWARE: dict[str, Any] = {
     "schedule": {**_REMUS_LEGACY["schedule"], "t_switch": 10.0},
     "eso_delivered": (0.0, 0.0, 0.0, 0.0, 1.0, 1.0),
     "command_limit": 1.0,
+    # the drift feed low-passed over one period of the USBL fixes (1 Hz in auv-nav): it follows
+    # no faster than the position is known (SPEC §5.2, §14.5; over sensor seeds 1-20 it cut the
+    # median true distance under auv-nav from 0.069 to 0.061 m, ideal sensing 0.032 -> 0.033 m)
+    "T_eps": 1.0,
 }
 
 
@@ -126,7 +130,7 @@ CONTROLLER_PRESETS: Mapping[str, ControllerPreset] = MappingProxyType(
                 "remus100-aware",
                 "remus100-actuated",
                 "actuator-aware ADR: eso_delivered on M, N, command_limit, omega_o 2/16, "
-                "k_p 0.7, k_psi 2, t_switch 10 s (the REMUS scenarios' default)",
+                "k_p 0.7, k_psi 2, t_switch 10 s, T_eps 1 s (the REMUS scenarios' default)",
                 _frozen(_REMUS_AWARE),
             ),
             ControllerPreset(
