@@ -31,6 +31,7 @@ import time
 
 import numpy as np
 
+from vfoadr.compare.compare import reference_twin
 from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario, parse_overrides
 from vfoadr.scenarios.ensemble import ensemble_scenarios
@@ -62,8 +63,9 @@ def _seeds(name: str, n: int, sets: list[str] | None = None):  # type: ignore[no
     return built, br
 
 
-def _window_stats(built, res, window):  # type: ignore[no-untyped-def]
-    m = common_metrics(res, built.path, window=window)
+def _window_stats(built, res, window, twin=None):  # type: ignore[no-untyped-def]
+    # the comparison's twin of the path (one for every seed of a scenario) where given
+    m = common_metrics(res, built.path if twin is None else twin, window=window)
     t = res.t
     sel = (t > window[0]) & (t <= window[1])
     pos_rms = float(np.sqrt((res["nav_error"][sel, :3] ** 2).sum(axis=1).mean()))
@@ -72,7 +74,8 @@ def _window_stats(built, res, window):  # type: ignore[no-untyped-def]
 
 def _ens_line(built, br, window):  # type: ignore[no-untyped-def]
     # median and worst (largest) of the true distance, its max and the filter's error RMS
-    rows = [_window_stats(b, r, window) for b, r in zip(built, br.results, strict=True)]
+    twin = reference_twin(built[0])
+    rows = [_window_stats(b, r, window, twin) for b, r in zip(built, br.results, strict=True)]
     d = np.array([m["distance_mean"] for m, _ in rows])
     dmax = np.array([m["distance_max"] for m, _ in rows])
     tau = np.array([m["tau_mean"] for m, _ in rows])
