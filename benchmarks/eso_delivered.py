@@ -34,13 +34,13 @@ a millimetre in every row that does not diverge)::
     today's ESO, omega_o 2/8        124.5   95.1 %    0.100   13.68 diverges   125.0
     limit alone, omega_o 2/8        140.4    6.4 %    0.099   13.66  2.7 %     140.5
     today's ESO, recommended gains  diverges (98.5 % saturated)     diverges   diverges
-    limit alone, recommended gains   31.9   14.1 %    0.032   13.70  4.7 %      32.0
-    recommended                      31.9   13.8 %    0.032   13.73  4.4 %      32.0
+    limit alone, recommended gains   31.6   14.1 %    0.033   13.83  4.7 %      32.0
+    recommended                      31.7   13.8 %    0.033   13.83  4.4 %      32.0
     ALOS / GVF (remus-compare tuning)                                          57.5 / 79.5
 
-(the full tables are what ``main`` prints; with the recommended settings the rudder still sits at
-its limit 4.5 % of (200, 300] s on the helix, the limit alone at those gains 0 %: the box is taken
-at the measured velocity, without the current). What limits the
+(the full tables are what ``main`` prints; the recommended rows include the drift feed filtered
+over one USBL period, T_eps = 1 s, with which the rudder is off its limit over (200, 300] s on the
+helix: 4.5 % of it without). What limits the
 convergence is the guidance, not the observer: with k_p = 0.2 the VFO field closes a 3 m offset
 at about 0.06 m/s, and before δ_p ramps in at t_switch = 20 s the turn's sideslip carries the
 vehicle out to 6.8 m. A larger k_p and an earlier t_switch converge faster but turn harder, and
@@ -176,7 +176,9 @@ def scenario_table(name: str, threshold: float) -> tuple[list[str], float]:
     ]
     for (label, _), st, r in zip(ROWS, res.status, res.results, strict=True):
         if st != "completed":
-            lines.append(f"{label:<32} stopped: {st}")
+            # a diverged run runs to its end having lost its path (SPEC §6.2), or stops
+            word = "lost" if st in ("lost-path", "crawl") else "stopped"
+            lines.append(f"{label:<32} {word}: {st}")
             continue
         m = common_metrics(r, twin, window=window, threshold=threshold)
         sat = fin_saturated_fraction(np.asarray(r.t), np.asarray(r["alloc"]))
