@@ -7,9 +7,10 @@ Usage (from the repository root)::
 
 Runs the built-in studies ``noise-envelope`` (the paper's Table-1 gains) and
 ``noise-envelope-tuned`` (the gains ``vfoadr tune`` found for motion-capture-like noise, see
-docs/guide/tuning.md) with local processes, prints the wall time of each, then the median and
-95th percentile of the (90, 100] window means of ‖e_p‖ (of the true state, SPEC §19) and
-‖Γτ‖ per noise level, and writes
+docs/guide/tuning.md) with local processes, 8 noise levels × 20 noise seeds each, prints the
+wall time of each, then the median, the 95th percentile and the worst run of the (90, 100] window
+means of ‖e_p‖ (of the true state, SPEC §19) and ‖Γτ‖ per noise level, with the runs that stopped
+and those that lost their path or crawled (SPEC §6.2), and writes
 ``noise_envelope.png`` (both gain sets) into the output folder.
 """
 
@@ -47,13 +48,14 @@ def main() -> None:
     rows = save_noise_envelope(folders, out / "noise_envelope.png")
     print("(90, 100] window means; ‖e_p‖ of the true state")
     print(
-        f"{'gains':14s}{'σ_pos [m]':>10s}{'runs':>5s}{'stop':>5s}"
-        f"{'‖e_p‖ p50':>11s}{'p95':>9s}{'‖Γτ‖ p50':>10s}{'p95':>9s}"
+        f"{'gains':14s}{'σ_pos [m]':>10s}{'runs':>5s}{'stop':>5s}{'lost':>5s}"
+        f"{'‖e_p‖ p50':>11s}{'p95':>9s}{'max':>9s}{'‖Γτ‖ p50':>10s}{'p95':>9s}{'max':>9s}"
     )
     for r in rows:
         print(
             f"{r['gains']:14s}{r['sigma']:10.1e}{int(r['runs']):5d}{int(r['stopped']):5d}"
-            f"{r['e_p_p50']:11.4g}{r['e_p_p95']:9.4g}{r['tau_p50']:10.4g}{r['tau_p95']:9.4g}"
+            f"{int(r['lost']):5d}{r['e_p_p50']:11.4g}{r['e_p_p95']:9.4g}{r['e_p_max']:9.4g}"
+            f"{r['tau_p50']:10.4g}{r['tau_p95']:9.4g}{r['tau_max']:9.4g}"
         )
     print(f"wrote {out / 'noise_envelope.png'}")
 

@@ -2,8 +2,8 @@
 
 Usage (from the repository root)::
 
-    python benchmarks/noise_remedies.py            # the table below, 3 seeds, median
-    python benchmarks/noise_remedies.py --seeds 5  # more seeds
+    python benchmarks/noise_remedies.py            # the table below, 20 seeds, median and worst
+    python benchmarks/noise_remedies.py --seeds 50 # more seeds
     python benchmarks/noise_remedies.py --only none,a,mr
     python benchmarks/noise_remedies.py --noise 0 --seeds 1   # the frames without noise
 
@@ -18,9 +18,12 @@ Each remedy is a set of controller options on top of ``paper-helix`` (Table-1 ga
 * ``mr``: the multi-rate ESO (``multirate = 1``; ``mr2``: ``multirate = 2``);
 * and combinations.
 
-Prints, per remedy, the median over the seeds of the (90, 100] means of ‖e_p‖ (on the true
-position) and ‖Γτ‖, with the number of runs that stopped. The figures change with the machine
-only through numerics (the runs are deterministic from the seed); the wall time is printed too.
+Prints, per remedy, the median and the worst seed of the (90, 100] means of ‖e_p‖ (on the true
+position), ‖Γτ‖ and the speed along the path v_path (the slowest seed; a small error at a crawl is
+no result), with the number of runs that stopped and of those that ran to the end but lost their
+path or crawled (SPEC §6.2; their window means are in the statistics). The figures change with
+the machine only through numerics (the runs are deterministic from the seed); the wall time is
+printed too.
 """
 
 from __future__ import annotations
@@ -65,7 +68,7 @@ def window_means(t: np.ndarray, eta: np.ndarray, tau: np.ndarray) -> tuple[float
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--only", default="", help="comma-separated remedy names")
     ap.add_argument("--kf-q", type=float, default=10.0, help="kf_q of every axis for 'a'")
     ap.add_argument("--noise", type=float, default=1.0, help="scale of the frames' noise (0: none)")
@@ -87,22 +90,37 @@ def main() -> None:
     res = run_batch(cases, log=True, decimation=10)
     wall = time.perf_counter() - t0
     print(f"paper-helix, airship, the 'mocap' suite, {args.noise:g} x (0.15 mm / 0.5 mrad) noise")
-    print(f"median of {args.seeds} seeds, (90, 100] means on the true state; kf_q = {args.kf_q:g}")
-    print(f"{'remedy':<16} {'|e_p|':>8} {'|Gamma tau|':>12} {'stopped':>8}")
+    print(
+        f"median / worst of {args.seeds} seeds, (90, 100] means on the true state; "
+        f"kf_q = {args.kf_q:g}"
+    )
+    print(
+        f"{'remedy':<16} {'|e_p|':>17} {'|Gamma tau|':>17} {'v_path':>15} {'stopped':>8} "
+        f"{'lost':>5}"
+    )
     assert res.results is not None
     for name in names:
-        ep, tq, stopped = [], [], 0
-        for k, st, r in zip(keys, res.status, res.results, strict=True):
+        ep, tq, vp, stopped, lost = [], [], [], 0, 0
+        for k, st, r, m in zip(keys, res.status, res.results, res.metrics, strict=True):
             if k != name:
                 continue
-            if st != "completed":
+            if st in ("lost-path", "crawl"):
+                lost += 1
+            elif st != "completed":
                 stopped += 1
                 continue
             e, q = window_means(r.t, r["eta"], r["tau"])
             ep.append(e)
             tq.append(q)
-        med = (f"{np.median(ep):8.4f} {np.median(tq):12.3f}") if ep else f"{'-':>8} {'-':>12}"
-        print(f"{name:<16} {med} {stopped:>8}")
+            vp.append(m["window_means"]["(90, 100]"]["v_path"])
+        if ep:
+            cells = (
+                f"{np.median(ep):8.4f}/{np.max(ep):8.4f} {np.median(tq):8.3f}/{np.max(tq):8.3f} "
+                f"{np.median(vp):7.4f}/{np.min(vp):7.4f}"
+            )
+        else:
+            cells = f"{'-':>17} {'-':>17} {'-':>15}"
+        print(f"{name:<16} {cells} {stopped:>8} {lost:>5}")
     print(f"{len(cases)} runs in {wall:.1f} s (compile included)")
 
 

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ..core.status import LOST_CAUSES
 from ..errors import ScenarioError
 
 __all__ = ["NOISE_COLUMN", "envelope_rows", "plot_noise_envelope", "save_noise_envelope"]
@@ -37,7 +38,10 @@ def _table(folder: str | Path) -> Any:
 
 
 def envelope_rows(table: Any, window: str | None = None) -> list[dict[str, float]]:
-    """Per noise level (position σ, the first entry): median, p95 of ‖e_p‖ and ‖Γτ‖, stops.
+    """Per noise level (position σ, the first entry): median, p95, worst of ‖e_p‖ and ‖Γτ‖.
+
+    A run that ran to its end but lost its path or crawled (SPEC §6.2) is in the statistics and
+    counted in ``lost``; a run that stopped early is not, and is counted in ``stopped``.
 
     Parameters
     ----------
@@ -49,8 +53,8 @@ def envelope_rows(table: Any, window: str | None = None) -> list[dict[str, float
     Returns
     -------
     list of dict
-        Sorted by the level: ``sigma``, ``runs``, ``stopped``, ``e_p_p50``, ``e_p_p95``,
-        ``tau_p50``, ``tau_p95``.
+        Sorted by the level: ``sigma``, ``runs``, ``stopped``, ``lost``, ``e_p_p50``,
+        ``e_p_p95``, ``e_p_max``, ``tau_p50``, ``tau_p95``, ``tau_max``.
     """
     if window is None:
         cols = [c for c in table.columns if c.startswith("e_p_")]
@@ -64,7 +68,8 @@ def envelope_rows(table: Any, window: str | None = None) -> list[dict[str, float
     out = []
     for sigma in sorted(levels):
         sub = table.iloc[levels[sigma]]
-        ok = sub["status"] == "completed"
+        lost = sub["status"].isin(LOST_CAUSES)
+        ok = (sub["status"] == "completed") | lost
         e = sub.loc[ok, f"e_p_{window}"].to_numpy(dtype=float)
         u = sub.loc[ok, f"tau_{window}"].to_numpy(dtype=float)
 
@@ -76,10 +81,13 @@ def envelope_rows(table: Any, window: str | None = None) -> list[dict[str, float
                 "sigma": sigma,
                 "runs": float(len(sub)),
                 "stopped": float((~ok).sum()),
+                "lost": float(lost.sum()),
                 "e_p_p50": q(e, 50),
                 "e_p_p95": q(e, 95),
+                "e_p_max": q(e, 100),
                 "tau_p50": q(u, 50),
                 "tau_p95": q(u, 95),
+                "tau_max": q(u, 100),
             }
         )
     return out
