@@ -94,7 +94,9 @@ def envelope_rows(table: Any, window: str | None = None) -> list[dict[str, float
 
 
 def plot_noise_envelope(rows: Mapping[str, list[dict[str, float]]]) -> Any:
-    """‖e_p‖ and ‖Γτ‖ (median, p95) against the position noise σ, one line pair per gain set.
+    """‖e_p‖ and ‖Γτ‖ (median, worst run) against the position noise σ, per gain set.
+
+    A level where runs lost their path or crawled (SPEC §6.2) is ringed in red on the median.
 
     Parameters
     ----------
@@ -110,12 +112,26 @@ def plot_noise_envelope(rows: Mapping[str, list[dict[str, float]]]) -> Any:
 
     fig = Figure(figsize=(11, 4), layout="constrained")
     axes = fig.subplots(1, 2)
+    ringed = False
     for k, (label, rr) in enumerate(rows.items()):
         s = [r["sigma"] for r in rr]
         color = f"C{k}"
+        lost = [r.get("lost", 0.0) > 0 for r in rr]
         for ax, key in zip(axes, ("e_p", "tau"), strict=True):
-            ax.plot(s, [r[f"{key}_p50"] for r in rr], "o-", color=color, label=f"{label}: median")
-            ax.plot(s, [r[f"{key}_p95"] for r in rr], "v--", color=color, label=f"{label}: p95")
+            med = [r[f"{key}_p50"] for r in rr]
+            ax.plot(s, med, "o-", color=color, label=f"{label}: median")
+            ax.plot(s, [r[f"{key}_max"] for r in rr], "v--", color=color, label=f"{label}: worst")
+            ring = [(x, y) for x, y, bad in zip(s, med, lost, strict=True) if bad]
+            if ring:
+                ax.plot(
+                    *zip(*ring, strict=True),
+                    "o",
+                    mfc="none",
+                    mec="red",
+                    ms=11,
+                    label=None if ringed else "runs lost or crawling (SPEC §6.2)",
+                )
+        ringed = ringed or any(lost)
     for ax, name in zip(
         axes, ("mean ‖e_p‖ (true), last window [m]", "mean ‖Γτ‖, last window"), strict=True
     ):
