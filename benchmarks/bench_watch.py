@@ -9,7 +9,9 @@ Checks REV out into a temporary git worktree and times, in fresh processes takin
 both see the same machine load), the compiled loop of ``paper-helix`` (100 000 steps) and of
 ``remus-helix-nav`` (15 000 steps, sensors and the filter): the best of ``--repeats`` calls of
 ``run_one`` each, in µs per step, and the ratio this tree / REV. Each child uses its own
-compile cache, so neither reads the other's machine code.
+compile cache, so neither reads the other's machine code. On ``paper-helix`` the watch (and the
+mission-end check) is the only change of the loop since f1843d6; ``remus-helix-nav`` has the
+filter's consider states and the REMUS scenarios' new controller block too.
 """
 
 from __future__ import annotations
@@ -58,6 +60,11 @@ def main() -> None:
     ap.add_argument("--rev", default="f1843d6", help="the revision to compare with")
     ap.add_argument("--repeats", type=int, default=7, help="timed runs per process")
     ap.add_argument("--rounds", type=int, default=3, help="processes per tree and scenario")
+    ap.add_argument(
+        "--scenario",
+        action="append",
+        help="a scenario to time (repeatable; default paper-helix and remus-helix-nav)",
+    )
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         old = Path(tmp) / "old"
@@ -67,7 +74,7 @@ def main() -> None:
             capture_output=True,
         )
         try:
-            for name in ("paper-helix", "remus-helix-nav"):
+            for name in args.scenario or ("paper-helix", "remus-helix-nav"):
                 best = {"this tree": float("inf"), args.rev: float("inf")}
                 for _ in range(args.rounds):
                     for label, src in (("this tree", ROOT / "src"), (args.rev, old / "src")):
