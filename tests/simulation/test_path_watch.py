@@ -178,7 +178,7 @@ def test_a_crawl_is_found():
     run = run_scenario(_paper("watch.crawl_speed=0.5", "watch.lost_distance=0"))
     assert run.status == "lost" and run.result.attrs["lost_reason"] == "crawl"
     w = run.metrics["watch"]
-    assert w["crawl_time"] == pytest.approx(50.0, abs=2e-3)
+    assert w["crawl_time"] == pytest.approx(50.1, abs=2e-3)  # judged every 0.1 s from 40.1 s
     assert 0.05 < w["crawl_v_path"] < 0.25
     off = run_scenario(_paper("watch.crawl_speed=0.5", "watch.enabled=false"))
     assert off.status == "completed"
@@ -371,8 +371,8 @@ def test_a_comparison_shows_a_lost_run_in_its_status_column():
     b = _paper("disturbances.wrench=[0, 0.5, 0, 0, 0, 0]").build()
     cmp = compare(b, ["vfo-adr"])
     (run,) = cmp.runs
-    assert run.error is None and run.metrics["status"].startswith("lost-path at 50 s")
-    assert "lost-path at 50 s" in cmp.text()
+    assert run.error is None and run.metrics["status"].startswith("lost-path at 50.1 s")
+    assert "lost-path at 50.1 s" in cmp.text()
 
 
 def test_compare_cli_names_the_lost_controller_and_exits_1(tmp_path, capsys):
@@ -391,5 +391,19 @@ def test_compare_cli_names_the_lost_controller_and_exits_1(tmp_path, capsys):
         ]
     )
     err = capsys.readouterr().err.strip().splitlines()
-    assert rc == 1 and err == ["vfoadr: lost the path or crawled: vfo-adr (lost-path at 50 s)"]
-    assert "lost-path at 50 s" in (tmp_path / "c" / "compare.md").read_text()
+    assert rc == 1 and err == ["vfoadr: lost the path or crawled: vfo-adr (lost-path at 50.1 s)"]
+    assert "lost-path at 50.1 s" in (tmp_path / "c" / "compare.md").read_text()
+
+
+def test_the_watch_judges_samples_every_so_often():
+    push = "disturbances.wrench=[0, 0.5, 0, 0, 0, 0]"
+    # every sample (h = 1 ms): the first one after 40 s starts the clock
+    every = run_scenario(_paper(push, "watch.every=0")).result.attrs["lost_time"]
+    assert every == pytest.approx(50.001, abs=1e-9)
+    # one sample in 100 (0.1 s, the default): judged at 40.1 s, ..., lost at 50.1 s
+    assert run_scenario(_paper(push)).result.attrs["lost_time"] == pytest.approx(50.1, abs=1e-9)
+    # 2.5 s: judged at 42.5 s, ..., 52.5 s
+    late = run_scenario(_paper(push, "watch.every=2.5")).result.attrs["lost_time"]
+    assert late == pytest.approx(52.5, abs=1e-9)
+    with pytest.raises(ParameterError, match=r"watch\.every"):
+        PathWatch(0.0, 1.0, 1.0, 0.0, 0.0, every=-1.0)

@@ -38,6 +38,7 @@ from vfoadr.core.metrics import arrived as metrics_arrived
 from vfoadr.core.metrics import path_speed
 from vfoadr.core.metrics import reset as metrics_reset
 from vfoadr.core.metrics import watch as metrics_watch
+from vfoadr.core.metrics import watch_every as metrics_watch_every
 from vfoadr.core.nav_none import LOGGED as NAV_LOGGED
 from vfoadr.core.nav_none import STATE as NAV_STATE
 from vfoadr.core.nav_none import init as nav_init
@@ -224,6 +225,9 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
     metrics_reset(m_true)
     metrics_reset(m_view)
     want_log = log.shape[0] > 0
+    # the watch judges every `every`-th sample (a countdown: no division in the loop)
+    every = metrics_watch_every(Pm)
+    countdown = 1
     rows = 0
     status = STATUS_OK
     t_stop = n * h
@@ -260,7 +264,10 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         metrics_add_speed(Pm, t, v_path, m_true)
         metrics_add_speed(Pm, t, v_path, m_view)
         # has the run lost its path, or is it crawling? (of the true state; SPEC §6.2)
-        metrics_watch(Pm, t, tout, v_path, m_true)
+        countdown -= 1
+        if countdown == 0:
+            countdown = every
+            metrics_watch(Pm, t, tout, v_path, m_true)
         # a mission with an end is over once the true position passes its goal
         done = metrics_arrived(Pm, t, x, m_true)
         # the plant turns the command into what it applies over the step (a copy for the rigid

@@ -29,6 +29,7 @@ __all__ = [
     "add",
     "add_speed",
     "arrived",
+    "watch_every",
     "decode",
     "pack",
     "path_speed",
@@ -58,6 +59,8 @@ ROW = Layout(
         ("LOST_T", 1),
         ("CRAWL_V", 1),
         ("CRAWL_T", 1),
+        # the watch judges every EVERY-th controller sample (>= 1)
+        ("EVERY", 1),
         # the end of a mission (:func:`arrived`): on (1) or off (0), the goal, the direction of
         # the last leg (a unit vector)
         ("END", 1),
@@ -213,6 +216,12 @@ def watch(P, t, out, v, m):  # type: ignore[no-untyped-def]
 
 
 @kernel
+def watch_every(P):  # type: ignore[no-untyped-def]
+    """How many controller samples apart the loop calls :func:`watch` (at least 1)."""
+    return max(1, int(P[R.EVERY]))
+
+
+@kernel
 def arrived(P, t, x, m):  # type: ignore[no-untyped-def]
     """Whether a mission with an end (``P[END]``) is over at time t: the true position ``x``
     has passed the plane through the goal normal to the last leg, (p − p_end)·d ≥ 0.
@@ -231,7 +240,12 @@ def arrived(P, t, x, m):  # type: ignore[no-untyped-def]
 
 
 def pack(
-    windows: Any, t_off: float, sigma: float = 1.0, watch: Any = None, end: Any = None
+    windows: Any,
+    t_off: float,
+    sigma: float = 1.0,
+    watch: Any = None,
+    end: Any = None,
+    h: float | None = None,
 ) -> NDArray[np.float64]:
     """The metrics row of the averaging windows, the sup window and the freeze-count time.
 
@@ -250,6 +264,9 @@ def pack(
     end : (array_like, array_like), optional
         The goal of a mission and the direction of its last leg (a path's ``end``); None: the
         run goes to its horizon.
+    h : float, optional
+        The controller's step (s): the watch judges the samples ``watch.every`` seconds apart
+        (rounded to a whole number of steps, at least one); None: every sample.
 
     Returns
     -------
@@ -283,6 +300,8 @@ def pack(
         P[R.LOST_T] = watch.lost_time
         P[R.CRAWL_V] = watch.crawl_speed
         P[R.CRAWL_T] = watch.crawl_time
+    every = getattr(watch, "every", 0.0) if watch is not None else 0.0
+    P[R.EVERY] = 1.0 if h is None or not h > 0 else max(1.0, float(round(every / h)))
     if end is not None:
         goal, d = (np.asarray(v, dtype=float).reshape(3) for v in end)
         n = float(np.linalg.norm(d))

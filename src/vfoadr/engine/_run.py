@@ -360,6 +360,7 @@ def _pack(c: Case) -> _Packed:
         float(getattr(c.path, "sigma", 1)),
         watch,
         getattr(c.path, "end", None),
+        h,
     )
     Pr = np.zeros(14)
     Pr[0] = h

@@ -854,6 +854,11 @@ class WatchSpec(_Model):
         description="length of a crawl block (s); 0: no crawl check; default the "
         "vehicle's (REMUS 100: 20 s, the paper's vehicles: 10 s)",
     )
+    every: NonNegNum | None = Field(
+        None,
+        description="the samples judged are this far apart (s, a whole number of steps, at "
+        "least one); default 0.1 s; 0: every sample",
+    )
 
     def resolve(self, vehicle: str, u_d: float | None, windows: Any) -> Any:
         """The :class:`~vfoadr.simulation.metrics.PathWatch` of a run, or None when disabled.

@@ -160,6 +160,10 @@ class PathWatch:
         Smallest mean speed along the path of a block (m/s).
     crawl_time : float
         Length of a block (s); 0 turns the check off.
+    every : float
+        The samples judged are this far apart (s; rounded to a whole number of controller
+        steps, at least one): default 0.1 s, ten a second, so that the watch costs next to
+        nothing per step; 0: every sample.
     """
 
     settle: float
@@ -167,11 +171,13 @@ class PathWatch:
     lost_time: float
     crawl_speed: float
     crawl_time: float
+    every: float = 0.1
 
     def __post_init__(self) -> None:
         import math
 
-        for name in ("settle", "lost_distance", "lost_time", "crawl_speed", "crawl_time"):
+        names = ("settle", "lost_distance", "lost_time", "crawl_speed", "crawl_time", "every")
+        for name in names:
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
                 raise ParameterError(f"watch.{name}", f"must be a finite number >= 0, got {v!r}")
