@@ -29,12 +29,12 @@ __all__ = [
     "add",
     "add_speed",
     "arrived",
-    "watch_every",
     "decode",
     "pack",
     "path_speed",
     "reset",
     "watch",
+    "watch_every",
     "window_label",
 ]
 
