@@ -236,6 +236,8 @@ def test_batch_status_and_reason():
 
 
 def test_a_waypoint_mission_ends_at_its_last_waypoint():
+    import dataclasses
+
     from vfoadr.control import ControllerParams
     from vfoadr.paths import waypoint_path
     from vfoadr.simulation.closed_loop import simulate_closed_loop
@@ -245,23 +247,33 @@ def test_a_waypoint_mission_ends_at_its_last_waypoint():
     goal, d = path.end
     np.testing.assert_array_equal(goal, [6.0, 1.0, 0.5])
     np.testing.assert_array_equal(d, [3.0, 0.0, 0.5])
-    res = simulate_closed_loop(
-        paper_ellipsoid(),
-        path,
-        ControllerParams(h=2e-3),
-        [0, 0, 0, 0, 0, 0.3],
-        t_final=150.0,
-        decimation=7,
-        windows=Windows(((1.0, 2.0),), (1.0, 2.0)),
-    )
-    t_end = res.attrs["arrived_time"]
-    # about 6.6 m at the paper's 0.1 m/s; the arrival sample is logged whatever the decimation
-    assert res.status == "completed" and 50.0 < t_end < 80.0 and res.t[-1] == t_end
-    p = res["eta"][:, :3]
-    side = (p - goal) @ (d / np.linalg.norm(d))
-    # the last sample is past the plane through the goal, every earlier one before it
-    assert side[-1] >= 0 and np.all(side[:-1] < 0)
-    assert np.linalg.norm(p[-1] - goal) < 0.01
+    win = Windows(((1.0, 2.0),), (1.0, 2.0))
+    every_sample = dataclasses.replace(PathWatch.default("paper-ellipsoid", 0.1, win), every=0.0)
+    for watch, dec in ((every_sample, 7), ("default", 1)):
+        res = simulate_closed_loop(
+            paper_ellipsoid(),
+            path,
+            ControllerParams(h=2e-3),
+            [0, 0, 0, 0, 0, 0.3],
+            t_final=150.0,
+            decimation=dec,
+            windows=win,
+            watch=watch,
+        )
+        t_end = res.attrs["arrived_time"]
+        # about 6.6 m at the paper's 0.1 m/s; the arrival sample is logged whatever the
+        # decimation
+        assert res.status == "completed" and 50.0 < t_end < 80.0 and res.t[-1] == t_end
+        p = res["eta"][:, :3]
+        side = (p - goal) @ (d / np.linalg.norm(d))
+        assert side[-1] >= 0 and np.linalg.norm(p[-1] - goal) < 0.02
+        if watch is every_sample:
+            # judged at every sample: the last one is past the plane, every earlier one before
+            assert np.all(side[:-1] < 0)
+        else:
+            # judged every 0.1 s (50 steps): passed within the last judging interval
+            assert np.all(side[res.t <= t_end - 0.1 + 1e-9] < 0)
+            assert round(t_end / 0.1, 6) == round(t_end / 0.1)
 
 
 def test_ensemble_of_seeds(tmp_path, capsys):

@@ -228,6 +228,7 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
     # the watch judges every `every`-th sample (a countdown: no division in the loop)
     every = metrics_watch_every(Pm)
     countdown = 1
+    done = False
     rows = 0
     status = STATUS_OK
     t_stop = n * h
@@ -263,13 +264,13 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         v_path = path_speed(Pm, pt if moved else pe, x)
         metrics_add_speed(Pm, t, v_path, m_true)
         metrics_add_speed(Pm, t, v_path, m_view)
-        # has the run lost its path, or is it crawling? (of the true state; SPEC §6.2)
+        # has the run lost its path, or is it crawling? Is a mission with an end over (the true
+        # position past its goal)? Judged on the true state every `every`-th sample (SPEC §6.2)
         countdown -= 1
         if countdown == 0:
             countdown = every
             metrics_watch(Pm, t, tout, v_path, m_true)
-        # a mission with an end is over once the true position passes its goal
-        done = metrics_arrived(Pm, t, x, m_true)
+            done = metrics_arrived(Pm, t, x, m_true)
         # the plant turns the command into what it applies over the step (a copy for the rigid
         # body; allocation and saturation for an actuated vehicle) and says what it logs
         plant_command(Pp, grid, t, x, out, ua, lg)
