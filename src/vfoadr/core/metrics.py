@@ -300,7 +300,8 @@ def pack(
         P[R.LOST_T] = watch.lost_time
         P[R.CRAWL_V] = watch.crawl_speed
         P[R.CRAWL_T] = watch.crawl_time
-    every = getattr(watch, "every", 0.0) if watch is not None else 0.0
+    # without a watch the end of a mission is still judged, at the watch's default rate
+    every = getattr(watch, "every", 0.0) if watch is not None else 0.1
     P[R.EVERY] = 1.0 if h is None or not h > 0 else max(1.0, float(round(every / h)))
     if end is not None:
         goal, d = (np.asarray(v, dtype=float).reshape(3) for v in end)
