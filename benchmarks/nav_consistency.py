@@ -14,8 +14,10 @@ seeds 1 … N in one batch and prints, over the scoring window:
   of the average of N runs, ``chi2.ppf([0.025, 0.975], 3 N) / N`` (Bar-Shalom, Li & Kirubarajan
   2001, §5.4), and the fraction of the window a single run's NEES is inside its own bounds
   ``chi2.ppf([0.025, 0.975], 3)``;
-- the NEES of the logged states (δp, δv, δθ), 9 dof, likewise ("full" below: the inertial biases'
-  truth is not logged);
+- the NEES of (δp, δv, δθ), 9 dof, and of the whole error state (δp, δv, δθ, δb_a, δb_g), 15
+  dof, likewise: the biases' truth is the suite's constant bias plus its random walk, replayed
+  here from the sensor's own draws (``normal_pair_at`` of the walk streams, at the IMU's sample
+  steps), the filter's estimate and covariance are its logged ``nav_bias`` and ``nav_cov_bias``;
 - each aiding channel's NIS over its updates in the window, averaged over the runs, with the
   bounds of its dof;
 - the true distance to the path, ‖e_p‖ window mean: the median and the worst over the seeds (so a
@@ -34,7 +36,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 from scipy.stats import chi2
 
-from vfoadr.core.nav_eskf import CHANNEL_NIS
+from vfoadr.core import sensor_suite as ss
+from vfoadr.core.nav_eskf import CHANNEL_NIS, SIGNALS
 from vfoadr.engine import run_batch
 from vfoadr.scenarios import load_scenario, parse_overrides
 
@@ -62,13 +65,50 @@ def errors(res) -> np.ndarray:  # type: ignore[no-untyped-def]
     return np.hstack([dp, dv, dth])
 
 
+def true_bias(case, t: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """The IMU's true (b_a, b_g) at the logged times: the constant bias + the sensor's walk.
+
+    The walk advances at the IMU's due steps k > 0 (k a multiple of ``every``) by
+    q √(every h) z with z the pair ``normal_pair_at(seed, k, IMU_STREAM + 6 + axis)`` (gyro,
+    accelerometer), SPEC §18.1.
+    """
+    P = ss.pack(case.measurement)
+    R = ss.R
+    h, seed = float(P[R.H]), int(P[R.SEED])
+    pb = R.IMU
+    every = int(P[pb + ss.I_EVERY])
+    bias = P[pb + ss.I_BIAS : pb + ss.I_BIAS + 6]  # gyro (3), accel (3)
+    q = P[pb + ss.I_DRIFT : pb + ss.I_DRIFT + 6]
+    ks = np.rint(t / h).astype(int)
+    sq = np.sqrt(h * every)
+    walk = np.zeros(6)
+    out = np.zeros((ks.size, 6))
+    k = 0
+    for row, k_log in enumerate(ks):
+        while k < k_log:
+            k += 1
+            if k % every == 0:
+                for a in range(3):
+                    if q[a] > 0.0 or q[3 + a] > 0.0:
+                        zg, za = ss.normal_pair_at(seed, k, ss.IMU_STREAM + 6 + a)
+                        walk[a] += q[a] * sq * zg
+                        walk[3 + a] += q[3 + a] * sq * za
+        b = bias + walk
+        out[row] = np.concatenate([b[3:], b[:3]])  # the filter's order: b_a, b_g
+    return out
+
+
 def covariance(res) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """The logged 9 × 9 covariance of (δp, δv, δθ) at each sample."""
-    c = np.asarray(res["nav_cov"])
-    out = np.zeros((c.shape[0], 9, 9))
-    iu = np.triu_indices(9)
-    out[:, iu[0], iu[1]] = c
-    out[:, iu[1], iu[0]] = c
+    """The logged 15 × 15 covariance of (δp, δv, δθ, δb_a, δb_g) at each sample."""
+    ax = [c.split("_")[1] for c in SIGNALS[0][1][:9]]  # the first row: px_px … px_thz
+    ax += list(SIGNALS[[s[0] for s in SIGNALS].index("nav_bias")][1])
+    out = np.zeros((len(res.t), 15, 15))
+    for name in ("nav_cov", "nav_cov_bias"):
+        comps = res.specs[name].components
+        c = np.asarray(res[name])
+        for n, comp in enumerate(comps):
+            i, j = (ax.index(x) for x in comp.split("_"))
+            out[:, i, j] = out[:, j, i] = c[:, n]
     return out
 
 
@@ -93,7 +133,8 @@ def measure(name: str, seeds: int, sets: list[str]) -> dict[str, object]:
     t0 = time.perf_counter()
     br = run_batch(cases, log=True, decimation=dec)
     wall = time.perf_counter() - t0
-    pos, full, inside, dist, err, vel, att = [], [], [], [], [], [], []
+    pos, full, full15, inside, dist, err, vel, att = [], [], [], [], [], [], [], []
+    bias_a, bias_g = [], []
     nis: dict[str, list[np.ndarray]] = {c: [] for c in CHANNEL_NIS}
     dofs = np.zeros(len(CHANNEL_NIS))
     single = bounds(3, 1)
@@ -101,11 +142,16 @@ def measure(name: str, seeds: int, sets: list[str]) -> dict[str, object]:
     for i, r in enumerate(br.results):
         t = np.asarray(r.t)
         sel = (t > lo_t) & (t <= hi_t)
-        e, P = errors(r)[sel], covariance(r)[sel]
+        t_sel = t[sel]
+        db = true_bias(cases[i], t_sel) - np.asarray(r["nav_bias"])[sel]
+        e, P = np.hstack([errors(r)[sel], db]), covariance(r)[sel]
         n_p = nees(e[:, :3], P[:, :3, :3])
         pos.append(n_p)
         err.append(float(np.mean(np.linalg.norm(e[:, :3], axis=1))))
-        full.append(nees(e, P))
+        full.append(nees(e[:, :9], P[:, :9, :9]))
+        full15.append(nees(e, P))
+        bias_a.append(nees(e[:, 9:12], P[:, 9:12, 9:12]))
+        bias_g.append(nees(e[:, 12:15], P[:, 12:15, 12:15]))
         vel.append(nees(e[:, 3:6], P[:, 3:6, 3:6]))
         att.append(nees(e[:, 6:9], P[:, 6:9, 6:9]))
         inside.append(float(np.mean((n_p >= single[0]) & (n_p <= single[1]))))
@@ -124,6 +170,9 @@ def measure(name: str, seeds: int, sets: list[str]) -> dict[str, object]:
         "pos": np.array([p.mean() for p in pos]),
         "pos_t": np.mean(np.array(pos), axis=0),
         "full": np.array([f.mean() for f in full]),
+        "full15": np.array([f.mean() for f in full15]),
+        "bias_a": np.array([b.mean() for b in bias_a]),
+        "bias_g": np.array([b.mean() for b in bias_g]),
         "vel": np.array([v.mean() for v in vel]),
         "att": np.array([a.mean() for a in att]),
         "inside": np.array(inside),
@@ -152,12 +201,16 @@ def report(name: str, n: int, m: dict) -> None:  # type: ignore[type-arg]
         f"{m['inside'].mean():.0%} of the window"
     )
     lo9, hi9 = bounds(9, n)
+    lo15, hi15 = bounds(15, n)
     print(
-        f"  full NEES (δp, δv, δθ; 9 dof): mean {m['full'].mean():.2f}, bounds {lo9:.2f}–{hi9:.2f}"
+        f"  full-state NEES (δp, δv, δθ, δb_a, δb_g; 15 dof): mean {m['full15'].mean():.2f}, "
+        f"bounds {lo15:.2f}–{hi15:.2f}"
     )
+    print(f"    (δp, δv, δθ; 9 dof): mean {m['full'].mean():.2f}, bounds {lo9:.2f}–{hi9:.2f}")
     print(
         f"    of which velocity (3 dof) {m['vel'].mean():.2f}, attitude (3 dof) "
-        f"{m['att'].mean():.2f}, bounds {lo:.2f}–{hi:.2f}"
+        f"{m['att'].mean():.2f}, accelerometer bias (3 dof) {m['bias_a'].mean():.2f}, "
+        f"gyro bias (3 dof) {m['bias_g'].mean():.2f}, bounds {lo:.2f}–{hi:.2f}"
     )
     for c, ch in enumerate(CHANNEL_NIS):
         d = m["dof"][c]

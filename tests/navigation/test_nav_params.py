@@ -97,11 +97,41 @@ def test_contract_names_and_logged_layout() -> None:
     np.testing.assert_array_equal(lg[:45], (A + A.T)[:9, :9][iu])
     # the state keeps (NIS, dof, count) per channel; the log groups them as SIGNALS names them
     rec = np.arange(12.0).reshape(4, 3) + 0.5
-    signals = {name: lg[45 + 4 * i : 49 + 4 * i] for i, (name, *_) in enumerate(nav.SIGNALS[1:])}
+    signals = {name: lg[45 + 4 * i : 49 + 4 * i] for i, (name, *_) in enumerate(nav.SIGNALS[1:4])}
     np.testing.assert_array_equal(signals["nav_nis"], rec[:, 0])
     np.testing.assert_array_equal(signals["nav_nis_dof"], rec[:, 1])
     np.testing.assert_array_equal(signals["nav_nis_count"], rec[:, 2])
     assert nav.SIGNALS[0][1][1] == "px_py" and nav.SIGNALS[0][1][9] == "py_py"
+
+
+def test_the_log_holds_the_whole_error_states_covariance_and_the_biases() -> None:
+    """nav_cov and nav_cov_bias rebuild the 15 × 15 upper triangle; nav_bias is (b̂_a, b̂_g)."""
+    ns = np.zeros(nav.STATE.size)
+    A = np.arange(225.0).reshape(15, 15)
+    set_cov(ns, A + A.T)
+    ns[nav.S.BA : nav.S.BA + 3] = (1.0, 2.0, 3.0)
+    ns[nav.S.BG : nav.S.BG + 3] = (4.0, 5.0, 6.0)
+    lg = np.zeros(nav.LOGGED)
+    nav.log(nav.pack(None), ns, lg)
+    names = [s[0] for s in nav.SIGNALS]
+    widths = [len(s[1]) for s in nav.SIGNALS]
+    at = dict(zip(names, np.cumsum([0, *widths[:-1]]), strict=True))
+    width = dict(zip(names, widths, strict=True))
+    bias = lg[at["nav_bias"] : at["nav_bias"] + width["nav_bias"]]
+    np.testing.assert_array_equal(bias, [1, 2, 3, 4, 5, 6])
+    assert nav.SIGNALS[names.index("nav_bias")][1] == ("bax", "bay", "baz", "bgx", "bgy", "bgz")
+    # an independent rebuild from the components' names: "a_b" is the entry (a, b)
+    ax = ["px", "py", "pz", "vx", "vy", "vz", "thx", "thy", "thz"]
+    ax += ["bax", "bay", "baz", "bgx", "bgy", "bgz"]
+    full = np.full((15, 15), np.nan)
+    for name in ("nav_cov", "nav_cov_bias"):
+        comps = nav.SIGNALS[names.index(name)][1]
+        vals = lg[at[name] : at[name] + width[name]]
+        for c, v in zip(comps, vals, strict=True):
+            i, j = (ax.index(x) for x in c.split("_"))
+            assert i <= j
+            full[i, j] = full[j, i] = v
+    np.testing.assert_array_equal(full, A + A.T)
 
 
 def test_for_suite_takes_the_figures() -> None:

@@ -133,19 +133,36 @@ R = ROW.at
 S = STATE.at
 
 #: Logged: the covariance of (δp, δv, δθ), upper triangle row by row (45), then the NIS of each
-#: aiding channel's last update (4), their degrees of freedom (4) and counts of updates (4).
+#: aiding channel's last update (4), their degrees of freedom (4) and counts of updates (4), then
+#: the bias estimates (b̂_a, b̂_g) (6) and the bias columns of the 15 × 15 covariance, upper
+#: triangle column by column (columns δb_a, δb_g: 10 + 11 + … + 15 = 75), so that the upper
+#: triangle of the whole error state's covariance is in the log.
 N_COV_LOG = 45
-LOGGED = N_COV_LOG + 3 * len(CHANNEL_NIS)
+N_NIS_LOG = 3 * len(CHANNEL_NIS)
+N_BIAS_LOG = 6
+N_COV_BIAS_LOG = sum(range(EA + 1, N + 1))
+LOGGED = N_COV_LOG + N_NIS_LOG + N_BIAS_LOG + N_COV_BIAS_LOG
+
+
+_AX: tuple[str, ...] = ("px", "py", "pz", "vx", "vy", "vz", "thx", "thy", "thz")
+_AX = (*_AX, "bax", "bay", "baz", "bgx", "bgy", "bgz")
+_UN = ("m",) * 3 + ("m/s",) * 3 + ("rad",) * 3 + ("m/s^2",) * 3 + ("rad/s",) * 3
 
 
 def _cov_names() -> tuple[str, ...]:
-    ax = ("px", "py", "pz", "vx", "vy", "vz", "thx", "thy", "thz")
-    return tuple(f"{ax[i]}_{ax[j]}" for i in range(9) for j in range(i, 9))
+    return tuple(f"{_AX[i]}_{_AX[j]}" for i in range(9) for j in range(i, 9))
 
 
 def _cov_units() -> tuple[str, ...]:
-    un = ("m",) * 3 + ("m/s",) * 3 + ("rad",) * 3
-    return tuple(f"{un[i]}*{un[j]}" for i in range(9) for j in range(i, 9))
+    return tuple(f"{_UN[i]}*{_UN[j]}" for i in range(9) for j in range(i, 9))
+
+
+def _cov_bias_names() -> tuple[str, ...]:
+    return tuple(f"{_AX[i]}_{_AX[j]}" for j in range(EA, N) for i in range(j + 1))
+
+
+def _cov_bias_units() -> tuple[str, ...]:
+    return tuple(f"{_UN[i]}*{_UN[j]}" for j in range(EA, N) for i in range(j + 1))
 
 
 SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...] = (
@@ -163,6 +180,18 @@ SIGNALS: tuple[tuple[str, tuple[str, ...], tuple[str, ...], str], ...] = (
     ),
     ("nav_nis_dof", CHANNEL_NIS, ("-",) * 4, "degrees of freedom of that NIS (0: none yet)"),
     ("nav_nis_count", CHANNEL_NIS, ("-",) * 4, "number of updates of each aiding channel"),
+    (
+        "nav_bias",
+        _AX[EA:N],
+        _UN[EA:N],
+        "filter's estimate of the accelerometer and gyro biases (b̂_a, b̂_g), body axes",
+    ),
+    (
+        "nav_cov_bias",
+        _cov_bias_names(),
+        _cov_bias_units(),
+        "filter's covariance: the columns of δb_a and δb_g, upper triangle column by column",
+    ),
 )
 
 _TWO_PI = 2.0 * math.pi
@@ -849,7 +878,7 @@ def step(P, k, t, eta, ns):  # type: ignore[no-untyped-def]
 
 @kernel
 def log(P, ns, lg):  # type: ignore[no-untyped-def]
-    """The covariance of (δp, δv, δθ) (upper triangle) and each aiding channel's NIS record."""
+    """The covariance, each aiding channel's NIS record and the bias estimates (:data:`LOGGED`)."""
     n = 0
     for i in range(9):
         for j in range(i, 9):
@@ -860,6 +889,15 @@ def log(P, ns, lg):  # type: ignore[no-untyped-def]
     for c in range(nc):
         for j in range(3):
             lg[N_COV_LOG + j * nc + c] = ns[S.NIS + 3 * c + j]
+    n = N_COV_LOG + N_NIS_LOG
+    for a in range(3):
+        lg[n + a] = ns[S.BA + a]
+        lg[n + 3 + a] = ns[S.BG + a]
+    n += N_BIAS_LOG
+    for j in range(EA, N):
+        for i in range(j + 1):
+            lg[n] = ns[S.COV + NT * i + j]
+            n += 1
 
 
 def pack(navigation: Any = None) -> NDArray[np.float64]:
