@@ -6,6 +6,7 @@ a fake clock, so nothing here waits.
 
 from __future__ import annotations
 
+import itertools
 import logging
 
 import numpy as np
@@ -74,24 +75,29 @@ def test_nan_rejected_logged_and_last_good_command_held(scenario, caplog):
     bad_eta[2] = np.nan
     with caplog.at_level(logging.WARNING, logger="vfoadr.robot"):
         held = node.on_sample(Sample(s[1].stamp_ns, bad_eta, s[1].nu))
-        held_nu = node.on_sample(Sample(s[1].stamp_ns, s[1].eta, np.array([np.inf, 0, 0, 0, 0, 0])))
+        held_nu = node.on_sample(Sample(s[2].stamp_ns, s[2].eta, np.array([np.inf, 0, 0, 0, 0, 0])))
+        # a second bad sample of an answered stamp: nothing new to answer
+        assert node.on_sample(Sample(s[2].stamp_ns, bad_eta, s[2].nu)) is None
     assert "non-finite" in caplog.text
     assert held.status == held_nu.status == "held"
-    assert held.stamp_ns == s[1].stamp_ns
+    assert held.stamp_ns == s[1].stamp_ns and held_nu.stamp_ns == s[2].stamp_ns
     assert np.array_equal(held.tau, good.tau)
-    assert node.stats.rejected_nonfinite == 3 and node.stats.steps == 1
-    # the rejected stamp is not taken: its good resend steps the controller
-    assert node.on_sample(s[1]).status == "ok" and node.stats.steps == 2
+    assert node.stats.rejected_nonfinite == 4 and node.stats.steps == 1
+    # the rejected stamp is not taken: its good resend steps the controller, its answer
+    # stamped 1 ns after the held one (that stamp went out already)
+    resend = node.on_sample(s[2])
+    assert resend.status == "ok" and node.stats.steps == 2
+    assert resend.stamp_ns == s[2].stamp_ns + 1
 
 
-def test_duplicates_resent_out_of_order_dropped(scenario):
+def test_duplicates_counted_out_of_order_dropped(scenario):
     _, b = scenario
     node = ControllerNode.from_built(b, clock=Clock())
     s = _samples(b, 4)
     node.on_sample(s[0])
     c2 = node.on_sample(s[2])
-    dup = node.on_sample(s[2])
-    assert dup.status == "duplicate" and np.array_equal(dup.tau, c2.tau)
+    assert c2.stamp_ns == s[2].stamp_ns
+    assert node.on_sample(s[2]) is None  # a duplicate: its command went out once
     assert node.on_sample(s[1]) is None  # older than the last: no answer
     assert node.stats.duplicates == 1 and node.stats.out_of_order == 1
     assert node.stats.steps == 2
@@ -114,8 +120,9 @@ def test_timeout_zero_command_then_resume(scenario, caplog):
         z2 = node.poll()
     assert z.status == "timeout" and np.array_equal(z.tau, np.zeros(6))
     assert z2.status == "timeout" and node.stats.timeouts == 1  # reported once
-    # on the measurements' time base: the newest stamp answered, not the node's clock
-    assert z.stamp_ns == z2.stamp_ns == s[1199].stamp_ns
+    # on the measurements' time base, each 1 ns after the previous command: a consumer that
+    # drops repeated stamps applies every zero command
+    assert z.stamp_ns == s[1199].stamp_ns + 1 and z2.stamp_ns == s[1199].stamp_ns + 2
     assert "zero command" in caplog.text and node.status == "timeout"
     # a NaN while timed out holds the command in force: zero
     held = node.on_sample(Sample(s[1200].stamp_ns, np.full(6, np.nan)))
@@ -126,7 +133,7 @@ def test_timeout_zero_command_then_resume(scenario, caplog):
     assert np.any(back.tau != 0)
 
 
-def test_stamps_never_go_backwards_through_timeout_and_resume(scenario):
+def test_stamps_strictly_increase_through_timeout_and_resume(scenario):
     _, b = scenario
     clock = Clock()
     node = ControllerNode.from_built(b, timeout=0.5, clock=clock)
@@ -149,18 +156,19 @@ def test_stamps_never_go_backwards_through_timeout_and_resume(scenario):
     for smp in s[:10]:
         give(smp)
     wait(2.0)  # timeout: zero commands for 2 s of the node's clock
-    assert out[-1].status == "timeout" and out[-1].stamp_ns == s[9].stamp_ns
+    assert out[-1].status == "timeout" and out[-1].stamp_ns == s[9].stamp_ns + 3
     nan = np.full(6, np.nan)
     assert give(Sample(s[5].stamp_ns, nan)) is None  # a rejected old sample: no answer at all
     assert give(s[12]).status == "ok"  # resume
     give(Sample(s[15].stamp_ns, nan))  # held, under a newer stamp
     assert give(s[14]) is None  # good, but older than the held answer: dropped
     assert give(s[12]) is None  # a resend of an answered stamp after a newer answer: dropped
-    assert give(s[15]).status == "ok"  # the good resend of the rejected stamp
+    resend = give(s[15])  # the good resend of the rejected stamp
+    assert resend.status == "ok" and resend.stamp_ns == s[15].stamp_ns + 1
     wait(1.0)
     assert give(s[16]).status == "ok" and out[-1].stamp_ns == s[16].stamp_ns
     stamps = [c.stamp_ns for c in out]
-    assert stamps == sorted(stamps), stamps
+    assert all(b > a for a, b in itertools.pairwise(stamps)), stamps
     assert {c.status for c in out} == {"ok", "timeout", "held"}
 
 

@@ -73,9 +73,8 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
         assert np.any(cmds[-1] != 0)
         k4 = s
         s5 = sim.measure()
-        # duplicate stamp: the command of that sample again
-        (dup,) = ask(k4)
-        assert ns(dup) == k4.stamp_ns and np.allclose(tau_from_wrench(dup, fr), cmds[-1])
+        # duplicate stamp: counted, not answered again (its command went out once)
+        assert ask(k4, wait=0.3) == []
         # NaN: rejected, the last good command held under the new stamp
         bad = Sample(s5.stamp_ns, np.where(np.arange(6) == 1, np.nan, s5.eta), s5.nu)
         (held,) = ask(bad)
@@ -83,9 +82,9 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
         # out of order (and the resend of k4, now older than the answered s5): dropped, no answer
         assert ask(Sample(k4.stamp_ns - 2_000_000, k4.eta, k4.nu), wait=0.3) == []
         assert ask(k4, wait=0.3) == []
-        # the good sample 5 is taken
+        # the good sample 5 is taken, answered 1 ns after the held answer of its stamp
         (c5,) = ask(s5)
-        assert ns(c5) == s5.stamp_ns and not np.allclose(tau_from_wrench(c5, fr), cmds[-1])
+        assert ns(c5) == s5.stamp_ns + 1 and not np.allclose(tau_from_wrench(c5, fr), cmds[-1])
         # the publisher stops: after the 1.5 s timeout the command falls to zero
         t0 = time.monotonic()
         zero = answers(6.0)
@@ -93,7 +92,10 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
         waited = time.monotonic() - t0
         assert 1.4 < waited < 4.0
         assert np.array_equal(tau_from_wrench(zero[0], fr), np.zeros(6))
-        answers(0.2)
+        more = zero + answers(0.5)
+        # every zero command stamped 1 ns after the one before: none is a repeated stamp
+        assert [ns(c) for c in more] == [ns(c5) + 1 + i for i in range(len(more))]
+        assert len(more) >= 2
         assert "timeout" in statuses
     finally:
         bus.close()
@@ -102,8 +104,8 @@ def test_node_survives_bad_samples_a_stopped_publisher_and_stops_on_sigint():
     assert rc == 0, err
     assert "Traceback" not in err
     stats = json.loads(out.strip().splitlines()[-1])
-    assert stats["rejected_nonfinite"] == 1 and stats["duplicates"] == 1
-    assert stats["out_of_order"] == 2 and stats["timeouts"] == 1 and stats["steps"] == 6
+    assert stats["rejected_nonfinite"] == 1 and stats["duplicates"] == 2
+    assert stats["out_of_order"] == 1 and stats["timeouts"] == 1 and stats["steps"] == 6
     assert "rejected" in err and "zero command" in err
 
 

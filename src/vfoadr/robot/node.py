@@ -8,18 +8,29 @@ what a real-time loop needs around it:
   controller state is initialised from it, as in the simulation loop);
 * a measurement with a non-finite number (or a zero quaternion) is **rejected**: logged, the
   controller not stepped, the command in force answered again under the new timestamp (held);
-* a **duplicate** timestamp (a resent sample) is answered with the command of that sample, the
-  controller not stepped; an **out-of-order** (older) timestamp is dropped without an answer;
+* a **duplicate** timestamp (a resent sample) is counted and not answered again: its command
+  went out once, reliably; an **out-of-order** (older) timestamp is dropped without an answer;
 * when no good measurement has come for ``timeout`` seconds of the node's clock, the command
   falls to **zero** (reported once, and answered by :meth:`ControllerNode.poll` as long as it
   lasts); the next good measurement resumes control (reported).
 
-Every command is stamped on the measurements' time base and no earlier than the one before it
-(a consumer that drops older stamps, as this node does, keeps them all): an answer carries the
-stamp of the measurement it answers; a timeout's zero command carries the newest stamp answered
-so far (no measurement time has passed on that base; the node's own clock is not mixed in); a
-measurement older than the newest stamp answered is dropped, and a resent one is answered again
-only while no newer stamp has been answered.
+Command stamps
+--------------
+Every published command carries a stamp strictly greater than the one before it, so a consumer
+that drops repeated or older stamps (as this node drops repeated or older measurements) applies
+every command. The stamps are on the measurements' time base, never the node's own clock (with
+``use_sim_time`` or a replayed log the measurement time does not follow the node's clock, and a
+stamp ahead of the measurements would make their answers look old):
+
+* an answer (``ok``, ``failed``, ``held``) carries the stamp of the measurement it answers;
+  only where that stamp was already published (the good resend of a rejected measurement) it
+  carries the stamp 1 ns after the previous command;
+* a timeout's zero command carries the stamp 1 ns after the previous command (no measurement
+  time has passed on that base; 1 ns per command, every ``timeout / 5`` at most 50 ms, keeps the
+  zero commands well behind the next real measurement);
+* a good measurement is not answered when its stamp is that of the newest good one (a
+  duplicate) or older than the newest measurement answered; a rejected one, when its stamp is
+  not newer than the newest measurement answered.
 
 The controller assumes samples ``h`` apart (its ESO and filters integrate with the scenario's
 ``h``); intervals more than 50 % off ``h`` are counted in :attr:`ControllerNode.stats`.
@@ -103,13 +114,14 @@ class Command:
     Attributes
     ----------
     stamp_ns : int
-        The timestamp of the measurement it answers (for a timeout command, the newest stamp
-        answered before it: stamps never go backwards).
+        The timestamp of the measurement it answers, or 1 ns after the previous command's (a
+        timeout command; an answer whose measurement's stamp went out already): strictly
+        greater than the previous command's (module notes).
     tau : ndarray, shape (6,)
         Generalised forces Γτ in FRD (X, Y, Z, K, M, N).
     status : str
         ``ok`` (a controller step), ``held`` (a rejected measurement: the command in force),
-        ``duplicate`` (a resent measurement), ``timeout`` (zero command) or ``failed`` (the
+        ``timeout`` (zero command) or ``failed`` (the
         controller returned a non-finite command: zero).
     t : float
         Controller time of the answer (s).
@@ -448,7 +460,8 @@ class ControllerNode:
         self._last_rx: float | None = None
         self._last: Command | None = None
         self._timed_out = False
-        self._floor: int | None = None  # the newest stamp answered (commands never go below it)
+        self._floor: int | None = None  # the newest command stamp published (the next is above)
+        self._answered: int | None = None  # the newest measurement stamp answered (good or not)
         #: the pose the run starts from (:meth:`from_built`), for :meth:`prepare`
         self.start_eta: Array | None = None
 
@@ -513,14 +526,21 @@ class ControllerNode:
         if count <= LOG_FIRST:
             self.log.warning(message + ("" if count < LOG_FIRST else " (further ones counted)"))
 
+    def _stamp(self, stamp_ns: int | None) -> int:
+        # the stamp of the next command: its measurement's, unless not above the last published
+        if self._floor is None:
+            assert stamp_ns is not None
+            return stamp_ns
+        return self._floor + 1 if stamp_ns is None or stamp_ns <= self._floor else stamp_ns
+
     def _answer(self, stamp_ns: int, status: str, tau: Array) -> Command:
         t = (stamp_ns - (self._stamp0 or 0)) / 1e9
         act = None if self.actuators is None else self._allocate(tau)
-        return self._emit(Command(stamp_ns, tau, status, t, None, act))
+        return self._emit(Command(self._stamp(stamp_ns), tau, status, t, None, act))
 
     def _emit(self, cmd: Command) -> Command:
-        # every command goes out through here: its stamp never below the one before
-        assert self._floor is None or cmd.stamp_ns >= self._floor
+        # every command goes out through here: its stamp strictly above the one before
+        assert self._floor is None or cmd.stamp_ns > self._floor
         self._floor = cmd.stamp_ns
         return cmd
 
@@ -539,8 +559,9 @@ class ControllerNode:
         Returns
         -------
         Command or None
-            None before the first good measurement when this one is rejected, and for an
-            out-of-order timestamp.
+            None before the first good measurement when this one is rejected, for a duplicate
+            or out-of-order timestamp, and for a rejected measurement not newer than the newest
+            one answered (module notes).
         """
         st = self.stats
         st.received += 1
@@ -559,23 +580,21 @@ class ControllerNode:
             )
             if self._last is None:
                 return None
-            if self._floor is not None and stamp < self._floor:
-                return None  # its answer would go back in time
-            held = self._answer(stamp, "held", self._last.tau.copy())
-            return held
-        older = self._floor is not None and stamp < self._floor
-        if older or (self._last_stamp is not None and stamp <= self._last_stamp):
-            if stamp == self._last_stamp == self._floor and self._last is not None:
-                st.duplicates += 1
-                self._warn("dup", st.duplicates, f"duplicate stamp {stamp} ns: command resent")
-                return self._emit(
-                    Command(stamp, self._last.tau.copy(), "duplicate", self._last.t, None, None)
-                )
+            if self._answered is not None and stamp <= self._answered:
+                return None  # not newer than a measurement answered: nothing new to answer
+            self._answered = stamp
+            return self._answer(stamp, "held", self._last.tau.copy())
+        if self._last_stamp is not None and stamp == self._last_stamp:
+            st.duplicates += 1
+            self._warn("dup", st.duplicates, f"duplicate stamp {stamp} ns: not answered again")
+            return None
+        older = self._answered is not None and stamp < self._answered
+        if older or (self._last_stamp is not None and stamp < self._last_stamp):
             st.out_of_order += 1
             self._warn(
                 "ooo",
                 st.out_of_order,
-                f"out-of-order stamp {stamp} ns (newest {self._floor} ns) dropped",
+                f"out-of-order stamp {stamp} ns (newest {self._answered} ns) dropped",
             )
             return None
         now = self.clock()
@@ -615,7 +634,8 @@ class ControllerNode:
         else:
             act = None if self.actuators is None else self._allocate(tau)
         st.steps += 1
-        self._last = self._emit(Command(stamp, tau, status, t, logged, act))
+        self._answered = stamp
+        self._last = self._emit(Command(self._stamp(stamp), tau, status, t, logged, act))
         return self._last
 
     def poll(self) -> Command | None:
@@ -640,9 +660,9 @@ class ControllerNode:
                 f"no good measurement for {elapsed:.3g} s (timeout {self.timeout:g} s): "
                 "zero command"
             )
-        stamp = self._floor if self._floor is not None else self._last_stamp
-        zero = self._answer(stamp, "timeout", np.zeros(6))
-        self._last = Command(
-            zero.stamp_ns, zero.tau, "timeout", self._last.t if self._last else 0.0
-        )
+        tau = np.zeros(6)
+        act = None if self.actuators is None else self._allocate(tau)
+        t = self._last.t if self._last else 0.0
+        zero = self._emit(Command(self._stamp(None), tau, "timeout", t, None, act))
+        self._last = Command(zero.stamp_ns, zero.tau, "timeout", t)
         return zero
