@@ -263,11 +263,23 @@ def _check_file(path: str | None, what: str) -> None:
         check_output_file(path, what=what)
 
 
+#: The signals that stop a robot command as Ctrl-C does (SIGHUP where the system has it).
+STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
+    getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
+)
+
+
 class _Interrupt:
-    """SIGINT sets the event (and a second one raises KeyboardInterrupt as usual)."""
+    """SIGINT, SIGTERM and SIGHUP set the event (a second one raises KeyboardInterrupt).
+
+    A node (and the simulated vehicle) runs until it is stopped: each of these signals stops it
+    the same way, its log closed and its counters printed. A signal the process inherited as
+    ignored (``nohup``) stays ignored. The previous handlers come back on exit.
+    """
 
     def __init__(self, stop: threading.Event) -> None:
         self.stop = stop
+        self.old: dict[int, Any] = {}
 
     def __enter__(self) -> _Interrupt:
         def handler(signum: int, frame: Any) -> None:
@@ -275,15 +287,47 @@ class _Interrupt:
                 raise KeyboardInterrupt
             self.stop.set()
 
-        self.old = signal.signal(signal.SIGINT, handler)
+        for sig in STOP_SIGNALS:
+            old = signal.getsignal(sig)
+            if old is signal.SIG_IGN and sig != signal.SIGINT:
+                continue
+            self.old[sig] = signal.signal(sig, handler)
         return self
 
     def __exit__(self, *exc: object) -> None:
-        signal.signal(signal.SIGINT, self.old)
+        for sig, old in self.old.items():
+            signal.signal(sig, old)
+
+
+class _Raise:
+    """SIGTERM and SIGHUP raise KeyboardInterrupt, as SIGINT does (``vfoadr sil``'s parent).
+
+    The exception unwinds through :func:`vfoadr.robot.sil.run_sil`, which stops its node process
+    (none is left behind); a signal inherited as ignored stays ignored.
+    """
+
+    def __enter__(self) -> _Raise:
+        def handler(signum: int, frame: Any) -> None:
+            raise KeyboardInterrupt
+
+        self.old: dict[int, Any] = {}
+        for sig in STOP_SIGNALS:
+            if sig == signal.SIGINT or signal.getsignal(sig) is signal.SIG_IGN:
+                continue
+            self.old[sig] = signal.signal(sig, handler)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sig, old in self.old.items():
+            signal.signal(sig, old)
 
 
 def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    """``vfoadr node``: the controller on DDS until SIGINT (or ``--duration``)."""
+    """``vfoadr node``: the controller on DDS until SIGINT, SIGTERM or SIGHUP (or ``--duration``).
+
+    Each of the three stops it the same way: the MCAP log closed with its summary, the counters
+    printed, exit 0 (a second signal interrupts: exit 130, the unfinished log removed).
+    """
     from .dds import require_cyclonedds, run_controller
     from .node import ControllerNode
 
@@ -295,18 +339,9 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     log = _logger(args.quiet, err)
     node = ControllerNode.from_built(built, timeout=args.timeout, logger=log)
     node.prepare()
-    mcap = None
-    if args.mcap:
-        from ..engine import CLOSED_LOOP_SIGNALS
-        from ..simulation.mcap import McapLog
-
-        mcap = McapLog(
-            args.mcap,
-            CLOSED_LOOP_SIGNALS,
-            metadata={"scenario": built.scenario.name, "h": built.params.h, "source": "node"},
-        )
     names = [s.name for s in _controller_signals()]
     sizes = [s.size for s in _controller_signals()]
+    mcap = None
 
     def on_command(sample: Any, cmd: Any) -> None:
         if mcap is None or sample is None or cmd.logged is None:
@@ -317,12 +352,27 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             col += size
         mcap.sample(cmd.stamp_ns, sample.eta, sample.nu, sig)
 
-    if not args.quiet:
-        print(f"vfoadr node: {built.scenario.name} ready; {settings.describe()}", file=err)
     stop = threading.Event()
     ok = False
-    try:
-        with _Interrupt(stop):
+    # the stop signals are caught before the log is opened: a stop at any point after closes it
+    # with its summary; only a second signal (KeyboardInterrupt) removes it
+    with _Interrupt(stop):
+        try:
+            if args.mcap:
+                from ..engine import CLOSED_LOOP_SIGNALS
+                from ..simulation.mcap import McapLog
+
+                mcap = McapLog(
+                    args.mcap,
+                    CLOSED_LOOP_SIGNALS,
+                    metadata={
+                        "scenario": built.scenario.name,
+                        "h": built.params.h,
+                        "source": "node",
+                    },
+                )
+            if not args.quiet:
+                print(f"vfoadr node: {built.scenario.name} ready; {settings.describe()}", file=err)
             stats = run_controller(
                 node,
                 settings,
@@ -331,10 +381,10 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 on_command=on_command,
                 actuator_names=node.actuators.names if node.actuators is not None else (),
             )
-        ok = True
-    finally:
-        if mcap is not None:
-            mcap.close(ok=ok)
+            ok = True
+        finally:
+            if mcap is not None:
+                mcap.close(ok=ok)
     print(json.dumps(stats), file=out, flush=True)
     return 0
 
@@ -347,7 +397,11 @@ def _controller_signals() -> tuple[Any, ...]:
 
 
 def cmd_sim_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    """``vfoadr sim-node``: the scenario's vehicle on DDS to its horizon."""
+    """``vfoadr sim-node``: the scenario's vehicle on DDS to its horizon.
+
+    SIGINT, SIGTERM or SIGHUP ends the run early, the same way: the trajectory so far is
+    written (``--result``, ``--mcap``), the summary printed, exit 1 (the run did not finish).
+    """
     import numpy as np
 
     from .dds import require_cyclonedds, run_sim
@@ -379,7 +433,7 @@ def cmd_sim_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     lat = tr["latency_s"]
     summary = {
         "steps": tr["steps"],
-        "final_e_p": final_position_error(result, built.path),
+        "final_e_p": _finite_or_none(final_position_error(result, built.path)),
         "latency_median_ms": float(np.median(lat) * 1e3) if len(lat) else None,
         "resent": tr["resent"],
         "late": tr["late"],
@@ -388,6 +442,13 @@ def cmd_sim_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     }
     print(json.dumps(summary), file=out)
     return 1 if sim.error is not None or stop.is_set() else 0
+
+
+def _finite_or_none(x: float) -> float | None:
+    # JSON has no NaN: a run stopped before its first step has no error yet
+    import math
+
+    return float(x) if math.isfinite(x) else None
 
 
 def _write(result: Any, built: Any, nc: str | None, mcap: str | None) -> None:
@@ -412,7 +473,8 @@ def cmd_sil(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     require_cyclonedds()
     if not args.quiet:
         print(f"vfoadr sil: {scenario.name} ({args.mode}); {settings.describe()}", file=err)
-    o = run_sil(scenario, str(args.scenario), list(args.set or []), settings, mode=args.mode)
+    with _Raise():
+        o = run_sil(scenario, str(args.scenario), list(args.set or []), settings, mode=args.mode)
     lat = o.transport["latency_s"]
     c = o.comparison
     lines = [

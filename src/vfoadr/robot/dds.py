@@ -619,7 +619,7 @@ def run_sim(
     latency: list[float] = []
     resent = late = stale = received = 0
     try:
-        if not _wait_matched(pose_w, cmd_r, wait, stop):
+        if not _wait_matched(pose_w, cmd_r, wait, stop) and not stop.is_set():
             raise RobotError(
                 f"no controller node on {s.pose_topic} / {s.wrench_topic} (DDS domain "
                 f"{s.domain}) within {wait:g} s: start vfoadr node first"
