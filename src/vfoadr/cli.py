@@ -30,8 +30,12 @@ EXIT_CODES = {
     "allowed; nothing is written",
     70: "internal error (a bug): one line names a report file holding the traceback and the "
     "command; outputs of the command are not left half-written",
-    74: "an output stream failed: stdout is closed, or writing it failed (a full disk)",
-    130: "interrupted (Ctrl-C or SIGTERM); a study keeps its finished runs",
+    74: "an output could not be written: stdout is closed or failed, or the system refused a "
+    "file or folder (a full disk, a file-size limit, a read-only or busy file system, no "
+    "permission); one line names the path and the error, and earlier results are left as they "
+    "were",
+    130: "interrupted (Ctrl-C, SIGTERM or SIGHUP): what was written stays whole, nothing "
+    "half-written is left; a study keeps its finished runs",
     141: "the reader of stdout went away (broken pipe)",
 }
 
@@ -138,7 +142,7 @@ def view_line(metrics: dict, view: dict | None) -> str:
 
 
 def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from .edges import default_output
+    from .edges import check_distinct, default_output, given_file
     from .progress import TqdmProgress
     from .scenarios import load_scenario, parse_overrides, run_scenario, write_outputs
     from .scenarios.preflight import (
@@ -159,6 +163,10 @@ def _cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     which, note = choose_engine(b, args.engine)
     est = run_estimate(b)
     check_size(est, allow_large=args.allow_large)
+    check_distinct(
+        [("--out", outdir, True), ("--mcap", args.mcap, False), ("--rosbag", args.rosbag, True)],
+        [("the scenario file", given_file(args.scenario))],
+    )
     replacing = check_output_dir(outdir)
     if args.mcap or args.rosbag:
         from .simulation.mcap import require_mcap
@@ -233,7 +241,7 @@ def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: Tex
     import json
 
     from ._json import finite_or_none
-    from .edges import default_output
+    from .edges import check_distinct, default_output, given_file
     from .errors import ParameterError
     from .scenarios.ensemble import ensemble_scenarios, run_ensemble
     from .scenarios.preflight import check_output_dir, check_size, output_folder, run_estimate
@@ -251,6 +259,7 @@ def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: Tex
     b = scenarios[0].build()
     est = run_estimate(b)
     check_size(est, allow_large=args.allow_large)
+    check_distinct([("--out", outdir, True)], [("the scenario file", given_file(args.scenario))])
     replacing = check_output_dir(outdir)
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
     say(
@@ -397,7 +406,7 @@ def _precheck_study(spec: object, *, allow_large: bool) -> None:
 
 
 def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from .edges import default_output
+    from .edges import check_distinct, default_output, given_file
     from .progress import TqdmProgress
     from .scenarios.preflight import check_writable_folder
     from .studies import (
@@ -423,6 +432,16 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             else default_output("study-", spec.study.name, what="study.name")
         )
     # everything that can be checked is checked before the first run
+    if args.study_command == "run":
+        study_file = given_file(args.study)
+        base = Path(study_file).parent / spec.study.base if study_file else None
+        check_distinct(
+            [("--out", outdir, True)],
+            [
+                ("the study file", study_file),
+                ("the base scenario file", base if base is not None and base.is_file() else None),
+            ],
+        )
     check_writable_folder(outdir, what="--out" if args.study_command == "run" else "study folder")
     est = estimate_study(plan)
     check_study_size(est, allow_large=args.allow_large)
@@ -450,10 +469,20 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         )
         return 130
     except Exception as exc:
+        from .cli_guard import os_error_line
         from .errors import VfoadrError
 
         if isinstance(exc, VfoadrError):
             raise
+        if isinstance(exc, OSError) and exc.filename is None:
+            exc.filename = str(outdir)  # a failed write() names no file: name the study folder
+        line = os_error_line(exc)
+        if line is not None:  # the system refused a write: the same code as every command
+            print(
+                f"vfoadr: error: {line}; finished runs are saved: vfoadr study resume {outdir}",
+                file=err,
+            )
+            return 74
         print(
             f"vfoadr: study stopped ({type(exc).__name__}: {exc}); finished runs are saved: "
             f"vfoadr study resume {outdir}",
@@ -493,7 +522,7 @@ def _cmd_schema(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .compare import compare, compare_study, load_comparison, parse_controllers
     from .compare.compare import check_tuning_tables, sensing_of, study_cases, write_comparison
-    from .edges import default_output
+    from .edges import check_distinct, default_output, given_file
     from .scenarios import load_scenario, parse_overrides
     from .scenarios.preflight import check_output_dir, check_size, run_estimate
 
@@ -537,6 +566,13 @@ def _cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     # everything that can be checked is checked before the runs
     b = scenario.build()
     check_size(run_estimate(b), allow_large=args.allow_large)
+    check_distinct(
+        [("--out", outdir, True)],
+        [
+            ("the comparison or scenario file", given_file(args.scenario)),
+            ("the study file", given_file(args.study)),
+        ],
+    )
     replacing = check_output_dir(outdir)
     check_tuning_tables(b, spec.tuning if spec else None)
     say(
@@ -818,7 +854,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     import warnings
 
-    from .cli_guard import OutputError, crash_report, streams
+    from .cli_guard import OutputError, os_error_line, streams
 
     argv = list(sys.argv[1:] if argv is None else argv)
     err: TextIO = sys.stderr if sys.stderr is not None else open(os.devnull, "w")
@@ -849,15 +885,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return _broken_pipe()
+    except OSError as exc:
+        line = os_error_line(exc)
+        if line is None:
+            return _crashed(exc, argv, err)
+        print(f"vfoadr: error: {line}", file=err)
+        return 74
     except Exception as exc:  # the last guard: a bug, reported in one line and a file
-        report = crash_report(exc, argv)
-        where = f"the traceback and the command are in {report}" if report else "no report"
-        print(
-            f"vfoadr: internal error ({type(exc).__name__}); this is a bug, please report it: "
-            f"{where}",
-            file=err,
-        )
-        return 70
+        return _crashed(exc, argv, err)
+
+
+def _crashed(exc: BaseException, argv: Sequence[str], err: TextIO) -> int:
+    from .cli_guard import crash_report
+
+    report = crash_report(exc, argv)
+    where = f"the traceback and the command are in {report}" if report else "no report"
+    print(
+        f"vfoadr: internal error ({type(exc).__name__}); this is a bug, please report it: {where}",
+        file=err,
+    )
+    return 70
 
 
 def _broken_pipe() -> int:
@@ -893,10 +940,15 @@ def console() -> None:  # pragma: no cover (exercised as a process by the page t
     import signal
 
     def terminate(signum: int, frame: object) -> None:
-        # SIGTERM (a scheduler, `kill`) ends like Ctrl-C: outputs in progress are removed
+        # SIGTERM (a scheduler, `kill`, `docker stop`) and SIGHUP (a closed terminal) end like
+        # Ctrl-C: outputs in progress are removed, what was written stays whole
         raise KeyboardInterrupt
 
-    signal.signal(signal.SIGTERM, terminate)
+    for name in ("SIGTERM", "SIGHUP"):
+        sig = getattr(signal, name, None)
+        # a signal set to be ignored (nohup) stays ignored
+        if sig is not None and signal.getsignal(sig) is not signal.SIG_IGN:
+            signal.signal(sig, terminate)
     rc = main()
     for stream in (sys.stdout, sys.stderr):
         try:

@@ -3,12 +3,15 @@
 - :func:`streams`: stdout and stderr as a command writes them. A closed stdout (``>&-``) is
   refused before any work; a write that fails (``> /dev/full``) becomes :class:`OutputError`;
   a stream whose encoding cannot show the tables' symbols (an ASCII locale) replaces them.
+- :func:`os_error_line`: the one line for an error the operating system returned while a
+  command wrote its outputs (exit code 74), or None for one that is a bug.
 - :func:`crash_report`: an unexpected exception written to a report file (the command and the
   traceback), for the one line the CLI prints before it exits with code 70.
 """
 
 from __future__ import annotations
 
+import errno
 import os
 import sys
 import tempfile
@@ -20,7 +23,50 @@ from typing import Any, TextIO
 
 from .errors import VfoadrError
 
-__all__ = ["OutputError", "StreamClosedError", "crash_report", "streams"]
+__all__ = [
+    "WRITE_ERRNOS",
+    "OutputError",
+    "StreamClosedError",
+    "crash_report",
+    "os_error_line",
+    "streams",
+]
+
+
+#: The errors of the operating system that mean "this output cannot be written here": reported in
+#: one line with the path (exit code 74), not as a bug.
+WRITE_ERRNOS = frozenset(
+    getattr(errno, n)
+    for n in (
+        "EFBIG", "ENOSPC", "EDQUOT", "EROFS", "EACCES", "EPERM", "EBUSY", "EXDEV", "EIO",
+        "ETXTBSY", "EMLINK", "ENAMETOOLONG", "ENOTDIR", "EISDIR", "EEXIST", "ENOTEMPTY",
+        "ELOOP", "ENOENT", "ESTALE", "EMFILE", "ENFILE",
+    )
+    if hasattr(errno, n)
+)  # fmt: skip
+
+
+def os_error_line(exc: BaseException) -> str | None:
+    """The one line for an operating-system error met while writing, or None.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception a command ended with.
+
+    Returns
+    -------
+    str or None
+        ``cannot write <path>: <strerror> (<ERRNO>)`` for an :class:`OSError` whose errno is
+        in :data:`WRITE_ERRNOS`; None for anything else (a bug: the last guard reports it).
+    """
+    if not isinstance(exc, OSError) or exc.errno not in WRITE_ERRNOS:
+        return None
+    name = errno.errorcode.get(exc.errno or 0, str(exc.errno))
+    why = f"{exc.strerror or exc} ({name})"
+    paths = [p for p in (exc.filename, exc.filename2) if p is not None]
+    where = " -> ".join(str(os.fsdecode(p)) for p in paths) if paths else "an output"
+    return f"cannot write {where}: {why}; earlier results are left as they were"
 
 
 class OutputError(VfoadrError):

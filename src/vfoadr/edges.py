@@ -9,6 +9,8 @@
   or not UTF-8; a UTF-8 byte-order mark is dropped.
 - :func:`parse_toml`: TOML text parsed, with deep nesting reported in one line.
 - :func:`capped_lines`: a long list of error lines cut to the first few and a count.
+- :func:`check_distinct`: the one rule that keeps a command's outputs off its inputs, off each
+  other and off the working folder (paths compared resolved: symbolic links, ``.``, ``..``).
 
 These sit below every loader and every command, so each applies one rule the same way.
 """
@@ -19,6 +21,7 @@ import os
 import re
 import stat
 import tomllib
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -34,13 +37,16 @@ __all__ = [
     "OUTPUT_ROOT",
     "PathName",
     "capped_lines",
+    "check_distinct",
     "check_name",
     "check_path_text",
     "default_output",
+    "given_file",
     "is_present",
     "name_problem",
     "parse_toml",
     "read_input_text",
+    "resolved",
 ]
 
 #: What a name that becomes a path may contain (said in every refusal).
@@ -344,3 +350,103 @@ def check_path_text(path: str | os.PathLike[str], what: str) -> None:
 def _shown(path: Any) -> str:
     text = str(os.fspath(path)) if isinstance(path, str | os.PathLike) else repr(path)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def resolved(path: str | os.PathLike[str]) -> Path:
+    """``path`` made absolute with every symbolic link, ``.`` and ``..`` resolved.
+
+    A dangling link resolves to where it points; a part that does not exist stays as written.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    Path
+    """
+    return Path(os.path.realpath(os.path.abspath(os.fspath(path))))
+
+
+def given_file(spec: str | None) -> str | None:
+    """``spec`` when it names something here (a file, a link), else None (a built-in name).
+
+    Parameters
+    ----------
+    spec : str or None
+        An input as given on the command line.
+
+    Returns
+    -------
+    str or None
+    """
+    if spec is None:
+        return None
+    try:
+        return spec if os.path.lexists(spec) else None
+    except (ValueError, OSError):
+        return None
+
+
+def _inside(inner: Path, outer: Path) -> bool:
+    return inner == outer or outer in inner.parents
+
+
+def check_distinct(
+    outputs: Sequence[tuple[str, str | os.PathLike[str] | None, bool]],
+    inputs: Sequence[tuple[str, str | os.PathLike[str] | None]] = (),
+) -> None:
+    """Refuse a command whose outputs would overwrite its inputs, each other or the working folder.
+
+    Paths are compared resolved (:func:`resolved`), so a symbolic link, ``.`` or a relative
+    form cannot hide a clash. An output folder is replaced as a whole, so nothing else of the
+    command may lie inside it, and it may not be the working folder or hold it.
+
+    Parameters
+    ----------
+    outputs : list of (str, path or None, bool)
+        Each output: the option that names it (``"--out"``), its path (None: not given) and
+        whether it is a folder.
+    inputs : list of (str, path or None)
+        Each input file: what it is (``"the scenario file"``) and its path (None: a built-in).
+
+    Raises
+    ------
+    ScenarioError
+        One line naming the two options and the clash.
+    """
+    outs = [(w, resolved(p), folder, p) for w, p, folder in outputs if p is not None]
+    ins = [(w, resolved(p), p) for w, p in inputs if p is not None]
+    try:
+        cwd = resolved(os.getcwd())
+    except OSError:
+        cwd = None
+    for w, r, folder, p in outs:
+        if folder and cwd is not None and _inside(cwd, r):
+            where = "is the working folder" if r == cwd else "holds the working folder"
+            raise ScenarioError(
+                f"{w} {_shown(p)}: {where}, which a run folder would replace; give a new folder"
+            )
+        for wi, ri, pi in ins:
+            if r == ri or (folder and _inside(ri, r)):
+                how = "is" if r == ri else "holds"
+                raise ScenarioError(
+                    f"{w} {_shown(p)}: {how} {wi} {_shown(pi)}, which it would overwrite; "
+                    f"give another {w}"
+                )
+    for i, (w, r, folder, p) in enumerate(outs):
+        for w2, r2, folder2, p2 in outs[i + 1 :]:
+            if r == r2:
+                raise ScenarioError(
+                    f"{w} {_shown(p)} and {w2} {_shown(p2)} name the same place; give each "
+                    "output its own"
+                )
+            for wa, ra, fa, pa, wb, rb, pb in (
+                (w, r, folder, p, w2, r2, p2),
+                (w2, r2, folder2, p2, w, r, p),
+            ):
+                if fa and _inside(rb, ra):
+                    raise ScenarioError(
+                        f"{wb} {_shown(pb)}: lies inside {wa} {_shown(pa)}, which is written "
+                        f"as a whole; give {wb} a place outside it"
+                    )

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..edges import check_path_text
+from ..edges import check_path_text, is_present, resolved
 from ..errors import ScenarioError
 
 __all__ = [
@@ -204,6 +204,23 @@ def check_output_dir(outdir: str | os.PathLike[str], *, what: str = "--out") -> 
     """
     check_path_text(outdir, what)
     out = Path(outdir)
+    if os.path.islink(out):
+        # written through (see output_folder): the folder the link points to is replaced
+        if not out.exists():
+            raise ScenarioError(
+                f"{what} {out}: is a symbolic link to {os.readlink(out)}, which does not exist; "
+                f"create that folder or give another {what}"
+            )
+        out = resolved(out)
+    try:
+        cwd = resolved(os.getcwd())
+    except OSError:  # the working folder was removed
+        cwd = None
+    if cwd is not None and (resolved(out) == cwd or resolved(out) in cwd.parents):
+        where = "is the working folder" if resolved(out) == cwd else "holds the working folder"
+        raise ScenarioError(
+            f"{what} {out}: {where}, which an output folder would replace; give a new folder"
+        )
     anc = _existing_folder(out, what)
     replacing = False
     if out.exists():
@@ -264,6 +281,9 @@ def check_output_file(path: str | os.PathLike[str], *, what: str = "-o") -> None
     """
     check_path_text(path, what)
     p = Path(path)
+    if os.path.islink(p):
+        # written through (see atomic_write): the file the link points to is what is checked
+        p = resolved(p)
     if p.is_dir():
         raise ScenarioError(f"{what} {p}: is a folder; give a file name")
     if p.exists() and not p.is_file():
@@ -294,7 +314,7 @@ def check_new_folder(path: str | os.PathLike[str], *, what: str) -> None:
         When something is at ``path``, or a file cannot be written in its parent.
     """
     p = Path(path)
-    if p.exists():
+    if is_present(p, what):  # a dangling link too: making the folder would fail there
         raise ScenarioError(f"{what} {p}: exists; give a new folder name")
     check_output_file(p, what=what)
 
@@ -318,7 +338,8 @@ def run_estimate(built: Any) -> RunEstimate:
 class output_folder:
     """Write a folder of outputs all or nothing: a temporary sibling renamed onto ``outdir``.
 
-    ``with output_folder(out, status) as tmp:`` yields the temporary folder; on success the
+    ``with output_folder(out, status) as tmp:`` yields the temporary folder (``out`` a symbolic
+    link: beside the folder it points to, which is replaced; the link stays); on success the
     :data:`MARKER` file (holding ``status`` as JSON) is written and the folder replaces ``out``
     (which is replaced only if vfoadr wrote it, see :func:`check_output_dir`); on any error the
     temporary folder is removed and ``out`` stays as it was.
@@ -331,7 +352,8 @@ class output_folder:
     """
 
     def __init__(self, outdir: str | os.PathLike[str], status: dict[str, Any]) -> None:
-        self.out = Path(outdir)
+        # a link to a folder is written through: the folder is replaced, the link stays
+        self.out = resolved(outdir) if os.path.islink(outdir) else Path(outdir)
         self.status = status
         self.tmp: Path | None = None
 
@@ -350,6 +372,14 @@ class output_folder:
         assert self.tmp is not None
         if kind is not None:
             shutil.rmtree(self.tmp, ignore_errors=True)
+            if isinstance(value, OSError):
+                # name the output, not the temporary folder that is gone (a failed write()
+                # names no file at all)
+                inner = Path(value.filename) if isinstance(value.filename, str) else None
+                if inner is None:
+                    value.filename = str(self.out)
+                elif inner == self.tmp or self.tmp in inner.parents:
+                    value.filename = str(self.out / inner.relative_to(self.tmp))
             return
         try:
             (self.tmp / MARKER).write_text(json.dumps(self.status, indent=2) + "\n", "utf-8")

@@ -718,7 +718,8 @@ def make_temp_dir(prefix: str = "tmp", dir: str | os.PathLike[str] = ".") -> str
 class atomic_write:
     """Context manager yielding a temporary path beside ``path``, renamed onto it on success.
 
-    A failure leaves no partial file at ``path``.
+    A failure leaves no partial file at ``path``. A ``path`` that is a symbolic link is written
+    through: the file it points to is replaced and the link stays.
 
     Parameters
     ----------
@@ -727,7 +728,7 @@ class atomic_write:
     """
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
-        self.path = Path(path)
+        self.path = Path(os.path.realpath(path)) if os.path.islink(path) else Path(path)
 
     def __enter__(self) -> str:
         # Not tempfile.mkstemp: that makes a 0600 file, and the file renamed onto ``path`` would
@@ -740,6 +741,15 @@ class atomic_write:
 
     def __exit__(self, exc_type: object, exc: object, tb: object) -> None:
         if exc_type is None:
-            os.replace(self.tmp, self.path)
-        elif os.path.exists(self.tmp):
-            os.unlink(self.tmp)
+            try:
+                os.replace(self.tmp, self.path)
+            except BaseException:
+                # the rename failed (a folder in the way, a file system gone read-only)
+                if os.path.exists(self.tmp):
+                    os.unlink(self.tmp)
+                raise
+        else:
+            if os.path.exists(self.tmp):
+                os.unlink(self.tmp)
+            if isinstance(exc, OSError) and exc.filename is None:
+                exc.filename = str(self.path)  # a failed write() names no file: name the output

@@ -21,7 +21,7 @@ def _sensor_override(suite: str) -> dict[str, Any]:
 
 
 def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from ..edges import default_output
+    from ..edges import check_distinct, default_output, given_file
     from ..errors import ParameterError
     from ..scenarios import load_scenario, parse_overrides
     from ..scenarios.preflight import check_output_dir
@@ -74,6 +74,13 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     scenario = load_scenario(args.scenario, overrides)
     outdir = Path(args.out) if args.out else default_output("tune-", scenario.name)
     # everything that can be checked is checked before the search
+    check_distinct(
+        [("--out", outdir, True)],
+        [
+            ("the scenario file", given_file(args.scenario)),
+            ("the study file", given_file(args.study)),
+        ],
+    )
     replacing = check_output_dir(outdir)
     objective = Objective(
         args.statistic,

@@ -1,0 +1,195 @@
+"""Outputs never destroy inputs or each other; the system's write errors end in one line (74).
+
+Each refusal is checked by what it must leave: the input byte for byte, nothing new written.
+"""
+
+import errno
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from test_bad_inputs import BASE
+from test_cli_guard import SRC, vfoadr
+from vfoadr.cli_guard import os_error_line
+from vfoadr.edges import check_distinct, resolved
+from vfoadr.errors import ScenarioError
+from vfoadr.simulation.results import atomic_write
+
+RUN = ["run", "s.toml", "-q", "--no-figures"]
+
+
+def _scratch(tmp_path: Path) -> Path:
+    (tmp_path / "s.toml").write_text(BASE)
+    return tmp_path
+
+
+def _listing(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+@pytest.mark.parametrize(
+    ("extra", "says"),
+    [
+        (["--mcap", "s.toml"], "is the scenario file s.toml"),
+        (["--mcap", "./sub/../s.toml"], "is the scenario file s.toml"),
+        (["--mcap", "vfoadr-out/t/results.nc"], "lies inside --out vfoadr-out/t"),
+        (["-o", "o", "--mcap", "o/x.mcap"], "lies inside --out o"),
+        (["--rosbag", "vfoadr-out/t"], "name the same place"),
+        (["--mcap", "a.mcap", "--rosbag", "a.mcap"], "name the same place"),
+        (["-o", "."], "is the working folder"),
+        (["-o", ".."], "holds the working folder"),
+        (["-o", "here"], "holds the scenario file"),
+    ],
+)
+def test_an_output_onto_an_input_or_another_output_is_refused(tmp_path, extra, says):
+    d = _scratch(tmp_path)
+    (d / "sub").mkdir()
+    if extra == ["-o", "here"]:
+        (d / "here").mkdir()
+        (d / "here" / "s.toml").write_text(BASE)
+        argv = ["run", "here/s.toml", "-q", "--no-figures", "-o", "here"]
+    else:
+        argv = [*RUN, *extra]
+    before = _listing(d)
+    p = vfoadr(argv, d)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and says in lines[0], p.stderr
+    assert (d / "s.toml").read_text() == BASE
+    assert _listing(d) == before  # nothing written
+
+
+def test_a_symlink_to_the_scenario_is_still_the_scenario(tmp_path):
+    d = _scratch(tmp_path)
+    os.symlink("s.toml", d / "alias.mcap")
+    p = vfoadr([*RUN, "--mcap", "alias.mcap"], d)
+    assert p.returncode == 2 and "is the scenario file" in p.stderr, p.stderr
+    assert (d / "s.toml").read_text() == BASE and os.path.islink(d / "alias.mcap")
+
+
+def test_a_symlinked_out_folder_is_written_through_and_the_link_stays(tmp_path):
+    d = _scratch(tmp_path)
+    (d / "real").mkdir()
+    os.symlink("real", d / "link")
+    for _ in range(2):  # the second run replaces the folder the link points to
+        p = vfoadr([*RUN, "-o", "link"], d)
+        assert p.returncode == 0, p.stderr
+        assert os.path.islink(d / "link") and os.readlink(d / "link") == "real"
+        assert (d / "real" / "results.nc").is_file()
+    assert not [n for n in os.listdir(d) if n.startswith(".")]  # no temporary folder left
+
+
+def test_a_dangling_out_link_is_refused(tmp_path):
+    d = _scratch(tmp_path)
+    os.symlink("nowhere", d / "dang")
+    for argv in ([*RUN, "-o", "dang"], [*RUN, "--rosbag", "dang"]):
+        p = vfoadr(argv, d)
+        assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert not (d / "nowhere").exists() and os.path.islink(d / "dang")
+
+
+def test_atomic_write_through_a_symlink_replaces_the_target_not_the_link(tmp_path):
+    (tmp_path / "target.json").write_text("old")
+    os.symlink("target.json", tmp_path / "link.json")
+    with atomic_write(tmp_path / "link.json") as tmp:
+        Path(tmp).write_text("new")
+    assert os.path.islink(tmp_path / "link.json")
+    assert (tmp_path / "target.json").read_text() == "new"
+
+
+def test_check_distinct_rules(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a").mkdir()
+    check_distinct([("--out", "a/run", True), ("--mcap", "a/x.mcap", False)], [("in", "s.toml")])
+    with pytest.raises(ScenarioError, match="lies inside --out"):
+        check_distinct([("--mcap", "a/run/sub/x.mcap", False), ("--out", "a/run", True)])
+    with pytest.raises(ScenarioError, match="name the same place"):
+        check_distinct([("--out", "a/run", True), ("--rosbag", "a/../a/run", True)])
+    with pytest.raises(ScenarioError, match="holds in"):
+        check_distinct([("--out", "a", True)], [("in", "a/s.toml")])
+    # a file output may sit beside an input in the same folder, and None is "not given"
+    check_distinct([("--mcap", "a/x.mcap", False), ("--rosbag", None, True)], [("in", "a/s")])
+    assert resolved(".") == tmp_path.resolve()
+
+
+@pytest.mark.parametrize("name", ["EFBIG", "ENOSPC", "EROFS", "EACCES", "EBUSY", "EXDEV"])
+def test_os_error_line_names_the_path_and_the_error(name):
+    code = getattr(errno, name)
+    line = os_error_line(OSError(code, os.strerror(code), "out/results.nc"))
+    assert line is not None and line.startswith("cannot write out/results.nc: ")
+    assert f"({name})" in line
+    assert os_error_line(ValueError("x")) is None
+    assert os_error_line(OSError(errno.ECHILD, "no child")) is None  # not a write error: a bug
+
+
+def _limited(argv, cwd, limit_bytes):
+    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit_bytes, limit_bytes))
+
+    return subprocess.run(
+        [sys.executable, "-m", "vfoadr", *argv],
+        cwd=cwd,
+        env=e,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        preexec_fn=limit,
+    )
+
+
+def test_a_file_size_limit_is_one_line_exit_74_and_the_earlier_run_stays(tmp_path):
+    d = _scratch(tmp_path)
+    assert vfoadr([*RUN, "-o", "o"], d).returncode == 0
+    before = {p.name: p.read_bytes() for p in (d / "o").iterdir()}
+    p = _limited([*RUN, "-o", "o", "--set", "simulation.t_final=0.02"], d, 20_000)
+    assert p.returncode == 74, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "File too large (EFBIG)" in lines[0], p.stderr
+    assert "cannot write o/" in lines[0] and "Traceback" not in p.stderr
+    assert {p.name: p.read_bytes() for p in (d / "o").iterdir()} == before
+    assert sorted(os.listdir(d)) == ["o", "s.toml"]  # no temporary sibling left
+
+
+def test_a_study_under_a_file_size_limit_ends_like_a_run(tmp_path):
+    d = _scratch(tmp_path)
+    (d / "st.toml").write_text(
+        '[study]\nname = "s"\nbase = "s.toml"\nruns = 3\nseed = 1\n[[vary]]\n'
+        'param = "vehicle.mass_scale"\ndist = "uniform"\nlow = 0.8\nhigh = 1.2\n'
+    )
+    argv = ["study", "run", "st.toml", "-q", "--no-figures", "--executor", "serial", "-o", "st"]
+    p = _limited(argv, d, 20_000)
+    assert p.returncode == 74, p.stderr
+    assert "(EFBIG)" in p.stderr and "vfoadr study resume st" in p.stderr
+    assert "Traceback" not in p.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGTERM])
+def test_sighup_and_sigterm_end_like_ctrl_c(tmp_path, sig):
+    d = _scratch(tmp_path)
+    (d / "s.toml").write_text(BASE.replace("t_final = 0.01", "t_final = 600.0"))
+    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "vfoadr", "run", "s.toml", "--engine", "python", "-o", "o"],
+        cwd=d,
+        env=e,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stderr is not None
+    while "engine:" not in proc.stderr.readline():
+        pass
+    time.sleep(0.3)
+    proc.send_signal(sig)
+    _, rest = proc.communicate(timeout=60)
+    assert proc.returncode == 130, rest
+    assert "Traceback" not in rest and "interrupted" in rest
+    assert sorted(os.listdir(d)) == ["s.toml"]
