@@ -128,9 +128,9 @@ def main() -> None:
     ctrl.update(eta, 0.0)
     best = math.inf
     calls = 20000
-    for _ in range(5):
+    for r in range(5):
         t0 = time.perf_counter()
-        for k in range(calls):
+        for k in range(1 + r * calls, 1 + (r + 1) * calls):  # time increases call to call
             ctrl.update(eta, k * 1e-3)
         best = min(best, time.perf_counter() - t0)
     print(f"\nVfoAdrController.update: {best / calls * 1e6:.2f} µs per call (best of 5 x {calls})")

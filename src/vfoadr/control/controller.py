@@ -27,6 +27,7 @@ State (:class:`ControllerState`, a view of the core's state array)
 
 from __future__ import annotations
 
+import math
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -55,15 +56,48 @@ __all__ = [
 Array = NDArray[np.float64]
 
 
-def _six_vector(value: ArrayLike, name: str) -> Array:
-    # a measurement of the wrong shape is the caller's error, said as the package says it
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(name, f"must be 6 numbers, got {value!r}") from None
-    if v.shape != (6,):
-        raise ParameterError(name, f"must be 6 numbers (shape (6,)), got shape {v.shape}")
+def _numbers(value: ArrayLike, name: str, size: int, *, inf: bool = False) -> Array:
+    # measurements as the package says it: real numbers (not strings, not booleans), the
+    # right shape, finite (``inf``: ±inf allowed, for the bounds of a box)
+    if isinstance(value, np.ndarray) and value.dtype == np.float64:
+        v = value
+    else:
+        try:
+            a = np.asarray(value)
+        except (TypeError, ValueError):
+            raise ParameterError(name, f"must be {size} numbers, got {value!r}") from None
+        if a.dtype.kind not in "iuf":
+            raise ParameterError(
+                name, f"must be {size} numbers (real: no strings, booleans), got {value!r}"
+            )
+        v = a.astype(np.float64)
+    if v.shape != (size,):
+        raise ParameterError(name, f"must be {size} numbers (shape ({size},)), got shape {v.shape}")
+    values = v.tolist()
+    # a NaN or ±inf makes the sum non-finite: the exact look only when the sum is not finite
+    if inf or not math.isfinite(sum(values)):
+        if any(math.isnan(x) if inf else not math.isfinite(x) for x in values):
+            what = "NaN" if inf else "NaN or ±inf"
+            finite = "" if inf else "finite "
+            raise ParameterError(name, f"must be {size} {finite}numbers (no {what}), got {values}")
     return v
+
+
+def _six_vector(value: ArrayLike, name: str) -> Array:
+    return _numbers(value, name, 6)
+
+
+def _time(t: object, name: str = "t") -> float:
+    # a sample time: a finite real number of seconds (not a bool, not a string)
+    if type(t) is float:
+        value = t
+    elif isinstance(t, bool) or not isinstance(t, int | float | np.integer | np.floating):
+        raise ParameterError(name, f"must be a real number of seconds, got {t!r}")
+    else:
+        value = float(t)
+    if not math.isfinite(value):
+        raise ParameterError(name, f"must be a finite number of seconds, got {value}")
+    return value
 
 
 class LevelSurfacePath(Protocol):
@@ -325,12 +359,7 @@ def _put_block(e: Array, at: int, value: ArrayLike | None, size: int, name: str)
     if value is None:
         e[at : at + 1 + size] = 0.0
         return
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(name, f"must be {size} numbers, got {value!r}") from None
-    if v.shape != (size,):
-        raise ParameterError(name, f"must be {size} numbers (shape ({size},)), got {v.shape}")
+    v = _numbers(value, name, size, inf=name == "reach")
     e[at] = 1.0
     e[at + 1 : at + 1 + size] = v
 
@@ -339,9 +368,9 @@ def _measured(params: ControllerParams, eta: ArrayLike, nu: ArrayLike | None) ->
     # the loop's measured vector: η at [0, 6), ν at [6, 12), flags: a new sample, age 0
     y = np.zeros(16)
     y[12] = y[14] = 1.0
-    y[:6] = np.asarray(eta, dtype=float).reshape(6)
+    y[:6] = _six_vector(eta, "eta_meas")
     if nu is not None:
-        y[6:12] = np.asarray(nu, dtype=float).reshape(6)
+        y[6:12] = _six_vector(nu, "nu_meas")
     elif params.measured_nu:
         raise ParameterError("nu_meas", "is needed when measured_nu = 1")
     return y
@@ -396,6 +425,7 @@ def controller_step(
         When the output is not finite (the path has no defined tangent at the measured
         position); the same error and message as a simulation that stops there.
     """
+    t = _time(t)
     P = _core.pack(params, float(path.sigma), gamma)
     cs = np.array(state.array)
     eta = np.zeros(N_MEASURED)
@@ -435,6 +465,16 @@ class VfoAdrController:
     eta0 : array_like, shape (6,)
         Configuration measured at t = 0.
 
+    Notes
+    -----
+    :meth:`update` refuses a contradiction with :class:`~vfoadr.errors.ParameterError` naming
+    the argument: a measurement that is not 6 finite real numbers (strings, booleans, NaN,
+    ±inf, another shape), a ``delivered`` or ``reach`` block likewise (``reach`` may hold ±inf),
+    a time that is not a finite real number, or one not after the previous update's. A refused
+    call, and one whose output is not finite (:class:`~vfoadr.errors.DivergenceError`), leaves
+    the controller as it was: its state, its time and :attr:`last` are those of the last update
+    that succeeded, and the next call continues from there as if the failed one had not been made.
+
     Examples
     --------
     >>> ctrl = VfoAdrController(params, path, vehicle.gamma, eta0)  # doctest: +SKIP
@@ -459,6 +499,15 @@ class VfoAdrController:
         self._eta[12] = self._eta[14] = 1.0  # every update is a new sample, taken now
         self._pe = np.zeros(26)
         self._out = np.zeros(_core.OUT.size)
+        self._t: float | None = None  # the time of the last update that succeeded
+        # what a failed step restores (the compiled step writes the state in place)
+        self._cs_saved = np.empty_like(self._cs)
+        self._out_saved = np.empty_like(self._out)
+
+    @property
+    def t(self) -> float | None:
+        """The time of the last update that succeeded (s); None before the first."""
+        return self._t
 
     @property
     def state(self) -> ControllerState:
@@ -492,7 +541,7 @@ class VfoAdrController:
         eta : array_like, shape (6,)
             Measured configuration.
         t : float
-            Sample time (s); call at t = k h.
+            Sample time (s); call at t = k h, each call later than the one before.
         nu : array_like, shape (6,), optional
             Measured body velocities; needed only with ``params.measured_nu = 1``.
         delivered : array_like, shape (6,), optional
@@ -512,8 +561,12 @@ class VfoAdrController:
 
         Raises
         ------
+        ParameterError
+            For an argument that contradicts the contract (class notes), named in the message;
+            the controller is left as it was.
         DivergenceError
-            When the output is not finite (see :func:`controller_step`).
+            When the output is not finite (see :func:`controller_step`); the controller is
+            left as it was before the call.
         """
         e = self._eta
         e[:6] = _six_vector(eta, "eta")
@@ -523,6 +576,18 @@ class VfoAdrController:
             raise ParameterError("nu", "is needed at every update when measured_nu = 1")
         _put_block(e, DELIVERED, delivered, 6, "delivered")
         _put_block(e, REACH, reach, 12, "reach")
-        if self._update(self._P, t, e, self._pe, self._cs, self._out) != STATUS_OK:
-            raise _stop(t)
+        tt = _time(t)
+        if self._t is not None and not tt > self._t:
+            raise ParameterError(
+                "t",
+                f"must be later than the previous update's t = {self._t!r} s, got {tt!r} "
+                "(time must increase from call to call)",
+            )
+        self._cs_saved[:] = self._cs
+        self._out_saved[:] = self._out
+        if self._update(self._P, tt, e, self._pe, self._cs, self._out) != STATUS_OK:
+            self._cs[:] = self._cs_saved
+            self._out[:] = self._out_saved
+            raise _stop(tt)
+        self._t = tt
         return self._out[:6].copy()
