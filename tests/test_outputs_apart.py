@@ -193,3 +193,28 @@ def test_sighup_and_sigterm_end_like_ctrl_c(tmp_path, sig):
     assert proc.returncode == 130, rest
     assert "Traceback" not in rest and "interrupted" in rest
     assert sorted(os.listdir(d)) == ["s.toml"]
+
+
+@pytest.mark.parametrize(
+    ("env", "says"),
+    [
+        ({"NUMBA_DISABLE_JIT": "1"}, "NUMBA_DISABLE_JIT='1'"),
+        ({"NUMBA_NUM_THREADS": "0"}, "NUMBA_NUM_THREADS='0'"),
+        ({"NUMBA_NUM_THREADS": "-3"}, "NUMBA_NUM_THREADS='-3'"),
+        ({"NUMBA_NUM_THREADS": "two"}, "NUMBA_NUM_THREADS='two'"),
+    ],
+)
+def test_environment_that_breaks_the_compiled_code_is_refused_in_one_line(tmp_path, env, says):
+    d = _scratch(tmp_path)
+    p = vfoadr([*RUN, "-o", "o"], d, env=env)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"vfoadr: error: {says}"), p.stderr
+    assert sorted(os.listdir(d)) == ["s.toml"]
+
+
+def test_environment_that_works_is_taken():
+    from vfoadr.cli_guard import check_environment
+
+    check_environment({"NUMBA_DISABLE_JIT": "0", "NUMBA_NUM_THREADS": "1"})
+    check_environment({})

@@ -854,7 +854,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     import warnings
 
-    from .cli_guard import OutputError, os_error_line, streams
+    from .cli_guard import OutputError, check_environment, os_error_line, streams
 
     argv = list(sys.argv[1:] if argv is None else argv)
     err: TextIO = sys.stderr if sys.stderr is not None else open(os.devnull, "w")
@@ -869,6 +869,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # usage errors (2), --help and --version (0)
         return _flushed(out, err, int(exc.code or 0))
     try:
+        check_environment()
         with warnings.catch_warnings():
             # numeric warnings of intermediate steps are not messages for a command-line user
             warnings.simplefilter("ignore", RuntimeWarning)

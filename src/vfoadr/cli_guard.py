@@ -5,6 +5,8 @@
   a stream whose encoding cannot show the tables' symbols (an ASCII locale) replaces them.
 - :func:`os_error_line`: the one line for an error the operating system returned while a
   command wrote its outputs (exit code 74), or None for one that is a bug.
+- :func:`check_environment`: the environment variables that would break a command's compiled
+  code (``NUMBA_DISABLE_JIT``, ``NUMBA_NUM_THREADS``), refused in one line naming the variable.
 - :func:`crash_report`: an unexpected exception written to a report file (the command and the
   traceback), for the one line the CLI prints before it exits with code 70.
 """
@@ -25,6 +27,7 @@ from .errors import VfoadrError
 
 __all__ = [
     "WRITE_ERRNOS",
+    "EnvironmentVariableError",
     "OutputError",
     "StreamClosedError",
     "crash_report",
@@ -67,6 +70,46 @@ def os_error_line(exc: BaseException) -> str | None:
     paths = [p for p in (exc.filename, exc.filename2) if p is not None]
     where = " -> ".join(str(os.fsdecode(p)) for p in paths) if paths else "an output"
     return f"cannot write {where}: {why}; earlier results are left as they were"
+
+
+class EnvironmentVariableError(VfoadrError):
+    """An environment variable that vfoadr or numba reads holds what they cannot work with."""
+
+
+def check_environment(environ: dict[str, str] | None = None) -> None:
+    """Refuse, in one line, environment variables under which the compiled code cannot run.
+
+    - ``NUMBA_DISABLE_JIT``: vfoadr's loop and core are numba-compiled kernels that are loaded
+      and cached as such; with the compiler off they are plain functions and nothing runs.
+      ``0`` (or unset) is allowed.
+    - ``NUMBA_NUM_THREADS``: numba refuses a count below 1 when it starts its thread pool; a
+      whole number from 1 is allowed.
+
+    Parameters
+    ----------
+    environ : dict, optional
+        The environment (default ``os.environ``).
+
+    Raises
+    ------
+    EnvironmentVariableError
+        ``NAME=value: what is wrong; what is allowed``.
+    """
+    env = os.environ if environ is None else environ
+    jit = env.get("NUMBA_DISABLE_JIT")
+    if jit is not None and jit.strip() not in ("", "0"):
+        raise EnvironmentVariableError(
+            f"NUMBA_DISABLE_JIT={jit!r}: vfoadr runs numba-compiled kernels and cannot run with "
+            "the compiler off; unset it or set it to 0"
+        )
+    threads = env.get("NUMBA_NUM_THREADS")
+    if threads is not None and threads.strip() != "":
+        t = threads.strip()
+        if not (t.isdigit() and t.isascii() and 1 <= int(t) <= 2**16):
+            raise EnvironmentVariableError(
+                f"NUMBA_NUM_THREADS={threads!r}: must be a whole number of threads from 1 to "
+                f"{2**16} (this machine has {os.cpu_count() or 1} processors), or unset"
+            )
 
 
 class OutputError(VfoadrError):
