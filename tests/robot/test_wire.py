@@ -117,7 +117,10 @@ def test_ros2_type_and_topic_names():
     assert dds_topic_name("/vfoadr/odom") == "rt/vfoadr/odom"
     assert dds_topic_name("cmd_wrench") == "rt/cmd_wrench"
     assert ros_topic_name("a/b_2/c") == "/a/b_2/c"
-    for bad in ("", "/", "a//b", "a/", "1abc", "a/2b", "a b", "~/x", "{ns}/x", "a-b"):
+    # rcl expands '~' and the {ns} substitution (tests/robot/test_names.py has the rules)
+    assert ros_topic_name("~/x") == "/vfoadr/x"
+    assert ros_topic_name("{ns}/x", namespace="/auv1") == "/auv1/x"
+    for bad in ("", "/", "a//b", "a/", "1abc", "a/2b", "a b", "~xy", "{xy}/x", "a-b"):
         with pytest.raises(ParameterError, match="topic"):
             ros_topic_name(bad, "pose_topic_name")
 

@@ -24,11 +24,14 @@ the actionable :class:`RobotError`.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
+import sys
+import tempfile
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -45,6 +48,7 @@ __all__ = [
     "DdsSettings",
     "RobotError",
     "dds_topic_name",
+    "domain_from_environment",
     "require_cyclonedds",
     "ros_namespace",
     "ros_node_name",
@@ -65,7 +69,16 @@ LOOPBACK_XML = (
     '<Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
 )
 
-_TOKEN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+#: rmw's limits (rmw/validate_full_topic_name.h, validate_namespace.h, validate_node_name.h)
+TOPIC_MAX = 255 - 8  # RMW_TOPIC_MAX_NAME_LENGTH: 8 reserved for the rmw's prefixes
+NAMESPACE_MAX = TOPIC_MAX - 2  # RMW_NAMESPACE_MAX_LENGTH
+NODE_NAME_MAX = 255  # RMW_NODE_NAME_MAX_NAME_LENGTH
+
+_ALNUM = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789")  # ASCII
+_DIGITS = frozenset("0123456789")
+#: ROS_DOMAIN_ID as rcl reads it (strtoul, base 0): decimal, 0x hexadecimal or 0 octal
+_DOMAIN_ENV = re.compile(r"(?:[1-9][0-9]*|0[0-7]*|0[xX][0-9a-fA-F]+)")
+DOMAIN_MAX = 232
 
 
 class RobotError(VfoadrError):
@@ -83,15 +96,121 @@ def require_cyclonedds() -> None:
         ) from None
 
 
-def ros_topic_name(name: str, what: str = "topic") -> str:
-    """A ROS 2 topic name, fully qualified (a relative name is taken in the root namespace).
+def _full_topic_problem(name: str) -> str | None:
+    # rmw_validate_full_topic_name, check for check
+    if not name:
+        return "must not be empty"
+    if name[0] != "/":
+        return "must be absolute, it must lead with a '/'"
+    if name[-1] == "/":
+        return "must not end with a '/'"
+    for i, c in enumerate(name):
+        if c not in _ALNUM and c not in "_/":
+            return (
+                f"must not contain characters other than alphanumerics, '_', or '/' ({c!r} at {i})"
+            )
+    for i in range(len(name) - 1):
+        if name[i] == "/" and name[i + 1] == "/":
+            return f"must not contain repeated '/' (at {i + 1})"
+        if name[i] == "/" and name[i + 1] in _DIGITS:
+            return f"must not have a token that starts with a number (at {i + 1})"
+    if len(name) > TOPIC_MAX:
+        return f"must be at most {TOPIC_MAX} characters, got {len(name)}"
+    return None
+
+
+def _topic_problem(name: str) -> str | None:
+    # rcl_validate_topic_name (the name as given: relative, '~' and '{}' allowed), in order
+    if not name:
+        return "must not be empty"
+    if name[0] in _DIGITS:
+        return "must not have a token that starts with a number (at 0)"
+    if name[-1] == "/":
+        return "must not end with a '/'"
+    in_brace, opening = False, 0
+    for i, c in enumerate(name):
+        if c in _ALNUM:
+            if c in _DIGITS and in_brace and i - 1 == opening:
+                return f"substitution name must not start with a number (at {i})"
+        elif c == "_":
+            pass
+        elif c == "/":
+            if in_brace:
+                return f"substitution name must hold alphanumerics or '_' only (at {i})"
+        elif c == "~":
+            if i != 0:
+                return f"must not have a '~' unless it is the first character (at {i})"
+        elif c == "{":
+            if in_brace:
+                return f"substitution name must hold alphanumerics or '_' only (at {i})"
+            in_brace, opening = True, i
+        elif c == "}":
+            if not in_brace:
+                return f"must not have unmatched curly braces '{{}}' (at {i})"
+            in_brace = False
+        else:
+            where = "substitution name" if in_brace else "name"
+            return (
+                f"{where} must not contain characters other than alphanumerics, '_', '/', "
+                f"'~', '{{' or '}}' ({c!r} at {i})"
+            )
+    if in_brace:
+        return f"must not have unmatched curly braces '{{}}' (at {opening})"
+    for i in range(len(name) - 1):
+        if name[i] == "/":
+            if name[i + 1] in _DIGITS:
+                return f"must not have a token that starts with a number (at {i + 1})"
+        elif i == 1 and name[0] == "~":
+            return "must not have a '~' that is not followed by a '/' (at 1)"
+    return None
+
+
+def _expand(name: str, node: str, namespace: str) -> str:
+    # rcl_expand_topic_name: '~' is the node's namespace and name, {node}, {ns}, {namespace}
+    # substituted, a relative name taken in the node's namespace
+    if name.startswith("~"):
+        name = (namespace if namespace != "/" else "") + "/" + node + name[1:]
+    out, i = [], 0
+    while (j := name.find("{", i)) >= 0:
+        k = name.index("}", j)
+        sub = name[j : k + 1]
+        if sub == "{node}":
+            rep = node
+        elif sub in ("{ns}", "{namespace}"):
+            rep = namespace
+        else:
+            raise ValueError(sub)
+        out += [name[i:j], rep]
+        i = k + 1
+    name = "".join([*out, name[i:]])
+    if not name.startswith("/"):
+        name = (namespace if namespace != "/" else "") + "/" + name
+    return name
+
+
+def ros_topic_name(
+    name: str, what: str = "topic", node: str = "vfoadr", namespace: str = "/"
+) -> str:
+    """A ROS 2 topic name, checked and expanded as rcl does (``rcl_resolve_name``, no remapping).
+
+    The name as given is checked by ``rcl_validate_topic_name``'s rules (letters, digits, ``_``
+    and ``/``; no empty token, no trailing ``/``, no token starting with a digit; a ``~`` only
+    first and followed by ``/``; ``{}`` substitutions), expanded as ``rcl_expand_topic_name``
+    expands it (``~`` → the node's namespace and name; ``{node}``, ``{ns}``, ``{namespace}``;
+    a relative name in the node's namespace), and the result checked by
+    ``rmw_validate_full_topic_name`` (at most 247 characters).
 
     Parameters
     ----------
     name : str
-        The topic name, absolute (``/a/b``) or relative (``a/b``).
+        The topic name: absolute (``/a/b``), relative (``a/b``), private (``~/a``) or with
+        substitutions (``/{node}/a``).
     what : str
         The option's name, for the message (default ``"topic"``).
+    node : str
+        The node name ``~`` and ``{node}`` stand for (default ``vfoadr``; checked).
+    namespace : str
+        The node's namespace: relative names are taken in it (default ``/``; checked).
 
     Returns
     -------
@@ -101,24 +220,30 @@ def ros_topic_name(name: str, what: str = "topic") -> str:
     Raises
     ------
     ParameterError
-        For a name ROS 2 refuses: empty, a character other than letters, digits, ``_`` and
-        ``/``, an empty token (``//``, a trailing ``/``), a token starting with a digit, or a
-        substitution (``~``, ``{}``).
+        For a name rcl refuses (the message names ``what`` and the rule), an unknown
+        substitution, or a node name or namespace rcl refuses.
     """
-    allowed = "letters, digits, '_' and '/' between tokens that do not start with a digit"
-    if not isinstance(name, str) or not name or name == "/":
-        raise ParameterError(what, f"must be a ROS 2 topic name ({allowed}), got {name!r}")
-    body = name[1:] if name.startswith("/") else name
-    for tok in body.split("/"):
-        if not _TOKEN.match(tok):
-            raise ParameterError(
-                what, f"{name!r} is not a ROS 2 topic name: token {tok!r} (allowed: {allowed})"
-            )
-    return "/" + body
+    if not isinstance(name, str):
+        raise ParameterError(what, f"must be a ROS 2 topic name (a string), got {name!r}")
+    node, namespace = ros_node_name(node), ros_namespace(namespace)
+    problem = _topic_problem(name)
+    if problem is None:
+        try:
+            full = _expand(name, node, namespace)
+        except ValueError as exc:
+            known = "{node}, {ns}, {namespace}"
+            problem = f"has an unknown substitution {exc.args[0]} (known: {known})"
+        else:
+            problem = _full_topic_problem(full)
+            if problem is not None:
+                problem = f"expands to {full!r}, which {problem}"
+    if problem is not None:
+        raise ParameterError(what, f"{name!r} is not a ROS 2 topic name: it {problem}")
+    return full
 
 
 def ros_node_name(name: str) -> str:
-    """A ROS 2 node name: letters, digits and ``_``, not starting with a digit (rcl's rule).
+    """A ROS 2 node name, checked as ``rmw_validate_node_name`` checks it.
 
     Parameters
     ----------
@@ -133,24 +258,32 @@ def ros_node_name(name: str) -> str:
     Raises
     ------
     ParameterError
-        For an empty name, another character, a leading digit or more than 255 characters.
+        For an empty name, a character other than ASCII letters, digits and ``_``, a leading
+        digit, or more than 255 characters.
     """
-    if not isinstance(name, str) or not _TOKEN.match(name) or len(name) > 255:
-        raise ParameterError(
-            "name",
-            f"must be a ROS 2 node name (letters, digits and '_', not starting with a digit, "
-            f"at most 255 characters), got {name!r}",
-        )
-    return name
+    if not isinstance(name, str):
+        problem = f"must be a string, got {name!r}"
+    elif not name:
+        problem = "must not be empty"
+    elif bad := [c for c in name if c not in _ALNUM and c != "_"]:
+        problem = f"must hold only letters, digits and '_', got {name!r} (with {bad[0]!r})"
+    elif name[0] in _DIGITS:
+        problem = f"must not start with a digit, got {name!r}"
+    elif len(name) > NODE_NAME_MAX:
+        problem = f"must be at most {NODE_NAME_MAX} characters, got {len(name)}"
+    else:
+        return name
+    raise ParameterError("name", f"not a ROS 2 node name: {problem}")
 
 
 def ros_namespace(name: str) -> str:
-    """A ROS 2 node namespace, absolute: ``/`` or ``/a/b`` (a relative one is taken from ``/``).
+    """A ROS 2 node namespace, taken as ``rcl_node_init`` and checked as rmw checks it.
 
     Parameters
     ----------
     name : str
-        The namespace: ``/``, or tokens separated by ``/`` with or without a leading ``/``.
+        ``/`` (or empty: ``/``), or tokens separated by ``/``; without the leading ``/`` one is
+        added (as rcl adds it).
 
     Returns
     -------
@@ -160,13 +293,20 @@ def ros_namespace(name: str) -> str:
     Raises
     ------
     ParameterError
-        As :func:`ros_topic_name` for its tokens (no trailing ``/``), or beyond 255 characters.
+        For a namespace rmw refuses: a character other than ASCII letters, digits, ``_`` and
+        ``/``, an empty token, a trailing ``/``, a token starting with a digit, or more than
+        245 characters.
     """
-    if name == "/":
-        return name
-    ns = ros_topic_name(name, "namespace")
-    if len(ns) > 255:
-        raise ParameterError("namespace", f"must be at most 255 characters, got {len(ns)}")
+    if not isinstance(name, str):
+        raise ParameterError("namespace", f"must be a string, got {name!r}")
+    ns = "/" + name if not name.startswith("/") else name
+    if ns == "/":
+        return ns
+    problem = _full_topic_problem(ns)
+    if problem is None and len(ns) > NAMESPACE_MAX:
+        problem = f"must be at most {NAMESPACE_MAX} characters, got {len(ns)}"
+    if problem is not None:
+        raise ParameterError("namespace", f"{name!r} is not a ROS 2 namespace: it {problem}")
     return ns
 
 
@@ -189,6 +329,57 @@ def dds_topic_name(name: str) -> str:
         For a name ROS 2 refuses.
     """
     return "rt" + ros_topic_name(name)
+
+
+#: The settings' topics, and how a user names each (the option, or the settings field).
+_TOPICS = (
+    "pose_topic",
+    "wrench_topic",
+    "status_topic",
+    "actuator_topic",
+    "path_topic",
+    "clock_topic",
+)
+_OPTION = {
+    "pose_topic": "pose_topic (--pose-topic)",
+    "wrench_topic": "wrench_topic (--wrench-topic)",
+    "status_topic": "status_topic",
+    "actuator_topic": "actuator_topic",
+    "path_topic": "path_topic",
+    "clock_topic": "clock_topic",
+}
+
+
+def domain_from_environment() -> int:
+    """The DDS domain of ``ROS_DOMAIN_ID`` (0 when unset or empty), read as rcl reads it.
+
+    rcl reads the variable with ``strtoul`` in base 0: decimal, ``0x`` hexadecimal, or octal
+    with a leading 0 (``017`` is domain 15 to every ROS 2 node). The same forms are taken here
+    (surrounding blanks ignored); anything else, and a domain above 232, is refused.
+
+    Returns
+    -------
+    int
+        The domain id, 0-232.
+
+    Raises
+    ------
+    ParameterError
+        Named ``ROS_DOMAIN_ID``, for a value that is not such an integer or is out of range.
+    """
+    raw = os.environ.get("ROS_DOMAIN_ID", "")
+    env = raw.strip(" \t\n\r\f\v")
+    if not env:
+        return 0
+    if not _DOMAIN_ENV.fullmatch(env):
+        raise ParameterError(
+            "ROS_DOMAIN_ID",
+            f"must be an integer 0-{DOMAIN_MAX} (decimal, 0x hexadecimal or 0 octal), got {raw!r}",
+        )
+    dom = int(env, 16) if env[:2] in ("0x", "0X") else int(env, 8) if env[0] == "0" else int(env)
+    if dom > DOMAIN_MAX:
+        raise ParameterError("ROS_DOMAIN_ID", f"must be an integer 0-{DOMAIN_MAX}, got {raw!r}")
+    return dom
 
 
 @dataclass(frozen=True)
@@ -219,12 +410,21 @@ class DdsSettings:
     best_effort_input : bool
         Subscribe to measurements best-effort (matches a sensor-data publisher).
     domain_id : int or None
-        DDS domain (0-232); default ``ROS_DOMAIN_ID`` or 0.
+        DDS domain (0-232); default ``ROS_DOMAIN_ID`` (:func:`domain_from_environment`) or 0.
     dds : {"loopback", "system"}
         ``loopback``: :data:`LOOPBACK_XML` (unless ``CYCLONEDDS_URI`` is set); ``system``:
         Cyclone's own configuration (``CYCLONEDDS_URI``).
     node_name, namespace : str
-        The controller node's ROS 2 name and namespace (``ros_discovery_info``).
+        The controller node's ROS 2 name and namespace (``ros_discovery_info``); the topics
+        are expanded against them as rcl expands a node's topics (:func:`ros_topic_name`:
+        a relative name is taken in the namespace, ``~`` is the node's own).
+
+    Raises
+    ------
+    ParameterError
+        For a name rcl refuses, two of the topics that are the same topic (naming both), an
+        ``input`` or ``dds`` not listed, or a domain id out of range or not an integer
+        (named ``domain``, or ``ROS_DOMAIN_ID`` when it came from there).
     """
 
     pose_topic: str = "/vfoadr/odom"
@@ -244,28 +444,28 @@ class DdsSettings:
     def __post_init__(self) -> None:
         ros_node_name(self.node_name)
         object.__setattr__(self, "namespace", ros_namespace(self.namespace))
-        for name in (
-            "pose_topic",
-            "wrench_topic",
-            "status_topic",
-            "actuator_topic",
-            "path_topic",
-            "clock_topic",
-        ):
-            object.__setattr__(self, name, ros_topic_name(getattr(self, name), name))
+        seen: dict[str, str] = {}
+        for name in _TOPICS:
+            full = ros_topic_name(getattr(self, name), name, self.node_name, self.namespace)
+            if full in seen:
+                raise ParameterError(
+                    f"{_OPTION[seen[full]]} and {_OPTION[name]}",
+                    f"both are the topic {full}: each of the node's topics must be its own",
+                )
+            seen[full] = name
+            object.__setattr__(self, name, full)
         if self.input not in ("odometry", "pose"):
             raise ParameterError("input", f"must be odometry or pose, got {self.input!r}")
         if self.dds not in ("loopback", "system"):
             raise ParameterError("dds", f"must be loopback or system, got {self.dds!r}")
         dom = self.domain_id
         if dom is None:
-            env = os.environ.get("ROS_DOMAIN_ID", "").strip()
-            if env and not env.isdigit():
-                raise ParameterError("ROS_DOMAIN_ID", f"must be an integer 0-232, got {env!r}")
-            dom = int(env) if env else 0
-        if not (isinstance(dom, int) and 0 <= dom <= 232):
-            raise ParameterError("domain", f"must be an integer 0-232, got {dom!r}")
-        object.__setattr__(self, "domain_id", dom)
+            dom = domain_from_environment()
+        elif isinstance(dom, bool) or not isinstance(dom, int | np.integer):
+            raise ParameterError("domain", f"must be an integer 0-{DOMAIN_MAX}, got {dom!r}")
+        elif not 0 <= dom <= DOMAIN_MAX:
+            raise ParameterError("domain", f"must be an integer 0-{DOMAIN_MAX}, got {dom!r}")
+        object.__setattr__(self, "domain_id", int(dom))
 
     @property
     def domain(self) -> int:
@@ -295,6 +495,62 @@ class DdsSettings:
 _DOMAINS: dict[int, Any] = {}
 
 
+@contextlib.contextmanager
+def _cyclone_errors(settings: DdsSettings) -> Iterator[list[str]]:
+    """Catch Cyclone DDS's refusal to start in one line naming its configuration.
+
+    Cyclone DDS writes why it refused (an unknown element, a file it cannot open) to the
+    process's stderr (file descriptor 2) and raises ``DDSException``; both are caught here and
+    become one :class:`~vfoadr.errors.ParameterError` naming ``CYCLONEDDS_URI`` when the
+    configuration came from there, a :class:`RobotError` otherwise. The yielded list gets what
+    Cyclone wrote when it did not refuse.
+    """
+    from cyclonedds.core import DDSException
+
+    said: list[str] = []
+    try:
+        fd = sys.stderr.fileno()
+        sys.stderr.flush()
+    except (AttributeError, OSError, ValueError):  # no real stderr (a test's capture)
+        fd = -1
+    tmp = tempfile.TemporaryFile() if fd >= 0 else None
+    saved = os.dup(fd) if tmp is not None else -1
+    if tmp is not None:
+        os.dup2(tmp.fileno(), fd)
+    failed: Exception | None = None
+    try:
+        yield said
+    except DDSException as exc:
+        failed = exc
+    finally:
+        text = ""
+        if tmp is not None:
+            os.dup2(saved, fd)
+            os.close(saved)
+            tmp.seek(0)
+            text = tmp.read().decode("utf-8", "replace")
+            tmp.close()
+    lines = [_cyclone_line(x) for x in text.splitlines() if x.strip()]
+    if failed is None:
+        said[:] = [text] if text else []
+        return
+    why = "; ".join(lines[-2:]) or str(failed)
+    uri = os.environ.get("CYCLONEDDS_URI")
+    if uri:
+        raise ParameterError(
+            "CYCLONEDDS_URI",
+            f"Cyclone DDS refused this configuration ({why}); give a configuration XML or a "
+            f"file:// path to one, or unset CYCLONEDDS_URI (got {uri[:200]!r})",
+        ) from None
+    raise RobotError(f"Cyclone DDS could not start on domain {settings.domain} ({why})") from None
+
+
+def _cyclone_line(line: str) -> str:
+    # "1798175715.186865 [91]     python: config: ..." -> "config: ..."
+    m = re.match(r"\s*[0-9.]+\s+\[[0-9]+\]\s+[^:]*:\s*(.*)", line)
+    return (m.group(1) if m else line).strip()
+
+
 class _Bus:
     """The participant, topics, readers and writers of one node."""
 
@@ -309,11 +565,15 @@ class _Bus:
 
         self.m = m
         self.s = settings
-        if not settings._uses_env() and settings.domain not in _DOMAINS:
-            # one configured domain per id and process (both nodes may share a process)
-            _DOMAINS[settings.domain] = Domain(settings.domain, LOOPBACK_XML)
-        # the enclave in the participant's user data, as every rmw sets it
-        self.dp = DomainParticipant(settings.domain, qos=Qos(Policy.Userdata(b"enclave=/;")))
+        with _cyclone_errors(settings) as said:
+            if not settings._uses_env() and settings.domain not in _DOMAINS:
+                # one configured domain per id and process (both nodes may share a process)
+                _DOMAINS[settings.domain] = Domain(settings.domain, LOOPBACK_XML)
+            # the enclave in the participant's user data, as every rmw sets it
+            qos = Qos(Policy.Userdata(b"enclave=/;"))
+            self.dp = DomainParticipant(settings.domain, qos=qos)
+        if said:  # Cyclone's own complaints that did not stop it: passed on
+            sys.stderr.write("".join(said))
         self._duration = duration
         # XCDR1 (the "CDR v0" of the policy) only: the encoding ROS 2 sends and expects
         xcdr1 = Policy.DataRepresentation(use_cdrv0_representation=True)
