@@ -343,3 +343,23 @@ def test_each_run_of_a_study_with_sensors_gets_its_own_sensor_seed():
     # and without sensors the key is not added
     plain = plan_study(study_from_dict({"study": {"name": "p", "base": "paper-helix", "runs": 2}}))
     assert all("sensors.seed" not in r.overrides for r in plain.runs)
+
+
+def test_a_study_that_varies_or_sets_a_seed_keeps_it():
+    # the per-run seeds fill in only what the user left open
+    varied = study_from_dict(
+        {
+            "study": {"name": "s", "base": "paper-helix", "runs": 3, "seed": 5},
+            "overrides": {"sensors.suite": "mocap", "simulation.t_final": 2.0},
+            "vary": [{"param": "sensors.seed", "dist": "list", "values": [11, 12, 13]}],
+        }
+    )
+    assert [r.overrides["sensors.seed"] for r in plan_study(varied).runs] == [11, 12, 13]
+    fixed = study_from_dict(
+        {
+            "study": {"name": "s", "base": "paper-helix", "runs": 3, "seed": 5},
+            "overrides": {"sensors.suite": "mocap", "sensors.seed": 7},
+            "vary": [{"param": "vehicle.mass_scale", "dist": "uniform", "low": 0.9, "high": 1.1}],
+        }
+    )
+    assert [r.overrides["sensors.seed"] for r in plan_study(fixed).runs] == [7, 7, 7]

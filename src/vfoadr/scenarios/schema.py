@@ -885,6 +885,11 @@ class WatchSpec(_Model):
         given = {
             k: float(v) for k, v in self.model_dump(exclude={"enabled"}).items() if v is not None
         }
+        if self.crawl_speed is not None:
+            from ..vehicles.limits import check_speed
+
+            # a floor faster than the vehicle goes would call every run a crawl
+            check_speed(vehicle, float(self.crawl_speed), "watch.crawl_speed")
         return dataclasses.replace(base, **given)
 
 
@@ -1000,6 +1005,8 @@ class Scenario(_Model):
                 path = get_path(str(ps.builtin), **ps.params, sigma=ps.sigma)
             eta0 = np.array(self.initial.eta, dtype=float)
             check_point(path, eta0[:3])
+            if ps.s1 is not None:
+                _check_surfaces_meet(path, eta0[:3])
         except PathError as exc:
             raise ScenarioError(f"path: {exc}") from None
         except TypeError as exc:
@@ -1074,6 +1081,18 @@ def _actuated_schedule(v: Any, sched: list[float]) -> Any:
         return v.with_(actuators=dataclasses.replace(act, rpm_start=n0, rpm_end=n1, rpm_rate=rate))
     except ParameterError as exc:
         raise ScenarioError(f"vehicle.propeller_schedule: {exc.problem}") from None
+
+
+def _check_surfaces_meet(path: Any, p0: Any) -> None:
+    # two surfaces that never meet (or only far from the start) give a path the vehicle cannot
+    # reach: refused before the run, not found out as a run that goes nowhere
+    try:
+        path.project(p0, max_iter=500)
+    except PathError as exc:
+        raise PathError(
+            f"the surfaces s1 = 0 and s2 = 0 do not meet near the initial position "
+            f"({', '.join(f'{v:g}' for v in p0)}): {exc}; check [path] s1, s2 and [initial] eta"
+        ) from None
 
 
 def _actuated_limits(v: Any, delta_max: float) -> Any:

@@ -272,12 +272,16 @@ def plan_study(spec: StudySpec, base: dict[str, Any] | None = None) -> StudyPlan
             inputs[v.param] = x
         overrides = dict(spec.overrides)
         overrides.update(_expand(inputs, eff))
-        if has_noise:
-            overrides["disturbances.noise.seed"] = seed
-        if gm_current:
-            overrides["disturbances.current.seed"] = seed
-        if has_sensors:
-            overrides["sensors.seed"] = seed  # each run its own sensor noise stream
+        # each run its own noise streams, except where the study varies or sets a seed itself:
+        # what a user asks for is never replaced
+        mine = set(overrides)
+        for key, wanted in (
+            ("disturbances.noise.seed", has_noise),
+            ("disturbances.current.seed", gm_current),
+            ("sensors.seed", has_sensors),
+        ):
+            if wanted and key not in mine:
+                overrides[key] = seed
         runs.append(RunPlan(i, seed, inputs, overrides))
     drawn = tuple(runs)
     return StudyPlan(spec, base, drawn, _fingerprint(spec, base), draws_fingerprint(drawn))

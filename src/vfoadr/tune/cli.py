@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -74,6 +75,15 @@ def _cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     scenario = load_scenario(args.scenario, overrides)
     outdir = Path(args.out) if args.out else default_output("tune-", scenario.name)
     # everything that can be checked is checked before the search
+    if args.min_speed is not None:
+        from ..vehicles.limits import check_speed
+
+        if not (math.isfinite(args.min_speed) and args.min_speed >= 0):
+            raise ParameterError(
+                "--min-speed", f"must be a finite speed >= 0 m/s, got {args.min_speed!r}"
+            )
+        # a floor faster than the vehicle goes would penalize every candidate alike
+        check_speed(scenario.vehicle.name, float(args.min_speed), "--min-speed")
     check_distinct(
         [("--out", outdir, True)],
         [
