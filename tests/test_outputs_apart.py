@@ -218,3 +218,19 @@ def test_environment_that_works_is_taken():
 
     check_environment({"NUMBA_DISABLE_JIT": "0", "NUMBA_NUM_THREADS": "1"})
     check_environment({})
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [
+        (["node", "s.toml", "--mcap", "s.toml"], "is the node configuration or scenario file"),
+        (["sim-node", "s.toml", "--result", "./s.toml"], "is the node configuration"),
+        (["sim-node", "s.toml", "--result", "a.x", "--mcap", "a.x"], "name the same place"),
+    ],
+)
+def test_robot_outputs_never_overwrite_their_inputs_or_each_other(tmp_path, argv, says):
+    d = _scratch(tmp_path)
+    p = vfoadr(argv, d)
+    assert p.returncode == 2 and says in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+    assert sorted(os.listdir(d)) == ["s.toml"] and (d / "s.toml").read_text() == BASE

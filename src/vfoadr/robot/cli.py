@@ -13,6 +13,8 @@ import signal
 import threading
 from typing import Any, TextIO
 
+from ..edges import given_file
+
 __all__ = ["DEFAULTS", "add_parsers", "resolve_args", "settings_from_args"]
 
 
@@ -263,6 +265,19 @@ def _check_file(path: str | None, what: str) -> None:
         check_output_file(path, what=what)
 
 
+def _check_apart(given: str | None, args: argparse.Namespace, outputs: list[str]) -> None:
+    # the outputs never overwrite the inputs (the configuration file, its scenario) or each other
+    from ..edges import check_distinct, given_file
+
+    check_distinct(
+        [(f"--{name}", getattr(args, name, None), False) for name in outputs],
+        [
+            ("the node configuration or scenario file", given),
+            ("the scenario file", given_file(str(args.scenario))),
+        ],
+    )
+
+
 #: The signals that stop a robot command as Ctrl-C does (SIGHUP where the system has it).
 STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
     getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name)
@@ -331,8 +346,10 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .dds import require_cyclonedds, run_controller
     from .node import ControllerNode
 
+    given = given_file(str(args.scenario))
     settings = settings_from_args(args)
     check_numbers(args)
+    _check_apart(given, args, ["mcap"])
     _check_file(args.mcap, "--mcap")
     _, built = _load(args)
     require_cyclonedds()
@@ -408,8 +425,10 @@ def cmd_sim_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from .sil import final_position_error
     from .sim_node import SimVehicle
 
+    given = given_file(str(args.scenario))
     settings = settings_from_args(args)
     check_numbers(args)
+    _check_apart(given, args, ["result", "mcap"])
     _check_file(args.result, "--result")
     _check_file(args.mcap, "--mcap")
     if args.mcap:
