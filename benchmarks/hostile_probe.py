@@ -8,7 +8,13 @@ must not touch (``outside/``) and holding an earlier run it must not delete
 - nothing says ``Traceback`` or ``Exception ignored``; a refusal (2) says why on stderr;
 - nothing outside the scratch folder changed, the earlier run is intact, and a command refused
   (any code but 0 and 1: 1 means the work ran, a study keeps its rows) left no new file behind;
+- no input changed: every file and link the case began with (outside the output root) has the
+  same content, and a link is still a link to the same place;
+- nothing half-written is visible: no temporary sibling (a name starting with ``.``) is left;
 - it ends within the time limit (no hang on a pipe).
+
+A case may send a signal (SIGTERM, SIGHUP, SIGINT) once the command is under way, run under a
+shell prefix (``ulimit -f``), and add a check of its own (an MCAP log that must be whole).
 
 Run: ``python benchmarks/hostile_probe.py [--jobs 2] [--show-clean]``; prints each unclean case
 and the clean percentage.
@@ -52,10 +58,199 @@ class Case:
     files: dict[str, str | bytes] = field(default_factory=dict)
     env: dict[str, str] = field(default_factory=dict)
     setup: Callable[[Path], None] | None = None
+    #: a signal sent ``after`` seconds into the command (the command must be under way)
+    signal: int | None = None
+    after: float = 6.0
+    #: a shell prefix (``ulimit -f 20;``): the command runs through the shell
+    prefix: str = ""
+    #: new files are allowed after a non-zero exit (a study keeps its finished runs)
+    keeps: bool = False
+    #: an extra check of the scratch folder after the command: a problem, or None
+    check: Callable[[Path], str | None] | None = None
 
 
 def _fifo(name: str) -> Callable[[Path], None]:
     return lambda d: os.mkfifo(d / name)
+
+
+def _link(target: str, name: str) -> Callable[[Path], None]:
+    return lambda d: os.symlink(target, d / name)
+
+
+def _mkdir(*names: str) -> Callable[[Path], None]:
+    def make(d: Path) -> None:
+        for n in names:
+            (d / n).mkdir(parents=True, exist_ok=True)
+
+    return make
+
+
+def _mcap_whole(name: str) -> Callable[[Path], str | None]:
+    # the node's log after a stop: a file with its summary, readable by the mcap library
+    def check(d: Path) -> str | None:
+        f = d / name
+        if not f.is_file():
+            return f"no {name}"
+        try:
+            from mcap.reader import make_reader
+        except ImportError:
+            return None
+        try:
+            with open(f, "rb") as fh:
+                summary = make_reader(fh).get_summary()
+        except Exception as exc:
+            return f"{name} unreadable ({type(exc).__name__})"
+        return None if summary is not None else f"{name} has no summary"
+
+    return check
+
+
+LONG = BASE.replace("t_final = 0.01", "t_final = 600.0")
+LONG_STUDY = STUDY.replace("runs = 2", "runs = 400")
+APART = BASE.replace('builtin = "helix"', 's1 = "z - x**2 - 10"\ns2 = "z + y**2 + 10"')
+RQ = ["run", "s.toml", "-q", "--no-figures"]
+NOISY = ["--set", "sensors.suite=mocap"]
+
+
+def third_round() -> list[Case]:
+    """Classes of the third round: outputs onto inputs, the system's errors, signals, names."""
+    import signal as sg
+
+    out: list[Case] = []
+    # outputs never destroy inputs or each other
+    out += [
+        Case("mcap onto the scenario", [*RQ, "--mcap", "s.toml"]),
+        Case("mcap onto the scenario by ./x/..", [*RQ, "--mcap", "x/../s.toml"],
+             setup=_mkdir("x")),
+        Case("mcap onto a link to the scenario", [*RQ, "--mcap", "a.mcap"],
+             setup=_link("s.toml", "a.mcap")),
+        Case("mcap onto the run's results.nc", [*RQ, "--mcap", "vfoadr-out/t/results.nc"]),
+        Case("mcap inside -o", [*RQ, "-o", "o", "--mcap", "o/x.mcap"]),
+        Case("rosbag is the run folder", [*RQ, "--rosbag", "vfoadr-out/t"]),
+        Case("rosbag is -o", [*RQ, "-o", "o", "--rosbag", "o"]),
+        Case("mcap and rosbag one name", [*RQ, "--mcap", "a", "--rosbag", "a"]),
+        Case("rosbag a dangling link", [*RQ, "--rosbag", "bag"], setup=_link("nowhere", "bag")),
+        Case("rosbag an existing folder", [*RQ, "--rosbag", "bag"], setup=_mkdir("bag")),
+        Case("out a dangling link", [*RQ, "-o", "dl"], setup=_link("nowhere", "dl")),
+        Case("out a link to a folder here", [*RQ, "-o", "ln"],
+             setup=lambda d: (_mkdir("real")(d), _link("real", "ln")(d))),
+        Case("out a link to the scenario", [*RQ, "-o", "ln"], setup=_link("s.toml", "ln")),
+        Case("out the scenario file", [*RQ, "-o", "s.toml"]),
+        Case("out holds the scenario", ["run", "sub/s.toml", "-q", "--no-figures", "-o", "sub"],
+             files={"sub/s.toml": BASE}),
+        Case("out the folder above", [*RQ, "-o", "../work"]),
+        Case("seeds out dot", [*RQ, *NOISY, "--seeds", "2", "-o", "."]),
+        Case("seeds out holds the scenario", ["run", "sub/s.toml", "-q", *NOISY, "--seeds", "2",
+                                              "-o", "sub"], files={"sub/s.toml": BASE}),
+        Case("study out dot", ["study", "run", "st.toml", "-q", "-o", "."]),
+        Case("study out holds the study", ["study", "run", "sub/st.toml", "-q", "-o", "sub"],
+             files={"sub/st.toml": STUDY, "sub/s.toml": BASE}),
+        Case("compare out dot", ["compare", "s.toml", "-q", "--no-figures", "-o", "."]),
+        Case("compare out holds the study", ["compare", "s.toml", "-q", "--study", "sub/st.toml",
+                                             "-o", "sub"],
+             files={"sub/st.toml": STUDY, "sub/s.toml": BASE}),
+        Case("tune out dot", ["tune", "s.toml", "-q", "-o", "."]),
+        Case("tune out holds the scenario", ["tune", "sub/s.toml", "-q", "-o", "sub"],
+             files={"sub/s.toml": BASE}),
+        Case("node mcap onto the scenario", ["node", "s.toml", "--mcap", "s.toml"]),
+        Case("sim-node result onto the scenario", ["sim-node", "s.toml", "--result", "s.toml"]),
+        Case("sim-node result and mcap one name", ["sim-node", "s.toml", "--result", "a",
+                                                   "--mcap", "a"]),
+    ]  # fmt: skip
+    # errors the operating system returns while writing
+    lim = "ulimit -f 20;"
+    out += [
+        Case("run under ulimit -f", "run s.toml -q --no-figures -o o", prefix=lim),
+        Case("run over an earlier run under ulimit -f", "run s.toml -q --no-figures -o "
+             "vfoadr-out/previous", prefix=lim),
+        Case("run --mcap under ulimit -f", "run s.toml -q --no-figures -o o --mcap m.mcap",
+             prefix="ulimit -f 30;", keeps=True),
+        Case("seeds under ulimit -f", "run s.toml -q --set sensors.suite=mocap --seeds 2 -o o",
+             prefix="ulimit -f 1;"),
+        Case("study under ulimit -f", "study run st.toml -q --no-figures --executor serial -o o",
+             prefix="ulimit -f 2;", keeps=True),
+        Case("compare under ulimit -f", "compare s.toml -q --no-figures -o o",
+             prefix="ulimit -f 0;"),
+        Case("schema under ulimit -f", "schema -o sc.json", prefix="ulimit -f 1;"),
+        Case("run -o under /proc", [*RQ, "-o", "/proc/vfoadr-x"]),
+        Case("run --mcap under /proc", [*RQ, "--mcap", "/proc/self/vfoadr.mcap"]),
+        Case("run -o under /sys", [*RQ, "-o", "/sys/vfoadr-x"]),
+        Case("schema -o under /proc", ["schema", "-o", "/proc/vfoadr.json"]),
+    ]  # fmt: skip
+    # environment variables the project or its libraries read
+    out += [
+        Case("NUMBA_DISABLE_JIT=1", RQ, env={"NUMBA_DISABLE_JIT": "1"}),
+        Case("NUMBA_NUM_THREADS=0", RQ, env={"NUMBA_NUM_THREADS": "0"}),
+        Case("NUMBA_NUM_THREADS=-1", RQ, env={"NUMBA_NUM_THREADS": "-1"}),
+        Case("NUMBA_NUM_THREADS=abc", RQ, env={"NUMBA_NUM_THREADS": "abc"}),
+        Case("NUMBA_CACHE_DIR under /proc", RQ, env={"NUMBA_CACHE_DIR": "/proc/x"}),
+        Case("VFOADR_CACHE_DIR a file", RQ, env={"VFOADR_CACHE_DIR": "s.toml"}),
+        Case("VFOADR_CACHE_DIR under /proc", RQ, env={"VFOADR_CACHE_DIR": "/proc/x"}),
+        Case("XDG_CACHE_HOME relative", RQ, env={"XDG_CACHE_HOME": "rel"}),
+        Case("VFOADR_CRASH_DIR a file", ["run", "nope.toml"], env={"VFOADR_CRASH_DIR": "s.toml"}),
+        Case("ROS_DOMAIN_ID=abc", ["node", "s.toml", "--duration", "1"],
+             env={"ROS_DOMAIN_ID": "abc"}),
+        Case("ROS_DOMAIN_ID=999", ["node", "s.toml", "--duration", "1"],
+             env={"ROS_DOMAIN_ID": "999"}),
+        Case("ROS_DOMAIN_ID superscript", ["node", "s.toml", "--duration", "1"],
+             env={"ROS_DOMAIN_ID": "\u00b2"}),
+        Case("CYCLONEDDS_URI garbage", ["node", "s.toml", "--duration", "1"],
+             env={"CYCLONEDDS_URI": "<CycloneDDS><Domain><Nope/></Domain>"}),
+        Case("CYCLONEDDS_URI missing file", ["node", "s.toml", "--duration", "1"],
+             env={"CYCLONEDDS_URI": "file:///nonexistent/cyclone.xml"}),
+    ]  # fmt: skip
+    # names checked by the rules of the system that uses them
+    node = ["node", "s.toml", "--duration", "1"]
+    out += [
+        Case("node name trailing newline", [*node, "--name", "vfoadr\n"]),
+        Case("node namespace trailing newline", [*node, "--namespace", "/auv\n"]),
+        Case("node topic trailing newline", [*node, "--pose-topic", "/odom\n"]),
+        Case("node topic the wrench topic", [*node, "--pose-topic", "/vfoadr/wrench"]),
+        Case("node topic token from a digit", [*node, "--pose-topic", "/1odom"]),
+        Case("node topic trailing slash", [*node, "--wrench-topic", "/w/"]),
+        Case("node name with a dash", [*node, "--name", "vf-oadr"]),
+        Case("node namespace relative", [*node, "--namespace", "auv"]),
+        Case("node domain 233", [*node, "--domain", "233"]),
+        Case("sim-node topic trailing newline", ["sim-node", "s.toml", "--pose-topic", "/o\n"]),
+    ]  # fmt: skip
+    # calls and configurations that contradict themselves; bounds that mean something
+    out += [
+        Case("surfaces that never meet", ["run", "a.toml", "-q", "--no-figures"],
+             files={"a.toml": APART}),
+        Case("crawl floor 1e4 m/s", [*RQ, "--set", "watch.crawl_speed=1e4"]),
+        Case("tune speed floor 1e4 m/s", ["tune", "s.toml", "-q", "--min-speed", "1e4"]),
+        Case("tune speed floor nan", ["tune", "s.toml", "-q", "--min-speed", "nan"]),
+        Case("tune draws above the study's runs", ["tune", "s.toml", "-q", "--study", "st.toml",
+                                                   "--draws", "50"]),
+        Case("compare draws above the study's runs", ["compare", "s.toml", "-q", "--study",
+                                                      "st.toml", "--draws", "50"]),
+        Case("study varies the sensor seed", ["study", "run", "v.toml", "-q", "--no-figures",
+                                              "--executor", "serial", "-o", "o"],
+             files={"v.toml": STUDY.replace('[[vary]]\nparam = "vehicle.mass_scale"\n'
+                                            'dist = "uniform"\nlow = 0.8\nhigh = 1.2\n',
+                                            '[overrides]\n"sensors.suite" = "mocap"\n[[vary]]\n'
+                                            'param = "sensors.seed"\ndist = "list"\n'
+                                            'values = [3, 4]\n')}),
+    ]  # fmt: skip
+    # every stop a supervisor can send
+    slow = ["--engine", "python", "--no-figures", "-o", "o"]
+    for sig in (sg.SIGTERM, sg.SIGHUP):
+        n = sg.Signals(sig).name
+        out += [
+            Case(f"run {n}", ["run", "l.toml", *slow], files={"l.toml": LONG}, signal=sig),
+            Case(f"run --seeds {n}", ["run", "l.toml", "-q", *NOISY, "--seeds", "4", "-o", "o"],
+                 files={"l.toml": LONG}, signal=sig),
+            Case(f"study {n}", ["study", "run", "ls.toml", "-q", "--no-figures", "--executor",
+                                "serial", "-o", "o"], files={"ls.toml": LONG_STUDY},
+                 signal=sig, keeps=True),
+            Case(f"compare {n}", ["compare", "l.toml", "-q", "--no-figures", "-o", "o"],
+                 files={"l.toml": LONG}, signal=sig),
+            Case(f"tune {n}", ["tune", "l.toml", "-q", "-o", "o"], files={"l.toml": LONG},
+                 signal=sig),
+            Case(f"node --mcap {n}", ["node", "s.toml", "--mcap", "n.mcap", "-q"], signal=sig,
+                 keeps=True, check=_mcap_whole("n.mcap"), after=8.0),
+        ]  # fmt: skip
+    return out
 
 
 def cases() -> list[Case]:
@@ -201,7 +396,7 @@ def cases() -> list[Case]:
         Case("resume a pipe", ["study", "resume", "p"], setup=_fifo("p")),
         Case("resume the earlier run", ["study", "resume", "vfoadr-out/previous"]),
     ]  # fmt: skip
-    return out
+    return out + third_round()
 
 
 def _tree(root: Path) -> dict[str, float]:
@@ -212,6 +407,56 @@ def _tree(root: Path) -> dict[str, float]:
         except OSError:
             pass
     return found
+
+
+def _inputs(root: Path) -> dict[str, tuple[str, bytes | str]]:
+    # every file and link outside the output root, as ("link", target) or ("file", bytes)
+    found: dict[str, tuple[str, bytes | str]] = {}
+    for p in root.rglob("*"):
+        rel = p.relative_to(root)
+        if rel.parts[0] == "vfoadr-out":
+            continue
+        try:
+            if p.is_symlink():
+                found[str(rel)] = ("link", os.readlink(p))
+            elif p.is_file():
+                found[str(rel)] = ("file", p.read_bytes())
+        except OSError:
+            pass
+    return found
+
+
+def _run(
+    argv: list[str] | str, shell: bool, cwd: Path, env: dict[str, str], case: Case, timeout: float
+) -> subprocess.CompletedProcess[bytes]:
+    if case.signal is None:
+        return subprocess.run(
+            argv,
+            shell=shell,
+            cwd=cwd,
+            env=env,
+            stdin=subprocess.DEVNULL,
+            capture_output=True,
+            timeout=timeout,
+            executable="/bin/bash" if shell else None,
+        )
+
+    proc = subprocess.Popen(
+        argv,
+        shell=shell,
+        cwd=cwd,
+        env=env,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        executable="/bin/bash" if shell else None,
+    )
+    try:
+        proc.communicate(timeout=case.after)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(case.signal)
+    out, err = proc.communicate(timeout=timeout)
+    return subprocess.CompletedProcess(argv, proc.returncode, out, err)
 
 
 def run_case(case: Case, timeout: float) -> tuple[bool, str]:
@@ -239,7 +484,7 @@ def run_case(case: Case, timeout: float) -> tuple[bool, str]:
         if case.setup is not None:
             case.setup(work)
         before_top, before_work = sorted(os.listdir(top)), _tree(work)
-        before_outside = _tree(outside)
+        before_outside, before_inputs = _tree(outside), _inputs(work)
         env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "VFOADR_CRASH_DIR": str(crash)}
         env.update(case.env)
         cwd = work
@@ -250,20 +495,11 @@ def run_case(case: Case, timeout: float) -> tuple[bool, str]:
             argv: list[str] | str = f"rmdir {gone} && {sys.executable} -m vfoadr run s.toml"
             shell = True
         elif isinstance(case.argv, str):
-            argv, shell = f"{sys.executable} -m vfoadr {case.argv}", True
+            argv, shell = f"{case.prefix} {sys.executable} -m vfoadr {case.argv}", True
         else:
             argv, shell = [sys.executable, "-m", "vfoadr", *case.argv], False
         try:
-            p = subprocess.run(
-                argv,
-                shell=shell,
-                cwd=cwd,
-                env=env,
-                stdin=subprocess.DEVNULL,
-                capture_output=True,
-                timeout=timeout,
-                executable="/bin/bash" if shell else None,
-            )
+            p = _run(argv, shell, cwd, env, case, timeout)
         except subprocess.TimeoutExpired:
             return False, "hung (timeout)"
         text = p.stdout.decode("utf-8", "replace") + p.stderr.decode("utf-8", "replace")
@@ -282,10 +518,21 @@ def run_case(case: Case, timeout: float) -> tuple[bool, str]:
             problems.append("changed outside/")
         if not ((prev / "vfoadr-run.json").is_file() and (prev / "metrics.json").is_file()):
             problems.append("deleted the earlier run")
-        if rc not in (0, 1):  # 1: the work ran (a study keeps its invalid runs' rows)
+        if rc not in (0, 1) and not case.keeps:  # 1: the work ran (a study keeps its rows)
             new = set(_tree(work)) - set(before_work)
             if new:
                 problems.append(f"left {sorted(new)[:3]}")
+        hidden = [n for n in set(_tree(work)) - set(before_work) if Path(n).name.startswith(".")]
+        if hidden:
+            problems.append(f"left half-written {sorted(hidden)[:2]}")
+        after = _inputs(work)
+        changed = [k for k, v in before_inputs.items() if after.get(k) != v]
+        if changed:
+            problems.append(f"changed the input {sorted(changed)[:2]}")
+        if case.check is not None:
+            extra = case.check(work)
+            if extra:
+                problems.append(extra)
         if os.listdir(crash):
             problems.append("crash report")
         first = err.strip().splitlines()[:1]
@@ -298,9 +545,13 @@ def main() -> int:
     ap.add_argument("--timeout", type=float, default=90.0)
     ap.add_argument("--show-clean", action="store_true")
     ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--only", help="only the cases whose name holds this text")
+    ap.add_argument("--third", action="store_true", help="only the third round's classes")
     a = ap.parse_args()
     sys.path.insert(0, str(ROOT / "src"))
-    todo = cases()
+    todo = third_round() if a.third else cases()
+    if a.only:
+        todo = [c for c in todo if a.only in c.name]
 
     def one(c: Case) -> tuple[bool, str]:
         ok, what = run_case(c, a.timeout)

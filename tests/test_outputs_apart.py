@@ -165,7 +165,7 @@ def test_a_study_under_a_file_size_limit_ends_like_a_run(tmp_path):
         'param = "vehicle.mass_scale"\ndist = "uniform"\nlow = 0.8\nhigh = 1.2\n'
     )
     argv = ["study", "run", "st.toml", "-q", "--no-figures", "--executor", "serial", "-o", "st"]
-    p = _limited(argv, d, 20_000)
+    p = _limited(argv, d, 2048)
     assert p.returncode == 74, p.stderr
     assert "(EFBIG)" in p.stderr and "vfoadr study resume st" in p.stderr
     assert "Traceback" not in p.stderr
@@ -198,7 +198,7 @@ def test_sighup_and_sigterm_end_like_ctrl_c(tmp_path, sig):
 @pytest.mark.parametrize(
     ("env", "says"),
     [
-        ({"NUMBA_DISABLE_JIT": "1"}, "NUMBA_DISABLE_JIT='1'"),
+        ({"NUMBA_DISABLE_JIT": "yes"}, "NUMBA_DISABLE_JIT='yes'"),
         ({"NUMBA_NUM_THREADS": "0"}, "NUMBA_NUM_THREADS='0'"),
         ({"NUMBA_NUM_THREADS": "-3"}, "NUMBA_NUM_THREADS='-3'"),
         ({"NUMBA_NUM_THREADS": "two"}, "NUMBA_NUM_THREADS='two'"),
@@ -234,3 +234,47 @@ def test_robot_outputs_never_overwrite_their_inputs_or_each_other(tmp_path, argv
     assert p.returncode == 2 and says in p.stderr, p.stderr
     assert len(p.stderr.strip().splitlines()) == 1
     assert sorted(os.listdir(d)) == ["s.toml"] and (d / "s.toml").read_text() == BASE
+
+
+def test_a_cache_file_that_cannot_be_written_does_not_fail_the_compile(tmp_path, monkeypatch):
+    # numba saves machine code after compiling; a full disk there costs a later compile only
+    import importlib
+    import sys as _sys
+
+    from numba.core import caching
+
+    import vfoadr.core._jit  # noqa: F401  (installs the guard)
+
+    (tmp_path / "cached_mod_for_test.py").write_text(
+        "from numba import njit\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "nc"))
+
+    def full(self, sig, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(caching.Cache, "_save_overload", full)
+    mod = importlib.import_module("cached_mod_for_test")
+    try:
+        assert mod.twice(21) == 42
+    finally:
+        _sys.modules.pop("cached_mod_for_test", None)
+
+
+@pytest.mark.parametrize("value", ["1", "2"])
+def test_numba_disable_jit_runs_the_core_as_plain_python(tmp_path, value):
+    d = _scratch(tmp_path)
+    p = vfoadr([*RUN, "-o", "o"], d, env={"NUMBA_DISABLE_JIT": value})
+    assert p.returncode == 0, p.stderr
+    assert (d / "o" / "metrics.json").is_file()
+
+
+def test_an_mcap_that_cannot_be_finished_leaves_nothing_half_written(tmp_path):
+    # results.nc (≈ 29 kB) fits under the limit, the MCAP (≈ 32 kB) does not: its flush at close
+    # fails, and neither a file at --mcap nor its temporary sibling is left
+    d = _scratch(tmp_path)
+    p = _limited([*RUN, "-o", "o", "--mcap", "m.mcap"], d, 30 * 1024)
+    assert p.returncode == 74, p.stderr
+    assert "(EFBIG)" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert sorted(os.listdir(d)) == ["o", "s.toml"]

@@ -6,7 +6,8 @@
 - :func:`os_error_line`: the one line for an error the operating system returned while a
   command wrote its outputs (exit code 74), or None for one that is a bug.
 - :func:`check_environment`: the environment variables that would break a command's compiled
-  code (``NUMBA_DISABLE_JIT``, ``NUMBA_NUM_THREADS``), refused in one line naming the variable.
+  code (a ``NUMBA_DISABLE_JIT`` that is not a number, ``NUMBA_NUM_THREADS`` below 1), refused in
+  one line naming the variable.
 - :func:`crash_report`: an unexpected exception written to a report file (the command and the
   traceback), for the one line the CLI prints before it exits with code 70.
 """
@@ -79,9 +80,8 @@ class EnvironmentVariableError(VfoadrError):
 def check_environment(environ: dict[str, str] | None = None) -> None:
     """Refuse, in one line, environment variables under which the compiled code cannot run.
 
-    - ``NUMBA_DISABLE_JIT``: vfoadr's loop and core are numba-compiled kernels that are loaded
-      and cached as such; with the compiler off they are plain functions and nothing runs.
-      ``0`` (or unset) is allowed.
+    - ``NUMBA_DISABLE_JIT``: a whole number (0: compiled; else the core runs as plain Python,
+      as with ``VFOADR_JIT=0``, and the compiled loop does not apply); anything else refused.
     - ``NUMBA_NUM_THREADS``: numba refuses a count below 1 when it starts its thread pool; a
       whole number from 1 is allowed.
 
@@ -97,10 +97,10 @@ def check_environment(environ: dict[str, str] | None = None) -> None:
     """
     env = os.environ if environ is None else environ
     jit = env.get("NUMBA_DISABLE_JIT")
-    if jit is not None and jit.strip() not in ("", "0"):
+    if jit is not None and jit.strip() and not (jit.strip().isascii() and jit.strip().isdigit()):
         raise EnvironmentVariableError(
-            f"NUMBA_DISABLE_JIT={jit!r}: vfoadr runs numba-compiled kernels and cannot run with "
-            "the compiler off; unset it or set it to 0"
+            f"NUMBA_DISABLE_JIT={jit!r}: must be 0 (compiled, the default) or 1 (plain Python, "
+            "as VFOADR_JIT=0: slow, for debugging), or unset"
         )
     threads = env.get("NUMBA_NUM_THREADS")
     if threads is not None and threads.strip() != "":

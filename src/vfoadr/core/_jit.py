@@ -3,7 +3,8 @@
 Every numeric function of :mod:`vfoadr.core` is decorated with :func:`kernel`. By default it is
 ``numba.njit(cache=True, error_model="numpy")``; with the environment variable ``VFOADR_JIT=0``
 (read once, at import) it is the identity, so the same source runs as ordinary Python for
-debugging, stepping through with a debugger, and coverage.
+debugging, stepping through with a debugger, and coverage. numba's own ``NUMBA_DISABLE_JIT=1``
+does the same.
 """
 
 from __future__ import annotations
@@ -16,8 +17,23 @@ __all__ = ["JIT", "inline_kernel", "kernel", "parallel_kernel", "prange"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-#: Whether the core is compiled (``VFOADR_JIT`` unset, or anything but 0/false/no/off).
-JIT: bool = os.environ.get("VFOADR_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
+
+def _numba_jit_disabled() -> bool:
+    # numba's own switch: with NUMBA_DISABLE_JIT set (to anything numba reads as true) every
+    # njit is the plain function, so the core runs as with VFOADR_JIT=0
+    text = os.environ.get("NUMBA_DISABLE_JIT", "").strip()
+    try:
+        return bool(int(text)) if text else False
+    except ValueError:
+        return False  # numba warns and keeps its default (compiled)
+
+
+#: Whether the core is compiled (``VFOADR_JIT`` unset, or anything but 0/false/no/off, and
+#: numba's ``NUMBA_DISABLE_JIT`` not set).
+JIT: bool = (
+    os.environ.get("VFOADR_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
+    and not _numba_jit_disabled()
+)
 
 
 def _numba_cache_fallback() -> str | None:
@@ -46,6 +62,23 @@ if JIT:
         os.environ["NUMBA_CACHE_DIR"] = _fallback  # read by numba at its import, just below
     from numba import njit
     from numba import prange as _prange
+    from numba.core import caching as _caching
+
+    def _save_or_skip(save: Callable[..., None]) -> Callable[..., None]:
+        # a cache file that cannot be written (a full disk, a file-size limit, a read-only
+        # folder) costs the next process a compile; it must not fail this one, whose kernel is
+        # compiled in memory already
+        def save_overload(self: Any, sig: Any, data: Any) -> None:
+            try:
+                save(self, sig, data)
+            except OSError:
+                pass
+
+        save_overload.__wrapped__ = save  # type: ignore[attr-defined]
+        return save_overload
+
+    if not hasattr(_caching.Cache.save_overload, "__wrapped__"):
+        _caching.Cache.save_overload = _save_or_skip(_caching.Cache.save_overload)  # type: ignore[method-assign]
 
     def kernel(fn: F) -> F:
         """Compile ``fn`` with numba (cached on disk, numpy error model)."""

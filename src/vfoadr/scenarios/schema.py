@@ -95,7 +95,11 @@ def _number(value: Any) -> Any:
         try:
             tree = ast.parse(value.strip(), mode="eval")
             return _const_eval(tree.body)
-        except (SyntaxError, ValueError, ZeroDivisionError, OverflowError) as exc:
+        except SyntaxError:
+            # the parser's own words ("<unknown>, line 0") are not the user's business
+            why = "empty" if not value.strip() else "not valid arithmetic"
+            raise ValueError(f"{value!r} is not a number or constant expression ({why})") from None
+        except (ValueError, ZeroDivisionError, OverflowError) as exc:
             raise ValueError(f"{value!r} is not a number or constant expression ({exc})") from None
     return value
 

@@ -459,17 +459,20 @@ class McapLog:
             return
         self._closed = True
         try:
-            # rosbag2's MCAP plugin keeps the bag's metadata in the file too
-            self._w.add_metadata(
-                "rosbag2", {"serialized_metadata": self.bag_metadata(self.path.name)}
-            )
-            self._w.finish()
-        finally:
-            self._fh.close()
-            if ok:
-                self._atomic.__exit__(None, None, None)
-            else:
-                self._atomic.__exit__(RuntimeError, None, None)
+            try:
+                if ok:
+                    # rosbag2's MCAP plugin keeps the bag's metadata in the file too
+                    self._w.add_metadata(
+                        "rosbag2", {"serialized_metadata": self.bag_metadata(self.path.name)}
+                    )
+                    self._w.finish()
+            finally:
+                self._fh.close()  # its flush may fail too (a full disk): the file is discarded
+        except BaseException as exc:
+            # nothing half-written is left, at the path or beside it; the error names the path
+            self._atomic.__exit__(type(exc), exc, None)
+            raise
+        self._atomic.__exit__(None if ok else RuntimeError, None, None)
 
     def __enter__(self) -> McapLog:
         return self
