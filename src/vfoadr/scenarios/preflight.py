@@ -159,14 +159,15 @@ def _existing_folder(out: Path, what: str) -> Path:
 
 
 def _probe_writable(folder: Path, what: str) -> None:
+    # the system's refusal, found before the work: the same exit (74) and line as one met while
+    # writing (cli_guard.os_error_line), naming the folder
     try:
         fd, name = tempfile.mkstemp(prefix=".vfoadr-probe.", dir=folder)
         os.close(fd)
         os.unlink(name)
     except OSError as exc:
-        raise ScenarioError(
-            f"{what}: cannot write in {folder} ({exc.strerror or exc}); choose another location"
-        ) from None
+        exc.filename, exc.filename2 = f"{what}: {folder}", None
+        raise
 
 
 def _held_outputs(out: Path) -> list[str]:
@@ -199,8 +200,10 @@ def check_output_dir(outdir: str | os.PathLike[str], *, what: str = "--out") -> 
     Raises
     ------
     ScenarioError
-        When a part of the path is a file, the folder holds something vfoadr did not write,
-        or nothing can be written there.
+        When a part of the path is a file, or the folder holds something vfoadr did not write.
+    OSError
+        When the system refuses a file there (its errno; ``filename`` names the option and the
+        folder): the CLI's exit 74.
     """
     check_path_text(outdir, what)
     out = Path(outdir)
@@ -256,7 +259,9 @@ def check_writable_folder(folder: str | os.PathLike[str], *, what: str = "--out"
     Raises
     ------
     ScenarioError
-        When a part of the path is a file or nothing can be written there.
+        When a part of the path is a file.
+    OSError
+        When the system refuses a file there (exit 74 in the CLI).
     """
     check_path_text(folder, what)
     out = Path(folder)
@@ -276,8 +281,9 @@ def check_output_file(path: str | os.PathLike[str], *, what: str = "-o") -> None
     Raises
     ------
     ScenarioError
-        When the path is a folder or not a plain file, its folder is missing, or nothing can be
-        written there.
+        When the path is a folder or not a plain file, or its folder is missing.
+    OSError
+        When the system refuses a file there (exit 74 in the CLI).
     """
     check_path_text(path, what)
     p = Path(path)
@@ -311,7 +317,9 @@ def check_new_folder(path: str | os.PathLike[str], *, what: str) -> None:
     Raises
     ------
     ScenarioError
-        When something is at ``path``, or a file cannot be written in its parent.
+        When something is at ``path``.
+    OSError
+        When the system refuses a file in its parent (exit 74 in the CLI).
     """
     p = Path(path)
     if is_present(p, what):  # a dangling link too: making the folder would fail there
@@ -381,15 +389,27 @@ class output_folder:
                 elif inner == self.tmp or self.tmp in inner.parents:
                     value.filename = str(self.out / inner.relative_to(self.tmp))
             return
+        old: Path | None = None
+        moved = False
         try:
             (self.tmp / MARKER).write_text(json.dumps(self.status, indent=2) + "\n", "utf-8")
             if self.out.exists():
                 old = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.old.", dir=self.out.parent))
                 os.replace(self.out, old / "x")
+                moved = True
                 os.replace(self.tmp, self.out)
-                shutil.rmtree(old, ignore_errors=True)
+                moved = False
             else:
                 os.replace(self.tmp, self.out)
-        except BaseException:
+        except BaseException as exc:
+            if moved and old is not None:
+                # the new folder could not take the old one's place: the old one goes back
+                os.replace(old / "x", self.out)
             shutil.rmtree(self.tmp, ignore_errors=True)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+            if isinstance(exc, OSError):
+                exc.filename, exc.filename2 = str(self.out), None
             raise
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)

@@ -263,7 +263,13 @@ class McapLog:
         self.signals = {s.name: s for s in signals}
         self._atomic = atomic_write(self.path)
         self._tmp = self._atomic.__enter__()
-        self._fh = open(self._tmp, "wb")
+        try:
+            self._fh = open(self._tmp, "wb")
+        except BaseException as exc:
+            self._atomic.__exit__(
+                type(exc), exc, None
+            )  # the temporary file goes, the error names the path
+            raise
         self._w = Writer(self._fh)
         self._w.start(
             profile="ros2", library=f"vfoadr {__version__}; mcap-ros2-support {ros2_support}"
