@@ -246,12 +246,12 @@ def _load(args: argparse.Namespace) -> tuple[Any, Any]:
     return scenario, scenario.build()
 
 
-def _logger(quiet: bool, err: TextIO) -> logging.Logger:
+def _logger(quiet: bool, err: TextIO, who: str = "vfoadr node") -> logging.Logger:
     log = logging.getLogger("vfoadr.robot")
     log.handlers[:] = []
     if not quiet:
         h = logging.StreamHandler(err)
-        h.setFormatter(logging.Formatter("vfoadr node: %(message)s"))
+        h.setFormatter(logging.Formatter(who + ": %(message)s"))
         log.addHandler(h)
     log.setLevel(logging.WARNING if not quiet else logging.CRITICAL)
     log.propagate = False
@@ -388,8 +388,15 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                         "source": "node",
                     },
                 )
-            if not args.quiet:
-                print(f"vfoadr node: {built.scenario.name} ready; {settings.describe()}", file=err)
+
+            def ready() -> None:
+                # once alone on its topics (run_controller refuses a second node first)
+                if not args.quiet:
+                    print(
+                        f"vfoadr node: {built.scenario.name} ready; {settings.describe()}",
+                        file=err,
+                    )
+
             stats = run_controller(
                 node,
                 settings,
@@ -397,6 +404,7 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 duration=args.duration,
                 on_command=on_command,
                 actuator_names=node.actuators.names if node.actuators is not None else (),
+                on_ready=ready,
             )
             ok = True
         finally:
@@ -438,15 +446,22 @@ def cmd_sim_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     _, built = _load(args)
     require_cyclonedds()
     sim = SimVehicle(built)
-    if not args.quiet:
-        print(
-            f"vfoadr sim-node: {built.scenario.name}, {sim.n} steps of {sim.h:g} s "
-            f"({args.mode}); {settings.describe()}",
-            file=err,
-        )
+    log = _logger(args.quiet, err, "vfoadr sim-node")
+
+    def ready() -> None:
+        # once alone on its topics (run_sim refuses a second vehicle first)
+        if not args.quiet:
+            print(
+                f"vfoadr sim-node: {built.scenario.name}, {sim.n} steps of {sim.h:g} s "
+                f"({args.mode}); {settings.describe()}",
+                file=err,
+            )
+
     stop = threading.Event()
     with _Interrupt(stop):
-        tr = run_sim(sim, settings, mode=args.mode, wait=args.wait, stop=stop)
+        tr = run_sim(
+            sim, settings, mode=args.mode, wait=args.wait, stop=stop, on_ready=ready, logger=log
+        )
     result = sim.result({"transport": args.mode})
     _write(result, built, args.result, args.mcap)
     lat = tr["latency_s"]

@@ -18,6 +18,16 @@ participant carries the user data ``enclave=/;`` and publishes on the DDS topic
 ``rmw_dds_common/msg/ParticipantEntitiesInfo``: the participant's GID and the node's name,
 namespace and the GIDs of its readers and writers (each the entity's 16-byte DDS GUID).
 
+One publisher per topic: two controllers on one wrench topic would fight over one vehicle. At
+start, once its participant is up and before it creates its writers, each node reads Cyclone's
+built-in ``DCPSPublication`` topic for :data:`DISCOVERY_WINDOW` seconds and refuses
+(:class:`~vfoadr.errors.ParameterError`, exit 2) when another participant already writes on the
+DDS topic of one of the topics it drives: the controller's commands (wrench, actuators), the
+simulated vehicle's measurements (pose). Another publisher on the topics several nodes share
+when several vehicles share a domain (status, path, clock: not options) is one warning line.
+While it runs, each node looks again every :data:`DUPLICATE_POLL` seconds and logs one warning
+line per publisher that joined later (:class:`_Duplicates`).
+
 Everything here imports ``cyclonedds`` lazily: without it, :func:`require_cyclonedds` raises
 the actionable :class:`RobotError`.
 """
@@ -25,6 +35,7 @@ the actionable :class:`RobotError`.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import re
 import sys
@@ -40,12 +51,15 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError, VfoadrError
 from ..simulation.ros_frames import Frames
-from .node import Command, ControllerNode, Sample
+from .node import LOG, Command, ControllerNode, Sample
 from .sim_node import SimVehicle
 
 __all__ = [
+    "DISCOVERY_WINDOW",
+    "DUPLICATE_POLL",
     "LOOPBACK_XML",
     "DdsSettings",
+    "Publisher",
     "RobotError",
     "dds_topic_name",
     "domain_from_environment",
@@ -68,6 +82,12 @@ LOOPBACK_XML = (
     "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>"
     '<Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
 )
+
+#: Seconds a node reads DDS discovery at start for another publisher on its topics (loopback
+#: discovery takes some 20 ms; the window leaves room for a loaded machine and stays short).
+DISCOVERY_WINDOW = 0.5
+#: Seconds between a running node's looks for a publisher on its topics that joined later.
+DUPLICATE_POLL = 1.0
 
 #: rmw's limits (rmw/validate_full_topic_name.h, validate_namespace.h, validate_node_name.h)
 TOPIC_MAX = 255 - 8  # RMW_TOPIC_MAX_NAME_LENGTH: 8 reserved for the rmw's prefixes
@@ -662,6 +682,171 @@ class _Bus:
         self.waitset = self.dp = None  # type: ignore[assignment]
 
 
+@dataclass(frozen=True)
+class Publisher:
+    """Another participant's writer on one of a node's topics, as DDS discovery tells it.
+
+    Parameters
+    ----------
+    topic : str
+        The ROS 2 topic (``/vfoadr/wrench``); its DDS topic is ``rt`` + it.
+    field : str
+        The :class:`DdsSettings` field of the topic (``wrench_topic``, ...).
+    type_name : str
+        The writer's DDS type (``geometry_msgs::msg::dds_::WrenchStamped_``).
+    participant : str
+        The writer's participant GUID.
+    process : str
+        Its process as Cyclone DDS announces it (``python, pid 1234, host vm``), or empty when
+        the participant's announcement has not arrived.
+    """
+
+    topic: str
+    field: str
+    type_name: str
+    participant: str
+    process: str = ""
+
+    def describe(self) -> str:
+        """The writer in words: its type, process and participant.
+
+        Returns
+        -------
+        str
+            ``a TYPE writer of process NAME, pid N, host H (participant GUID)``.
+        """
+        who = f" of process {self.process}" if self.process else ""
+        return f"a {self.type_name} writer{who} (participant {self.participant})"
+
+
+def _process(qos: Any) -> str:
+    # Cyclone DDS puts the process into every participant's properties
+    from cyclonedds.qos import Policy
+
+    props = {p.key: p.value for p in qos if isinstance(p, Policy.Property)}
+    name, pid, host = (props.get(k) for k in ("__ProcessName", "__Pid", "__Hostname"))
+    parts = [name or "?", *([f"pid {pid}"] if pid else []), *([f"host {host}"] if host else [])]
+    return ", ".join(parts) if (name or pid) else ""
+
+
+#: What a refusal tells the user to change, per topic.
+_MOVE = {
+    "wrench_topic": "another topic (--wrench-topic) or DDS domain (--domain)",
+    "pose_topic": "another topic (--pose-topic) or DDS domain (--domain)",
+    "actuator_topic": "another DDS domain (--domain)",
+}
+
+
+class _Duplicates:
+    """Other participants' writers on a node's topics, read from DDS's built-in topics.
+
+    Parameters
+    ----------
+    bus : _Bus
+        The node's participant; its own writers are never counted.
+    refuse : tuple of str
+        The :class:`DdsSettings` fields of the topics another publisher on which refuses the
+        start (:meth:`check_start`).
+    warn : tuple of str
+        The fields of the topics another publisher on which is one warning line.
+    log : logging.Logger
+        Where the warnings go.
+    """
+
+    def __init__(
+        self, bus: _Bus, refuse: tuple[str, ...], warn: tuple[str, ...], log: logging.Logger
+    ) -> None:
+        from cyclonedds.builtin import (
+            BuiltinDataReader,
+            BuiltinTopicDcpsParticipant,
+            BuiltinTopicDcpsPublication,
+        )
+
+        self.s = bus.s
+        self.fields = {"rt" + getattr(bus.s, f): f for f in (*refuse, *warn)}
+        self.refuse = refuse
+        self.log = log
+        self._own = bus.dp.guid
+        self._pubs = BuiltinDataReader(bus.dp, BuiltinTopicDcpsPublication)
+        self._parts = BuiltinDataReader(bus.dp, BuiltinTopicDcpsParticipant)
+        self._who: dict[Any, str] = {}
+        self._told: set[Any] = set()
+
+    def _take(self) -> list[Any]:
+        # the writers of other participants on our topics, not seen before
+        got = []
+        while batch := self._pubs.take(N=256):
+            for e in batch:
+                if not e.sample_info.valid_data or e.participant_key == self._own:
+                    continue  # a writer gone (no data), or one of ours
+                if e.topic_name in self.fields and e.key not in self._told:
+                    self._told.add(e.key)
+                    got.append(e)
+        return got
+
+    def _resolve(self, found: list[Any]) -> list[Publisher]:
+        while batch := self._parts.take(N=256):
+            for p in batch:
+                if p.sample_info.valid_data:
+                    self._who[p.key] = _process(p.qos)
+        return [
+            Publisher(
+                getattr(self.s, self.fields[e.topic_name]),
+                self.fields[e.topic_name],
+                str(e.type_name),
+                str(e.participant_key),
+                self._who.get(e.participant_key, ""),
+            )
+            for e in found
+        ]
+
+    def check_start(self, window: float = DISCOVERY_WINDOW) -> None:
+        """Read discovery for ``window`` seconds; refuse a publisher on a refused topic.
+
+        Parameters
+        ----------
+        window : float
+            Seconds to listen (default :data:`DISCOVERY_WINDOW`).
+
+        Raises
+        ------
+        ParameterError
+            Named after the topic's option, when another participant writes on a topic of
+            ``refuse``: the topic, the DDS domain and the writer found.
+        """
+        t_end = time.monotonic() + window
+        found = self._take()
+        while (left := t_end - time.monotonic()) > 0:
+            time.sleep(min(0.02, left))
+            found += self._take()
+        pubs = self._resolve(found)
+        for name in self.refuse:
+            for p in pubs:
+                if p.field == name:
+                    raise ParameterError(
+                        _OPTION[name],
+                        f"{p.topic} (DDS topic rt{p.topic}) is published already on DDS domain "
+                        f"{self.s.domain} by {p.describe()}: two nodes on one topic fight over "
+                        f"the vehicle; stop that one, or give this one {_MOVE[name]}",
+                    )
+        self._say(pubs, "")
+
+    def poll(self) -> None:
+        """Log one warning line per publisher on the node's topics that joined since."""
+        found = self._take()
+        if found:
+            self._say(self._resolve(found), " now")
+
+    def _say(self, pubs: list[Publisher], when: str) -> None:
+        for p in pubs:
+            fight = (
+                ": two nodes on one topic fight over the vehicle" if p.field in self.refuse else ""
+            )
+            self.log.warning(
+                f"another participant publishes on {p.topic}{when}: {p.describe()}{fight}"
+            )
+
+
 def _ns(t: Any) -> int:
     return int(t.sec) * 1_000_000_000 + int(t.nanosec)
 
@@ -735,6 +920,7 @@ def run_controller(
     duration: float | None = None,
     on_command: Callable[[Sample | None, Command], None] | None = None,
     actuator_names: tuple[str, ...] = (),
+    on_ready: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
     """Run the controller node on DDS until ``stop`` is set (or ``duration`` s have passed).
 
@@ -752,13 +938,43 @@ def run_controller(
         Called with (sample, command) for every published command (for logging).
     actuator_names : tuple of str
         Labels of the actuator set-points (with an allocator).
+    on_ready : callable, optional
+        Called once the node is on DDS: checked alone on its topics, its readers and writers
+        created.
 
     Returns
     -------
     dict
         The node's counters (:class:`vfoadr.robot.node.NodeStats`) and ``published``.
+
+    Raises
+    ------
+    ParameterError
+        When another participant publishes already on the wrench topic, or (with an allocator)
+        the actuator topic (the module notes; another one on the status topic is a warning).
     """
     bus = _Bus(settings)
+    try:
+        return _controller_loop(
+            bus, node, settings, stop, duration, on_command, actuator_names, on_ready
+        )
+    finally:
+        bus.close()
+
+
+def _controller_loop(
+    bus: _Bus,
+    node: ControllerNode,
+    settings: DdsSettings,
+    stop: threading.Event,
+    duration: float | None,
+    on_command: Callable[[Sample | None, Command], None] | None,
+    actuator_names: tuple[str, ...],
+    on_ready: Callable[[], None] | None,
+) -> dict[str, Any]:
+    refuse = ("wrench_topic", "actuator_topic") if node.actuators else ("wrench_topic",)
+    dup = _Duplicates(bus, refuse, ("status_topic",), node.log)
+    dup.check_start()  # before our writers exist: a refused node never shows on the topics
     m, fr = bus.m, settings.frames
     cls = m.Odometry if settings.input == "odometry" else m.PoseStamped
     reader = bus.reader(settings.pose_topic, cls, best_effort=settings.best_effort_input)
@@ -767,10 +983,13 @@ def run_controller(
     act_w = bus.writer(settings.actuator_topic, m.Float64MultiArray) if node.actuators else None
     writers = [wrench_w, status_w] + ([act_w] if act_w is not None else [])
     bus.announce([reader], writers)
+    if on_ready is not None:
+        on_ready()
     period = min(0.05, node.timeout / 5.0)
     published = 0
     status = ""
     t_end = None if duration is None else time.monotonic() + duration
+    next_look = time.monotonic() + DUPLICATE_POLL
 
     def publish(sample: Sample | None, cmd: Command) -> None:
         nonlocal published
@@ -784,26 +1003,27 @@ def run_controller(
         if on_command is not None:
             on_command(sample, cmd)
 
-    try:
-        while not stop.is_set():
-            if t_end is not None and time.monotonic() >= t_end:
-                break
-            bus.wait(period)
-            for msg in reader.take(N=64):
-                if not isinstance(msg, cls):  # an invalid sample (instance state change)
-                    continue
-                sample = sample_from_message(msg, fr)
-                cmd = node.on_sample(sample)
-                if cmd is not None:
-                    publish(sample, cmd)
-            cmd = node.poll()
+    while not stop.is_set():
+        now = time.monotonic()
+        if t_end is not None and now >= t_end:
+            break
+        if now >= next_look:
+            next_look = now + DUPLICATE_POLL
+            dup.poll()
+        bus.wait(period)
+        for msg in reader.take(N=64):
+            if not isinstance(msg, cls):  # an invalid sample (instance state change)
+                continue
+            sample = sample_from_message(msg, fr)
+            cmd = node.on_sample(sample)
             if cmd is not None:
-                publish(None, cmd)
-            if node.status != status:
-                status = node.status
-                status_w.write(m.String(status))
-    finally:
-        bus.close()
+                publish(sample, cmd)
+        cmd = node.poll()
+        if cmd is not None:
+            publish(None, cmd)
+        if node.status != status:
+            status = node.status
+            status_w.write(m.String(status))
     return {**node.stats.as_dict(), "published": published}
 
 
@@ -825,6 +1045,8 @@ def run_sim(
     step_timeout: float = 5.0,
     stop: threading.Event | None = None,
     on_step: Callable[[Sample, Array], None] | None = None,
+    on_ready: Callable[[], None] | None = None,
+    logger: logging.Logger | None = None,
 ) -> dict[str, Any]:
     """Run the simulated vehicle on DDS to the scenario's horizon.
 
@@ -848,6 +1070,12 @@ def run_sim(
         is never set.
     on_step : callable, optional
         Called with (sample, applied τ) at every step (for logging).
+    on_ready : callable, optional
+        Called once the vehicle is on DDS (checked alone on its topics, its readers and writers
+        created), before it waits for the controller node.
+    logger : logging.Logger, optional
+        Where warnings go (another publisher on the vehicle's topics); default the
+        ``vfoadr.robot`` logger.
 
     Returns
     -------
@@ -861,7 +1089,9 @@ def run_sim(
     Raises
     ------
     ParameterError
-        For a ``mode`` other than ``lockstep`` or ``realtime``.
+        For a ``mode`` other than ``lockstep`` or ``realtime``; when another participant
+        publishes already on the pose topic (the module notes; another one on the path or
+        clock topic is a warning).
     RobotError
         When no controller node appears, or (lock-step) a sample stays unanswered.
     """
@@ -869,6 +1099,12 @@ def run_sim(
         raise ParameterError("mode", f"must be lockstep or realtime, got {mode!r}")
     stop = stop or threading.Event()
     bus = _Bus(settings)
+    try:
+        dup = _Duplicates(bus, ("pose_topic",), ("path_topic", "clock_topic"), logger or LOG)
+        dup.check_start()  # before our writers exist: a refused vehicle never shows on them
+    except BaseException:
+        bus.close()
+        raise
     m, fr = bus.m, settings.frames
     s = settings
     pose_w = bus.writer(s.pose_topic, m.Odometry if s.input == "odometry" else m.PoseStamped)
@@ -878,7 +1114,10 @@ def run_sim(
     make = odometry_message if s.input == "odometry" else pose_message
     latency: list[float] = []
     resent = late = stale = received = 0
+    next_look = time.monotonic() + DUPLICATE_POLL
     try:
+        if on_ready is not None:
+            on_ready()
         if not _wait_matched(pose_w, cmd_r, wait, stop) and not stop.is_set():
             raise RobotError(
                 f"no controller node on {s.pose_topic} / {s.wrench_topic} (DDS domain "
@@ -889,6 +1128,9 @@ def run_sim(
         tau = np.zeros(6)
         next_tick = time.perf_counter()
         while not sim.done and not stop.is_set():
+            if (now := time.monotonic()) >= next_look:
+                next_look = now + DUPLICATE_POLL
+                dup.poll()
             sample = sim.measure()
             msg = make(m, sample, fr)
             clock_w.write(m.Clock(msg.header.stamp))
