@@ -43,3 +43,19 @@ def test_a_tuning_speed_floor_faster_than_the_vehicle_is_refused(tmp_path, value
     p = vfoadr(["tune", "s.toml", "-q", "--min-speed", value, "-o", "o"], tmp_path)
     assert p.returncode == 2 and says in p.stderr and "--min-speed" in p.stderr, p.stderr
     assert len(p.stderr.strip().splitlines()) == 1 and not (tmp_path / "o").exists()
+
+
+def test_seeds_are_sized_as_the_whole_batch(tmp_path, monkeypatch, capsys):
+    # one run of remus-helix-nav logs ~1.4 MiB (the filter's columns counted); 5000 of them in one
+    # batch do not fit in 2 GiB, though one run does
+    from vfoadr.cli import main
+    from vfoadr.scenarios import load_scenario, preflight
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(preflight, "available_memory", lambda: 2 * 2**30)
+    one = preflight.run_estimate(load_scenario("remus-helix-nav").build())
+    assert 1.0e6 < one.memory_bytes < 0.1 * 2**30  # the navigation's 138 columns are in
+    assert main(["run", "remus-helix-nav", "-q", "--seeds", "5000"]) == 2
+    err = capsys.readouterr().err
+    assert "5000 runs:" in err and "of memory" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "vfoadr-out").exists()

@@ -278,3 +278,33 @@ def test_an_mcap_that_cannot_be_finished_leaves_nothing_half_written(tmp_path):
     assert p.returncode == 74, p.stderr
     assert "(EFBIG)" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert sorted(os.listdir(d)) == ["o", "s.toml"]
+
+
+def test_a_killed_runs_temporaries_are_reclaimed_by_the_next_run(tmp_path):
+    d = _scratch(tmp_path)
+    (d / "s.toml").write_text(BASE.replace("t_final = 0.01", "t_final = 600.0"))
+    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "vfoadr", "run", "s.toml", "--engine", "python", "-o", "o"],
+        cwd=d,
+        env=e,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stderr is not None
+    while "engine:" not in proc.stderr.readline():
+        pass
+    # a temporary of the kind the killed process would leave (its pid in the name)
+    stale = d / f".o.p{proc.pid}-0123abcd"
+    stale.mkdir()
+    (stale / "results.nc").write_text("half")
+    proc.kill()  # SIGKILL: no cleanup can run
+    proc.wait(timeout=30)
+    alive = d / f".o.p{os.getpid()}-89abcdef"  # a live process's temporary: never touched
+    alive.mkdir()
+    (d / "s.toml").write_text(BASE)
+    p = vfoadr([*RUN, "-o", "o"], d)
+    assert p.returncode == 0, p.stderr
+    assert not stale.exists() and alive.is_dir()
+    assert (d / "o" / "results.nc").is_file()

@@ -244,7 +244,13 @@ def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: Tex
     from .edges import check_distinct, default_output, given_file
     from .errors import ParameterError
     from .scenarios.ensemble import ensemble_scenarios, run_ensemble
-    from .scenarios.preflight import check_output_dir, check_size, output_folder, run_estimate
+    from .scenarios.preflight import (
+        RunEstimate,
+        check_output_dir,
+        check_size,
+        output_folder,
+        run_estimate,
+    )
 
     for flag, given in (("--mcap", args.mcap), ("--rosbag", args.rosbag)):
         if given:
@@ -257,15 +263,18 @@ def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: Tex
     # the size of the batch, the output folder
     key, values, scenarios = ensemble_scenarios(scenario, args.seeds)  # type: ignore[arg-type]
     b = scenarios[0].build()
-    est = run_estimate(b)
-    check_size(est, allow_large=args.allow_large)
+    one = run_estimate(b)
+    # the batch holds every run's log at once: the size of all of them is what must fit
+    n = len(values)
+    est = RunEstimate(one.steps * n, one.log_rows * n, one.memory_bytes * n, one.seconds * n)
+    check_size(est, allow_large=args.allow_large, what=f"{n} runs")
     check_distinct([("--out", outdir, True)], [("the scenario file", given_file(args.scenario))])
     replacing = check_output_dir(outdir)
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
     say(
         f"scenario {name}: {len(values)} runs, {key} = {values[0]} … {values[-1]}; "
         f"{b.vehicle.name} on {b.path.name}, {b.t_final:g} s at h = {b.params.h:g} s "
-        f"({est.steps} steps each), one batch"
+        f"({one.steps} steps each), one batch"
     )
     if replacing:
         say(f"note: replacing the earlier vfoadr output in {outdir}/")
@@ -443,6 +452,7 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             ],
         )
     check_writable_folder(outdir, what="--out" if args.study_command == "run" else "study folder")
+    existed = os.path.lexists(outdir)
     est = estimate_study(plan)
     check_study_size(est, allow_large=args.allow_large)
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))
@@ -464,9 +474,19 @@ def _cmd_study(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             progress=None if args.quiet else TqdmProgress(unit="run"),
         )
     except KeyboardInterrupt:
-        print(
-            f"vfoadr: interrupted; finished runs are saved: vfoadr study resume {outdir}", file=err
-        )
+        if (outdir / "study.json").is_file():
+            print(
+                f"vfoadr: interrupted; finished runs are saved: vfoadr study resume {outdir}",
+                file=err,
+            )
+        else:  # stopped before the study was laid down: nothing to resume, nothing left
+            if not existed and outdir.is_dir() and not any(p.is_file() for p in outdir.rglob("*")):
+                import shutil
+
+                shutil.rmtree(outdir, ignore_errors=True)
+            print(
+                "vfoadr: interrupted before the study's folder was written; nothing kept", file=err
+            )
         return 130
     except Exception as exc:
         from .cli_guard import os_error_line

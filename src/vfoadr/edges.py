@@ -360,10 +360,12 @@ def resolved(path: str | os.PathLike[str]) -> Path:
     Parameters
     ----------
     path : path-like
+        The path as given (relative to the working folder, or absolute).
 
     Returns
     -------
     Path
+        The absolute, resolved path.
     """
     return Path(os.path.realpath(os.path.abspath(os.fspath(path))))
 
@@ -379,6 +381,7 @@ def given_file(spec: str | None) -> str | None:
     Returns
     -------
     str or None
+        ``spec`` itself when something is at that path here, else None.
     """
     if spec is None:
         return None

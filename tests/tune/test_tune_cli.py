@@ -40,9 +40,9 @@ SHORT = ["--set", "simulation.t_final=5", "--set", "metrics.windows=[[1.0, 5.0]]
         (["--noise-off-weight", "nan"], "noise_off_weight"),
         (["--noise-off-weight", "inf"], "noise_off_weight"),
         (["--noise-off-weight", "-1"], "noise_off_weight"),
-        (["--min-speed", "nan"], "min_speed"),
-        (["--min-speed", "1e400"], "min_speed"),
-        (["--min-speed", "-0.1"], "min_speed"),
+        (["--min-speed", "nan"], "--min-speed"),
+        (["--min-speed", "1e400"], "--min-speed"),
+        (["--min-speed", "-0.1"], "--min-speed"),
         (
             "--optimizer halving --study paper-robustness --draws 5 --min-draws 9".split(),
             "--min-draws",

@@ -340,7 +340,18 @@ def run_estimate(built: Any) -> RunEstimate:
     """
     from ..core.loop import N_LOG
 
-    return estimate_run(built.t_final, built.params.h, built.decimation, N_LOG)
+    columns = N_LOG
+    comps = getattr(built, "components", None)
+    if comps is not None:
+        from ..engine._signals import signals_of
+
+        # what this run logs: its controller's, plant's and navigation's signals, t included
+        # (a navigation filter nearly triples the row)
+        specs = signals_of(
+            comps.module("controller"), comps.module("plant"), comps.module("navigation")
+        )
+        columns = max(N_LOG, sum(s.size for s in specs) + 1)
+    return estimate_run(built.t_final, built.params.h, built.decimation, columns)
 
 
 class output_folder:
@@ -366,16 +377,19 @@ class output_folder:
         self.tmp: Path | None = None
 
     def __enter__(self) -> Path:
-        from ..simulation.results import make_temp_dir
+        from ..simulation.results import make_temp_dir, reclaim_stale
 
         check_output_dir(self.out)
         self.out.parent.mkdir(parents=True, exist_ok=True)
+        reclaim_stale(self.out.parent, self.out.name)  # what a killed run left here
         self.tmp = Path(make_temp_dir(prefix=f".{self.out.name}.", dir=self.out.parent))
         return self.tmp
 
     def __exit__(self, kind: Any, value: Any, tb: Any) -> None:
         import json
         import shutil
+
+        from ..simulation.results import make_temp_dir
 
         assert self.tmp is not None
         if kind is not None:
@@ -394,7 +408,7 @@ class output_folder:
         try:
             (self.tmp / MARKER).write_text(json.dumps(self.status, indent=2) + "\n", "utf-8")
             if self.out.exists():
-                old = Path(tempfile.mkdtemp(prefix=f".{self.out.name}.old.", dir=self.out.parent))
+                old = Path(make_temp_dir(prefix=f".{self.out.name}.old.", dir=self.out.parent))
                 os.replace(self.out, old / "x")
                 moved = True
                 os.replace(self.tmp, self.out)

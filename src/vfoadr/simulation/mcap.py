@@ -46,6 +46,7 @@ holds the scenario, the step and each signal's components and units.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 from collections.abc import Mapping, Sequence
@@ -598,11 +599,13 @@ def write_rosbag2(
     """
     import shutil
 
-    from .results import make_temp_dir
+    from .results import make_temp_dir, reclaim_stale
 
     out = Path(folder)
-    if out.exists():
-        raise FileExistsError(f"{out}: exists; a bag folder is written new")
+    if os.path.lexists(out):
+        # another command made it since the check before the run (two runs onto one bag)
+        raise FileExistsError(errno.EEXIST, "exists; a bag folder is written new", str(out))
+    reclaim_stale(out.parent, out.name)
     tmp = Path(make_temp_dir(prefix=f".{out.name}.", dir=out.parent))
     try:
         name = f"{out.name}_0.mcap"

@@ -683,9 +683,68 @@ def _write_netcdf3(
 # files with the process umask
 
 
+#: A temporary sibling's name: ``.<output>.[old.]p<pid>-<8 hex>[.tmp]`` (the pid tells whether
+#: the process that made it is still at work).
+_TEMP_NAME = re.compile(r"\.(?P<out>.+?)\.(?:old\.)?p(?P<pid>\d{1,10})-[0-9a-f]{8}(?:\.tmp)?")
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, OSError):
+        return True  # someone else's process, or not ours to judge: left alone
+    return True
+
+
+def reclaim_stale(folder: str | os.PathLike[str], name: str) -> list[str]:
+    """Remove the temporary siblings of ``name`` in ``folder`` left by a process that died.
+
+    A command killed outright (SIGKILL, a power cut) cannot clean up; its temporary folder or
+    file (see :func:`make_temp_dir`, :class:`atomic_write`) carries its pid, and the next
+    command writing the same output removes it when that process is gone.
+
+    Parameters
+    ----------
+    folder : path-like
+        The output's folder.
+    name : str
+        The output's file or folder name.
+
+    Returns
+    -------
+    list of str
+        The names removed.
+    """
+    import shutil
+
+    removed: list[str] = []
+    try:
+        entries = os.listdir(folder)
+    except OSError:
+        return removed
+    for entry in entries:
+        m = _TEMP_NAME.fullmatch(entry)
+        if m is None or m.group("out") != name or _alive(int(m.group("pid"))):
+            continue
+        path = os.path.join(folder, entry)
+        try:
+            if os.path.isdir(path) and not os.path.islink(path):
+                shutil.rmtree(path)
+            else:
+                os.unlink(path)
+            removed.append(entry)
+        except OSError:
+            pass
+    return removed
+
+
 def _create_exclusive(folder: Path, prefix: str, suffix: str, make: Any) -> str:
     for _ in range(100):
-        name = os.path.join(folder, f"{prefix}{secrets.token_hex(4)}{suffix}")
+        name = os.path.join(folder, f"{prefix}p{os.getpid()}-{secrets.token_hex(4)}{suffix}")
         try:
             make(name)
         except FileExistsError:
@@ -736,6 +795,7 @@ class atomic_write:
         def create(name: str) -> None:
             os.close(os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
 
+        reclaim_stale(self.path.parent, self.path.name)
         self.tmp = _create_exclusive(self.path.parent, f".{self.path.name}.", ".tmp", create)
         return self.tmp
 
