@@ -232,6 +232,18 @@ def third_round() -> list[Case]:
                                             'param = "sensors.seed"\ndist = "list"\n'
                                             'values = [3, 4]\n')}),
     ]  # fmt: skip
+    # control characters that a message would echo (one line, no terminal escapes)
+    nl_study = STUDY.replace('base = "s.toml"', 'base = "s.toml\\n"')
+    out += [
+        Case("scenario name with a newline", ["run", "s.toml\n"]),
+        Case("scenario name with an escape", ["run", "\x1b[2Jx.toml"]),
+        Case("out with a newline and a clash", [*RQ, "-o", "o\nx", "--mcap", "o\nx/m.mcap"]),
+        Case("study base with a newline", ["study", "run", "st.toml", "-q"],
+             files={"st.toml": nl_study}),
+        Case("set key with a newline", [*RQ, "--set", "controller.k_p\n=1"]),
+        Case("set value with an escape", [*RQ, "--set", "name='\x1b]0;x\x07'"]),
+        Case("compare file with a carriage return", ["compare", "c\r.toml"]),
+    ]  # fmt: skip
     # every stop a supervisor can send
     slow = ["--engine", "python", "--no-figures", "-o", "o"]
     for sig in (sg.SIGTERM, sg.SIGHUP):

@@ -308,3 +308,33 @@ def test_a_killed_runs_temporaries_are_reclaimed_by_the_next_run(tmp_path):
     assert p.returncode == 0, p.stderr
     assert not stale.exists() and alive.is_dir()
     assert (d / "o" / "results.nc").is_file()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["run", "s.toml\n"],
+        ["run", "\x1b[2Jx.toml"],
+        ["run", "s.toml", "-q", "--no-figures", "--out", "o\nx", "--mcap", "o\nx/m.mcap"],
+        ["study", "run", "st\r.toml"],
+        ["compare", "c\n.toml"],
+    ],
+)
+def test_a_refusal_that_echoes_a_control_character_stays_one_line(tmp_path, argv):
+    d = _scratch(tmp_path)
+    p = vfoadr(argv, d)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("vfoadr: error: "), p.stderr
+    assert "\x1b" not in p.stderr and "\r" not in p.stderr
+
+
+def test_a_file_name_from_a_file_with_a_newline_is_shown_escaped(tmp_path):
+    d = _scratch(tmp_path)
+    (d / "st.toml").write_text(
+        '[study]\nname = "s"\nbase = "s.toml\\n"\nruns = 2\nseed = 1\n[[vary]]\n'
+        'param = "vehicle.mass_scale"\ndist = "uniform"\nlow = 0.8\nhigh = 1.2\n'
+    )
+    p = vfoadr(["study", "run", "st.toml", "-q"], d)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "s.toml\\n: no such scenario file" in p.stderr

@@ -899,7 +899,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"vfoadr: error: {exc}", file=err)
         return 74
     except VfoadrError as exc:
-        print(f"vfoadr: error: {exc}", file=err)
+        print(f"vfoadr: error: {_echoed(str(exc), argv)}", file=err)
         return 2
     except KeyboardInterrupt:
         print("vfoadr: interrupted", file=err)
@@ -914,6 +914,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 74
     except Exception as exc:  # the last guard: a bug, reported in one line and a file
         return _crashed(exc, argv, err)
+
+
+def _echoed(message: str, argv: Sequence[str]) -> str:
+    # an argument with a control character (a newline in a file name), echoed by a message, is
+    # shown escaped: the refusal stays one line and cannot repaint the terminal
+    from .edges import printable
+
+    for a in sorted(set(argv), key=len, reverse=True):
+        if len(a) > 1 and not a.isprintable() and a in message:
+            message = message.replace(a, printable(a))
+    return message
 
 
 def _crashed(exc: BaseException, argv: Sequence[str], err: TextIO) -> int:

@@ -45,6 +45,7 @@ __all__ = [
     "is_present",
     "name_problem",
     "parse_toml",
+    "printable",
     "read_input_text",
     "resolved",
 ]
@@ -177,31 +178,32 @@ def read_input_text(path: str | os.PathLike[str], what: str = "file") -> str:
         unreadable or not UTF-8.
     """
     p = Path(path)
+    shown = printable(str(p))
     try:
         st = p.stat()
     except FileNotFoundError:
-        raise ScenarioError(f"{p}: no such {what}") from None
+        raise ScenarioError(f"{shown}: no such {what}") from None
     except (OSError, ValueError) as exc:
-        raise ScenarioError(f"{p}: cannot read the {what}: {_why(exc)}") from None
+        raise ScenarioError(f"{shown}: cannot read the {what}: {_why(exc)}") from None
     if not stat.S_ISREG(st.st_mode):
-        raise ScenarioError(f"{p}: is {_kind(st.st_mode)}, not a {what}; give a TOML file")
+        raise ScenarioError(f"{shown}: is {_kind(st.st_mode)}, not a {what}; give a TOML file")
     if st.st_size > MAX_INPUT_BYTES:
         raise ScenarioError(
-            f"{p}: {st.st_size / 2**20:.3g} MiB is too large for a {what} "
+            f"{shown}: {st.st_size / 2**20:.3g} MiB is too large for a {what} "
             f"(at most {MAX_INPUT_BYTES // 2**20} MiB)"
         )
     try:
         with open(p, "rb") as f:
             data = f.read(MAX_INPUT_BYTES + 1)
     except OSError as exc:
-        raise ScenarioError(f"{p}: cannot read the {what}: {_why(exc)}") from None
+        raise ScenarioError(f"{shown}: cannot read the {what}: {_why(exc)}") from None
     if len(data) > MAX_INPUT_BYTES:  # grew while read
-        raise ScenarioError(f"{p}: too large for a {what} (at most {MAX_INPUT_BYTES} bytes)")
+        raise ScenarioError(f"{shown}: too large for a {what} (at most {MAX_INPUT_BYTES} bytes)")
     try:
         return data.decode("utf-8").removeprefix("\ufeff")
     except UnicodeDecodeError as exc:
         raise ScenarioError(
-            f"{p}: the {what} is not UTF-8 text (byte {exc.start} is {data[exc.start]:#04x})"
+            f"{shown}: the {what} is not UTF-8 text (byte {exc.start} is {data[exc.start]:#04x})"
         ) from None
 
 
@@ -347,8 +349,30 @@ def check_path_text(path: str | os.PathLike[str], what: str) -> None:
         )
 
 
+def printable(text: str) -> str:
+    """``text`` with its control characters escaped (``\\n``, ``\\x1b``), for a one-line message.
+
+    A file name may hold a newline or a terminal escape; echoed as it is, it would split the
+    one line of a refusal or repaint the user's terminal.
+
+    Parameters
+    ----------
+    text : str
+        What a message echoes (a path, a name, a value).
+
+    Returns
+    -------
+    str
+        ``text`` itself when it is printable; else each control character as a Python escape.
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def _shown(path: Any) -> str:
     text = str(os.fspath(path)) if isinstance(path, str | os.PathLike) else repr(path)
+    text = printable(text)
     return text if len(text) <= 60 else text[:57] + "..."
 
 

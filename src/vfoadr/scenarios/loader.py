@@ -12,7 +12,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..edges import MAX_ERROR_LINES, capped_lines, is_present, parse_toml, read_input_text
+from ..edges import (
+    MAX_ERROR_LINES,
+    capped_lines,
+    is_present,
+    parse_toml,
+    printable,
+    read_input_text,
+)
 from ..errors import ScenarioError
 from .presets import strip_preset
 from .schema import Scenario
@@ -254,7 +261,7 @@ def load_scenario(spec: str | Path, overrides: Mapping[str, Any] | None = None) 
         path = Path(name)
         if not is_present(path, "scenario file"):
             raise ScenarioError(
-                f"{name}: no such scenario file, and not a built-in "
+                f"{printable(str(name))}: no such scenario file, and not a built-in "
                 f"({', '.join(builtin_scenarios())})"
             )
         text = read_input_text(path, "scenario file")

@@ -31,7 +31,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..edges import PathName, is_present, parse_toml, read_input_text
+from ..edges import PathName, is_present, parse_toml, printable, read_input_text
 from ..errors import ScenarioError
 from ..scenarios.loader import format_validation_error
 from ..scenarios.schema import Num, Scenario
@@ -242,7 +242,7 @@ def load_study(spec: str | Path) -> StudySpec:
         path = Path(name)
         if not is_present(path, "study file"):
             raise ScenarioError(
-                f"{name}: no such study file, and not a built-in study "
+                f"{printable(str(name))}: no such study file, and not a built-in study "
                 f"({', '.join(builtin_studies())})"
             )
         text, source, folder = read_input_text(path, "study file"), name, path.parent
