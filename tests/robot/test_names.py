@@ -59,7 +59,7 @@ BAD_TOPICS = [
     ("{a{b}}", "substitution name"),
     ("{a/b}", "substitution name"),
     ("{9a}", "substitution name must not start with a number"),
-    ("{a-b}", "substitution name must not contain"),
+    ("{a-b}", "substitution name that must not contain"),
     ("{xy}/a", "unknown substitution {xy}"),
     ("{}", "unknown substitution {}"),
     ("/{ns}/x", "repeated '/'"),  # the expansion is checked as a full name

@@ -169,9 +169,9 @@ def _topic_problem(name: str) -> str | None:
                 return f"must not have unmatched curly braces '{{}}' (at {i})"
             in_brace = False
         else:
-            where = "substitution name" if in_brace else "name"
+            where = "has a substitution name that " if in_brace else ""
             return (
-                f"{where} must not contain characters other than alphanumerics, '_', '/', "
+                f"{where}must not contain characters other than alphanumerics, '_', '/', "
                 f"'~', '{{' or '}}' ({c!r} at {i})"
             )
     if in_brace:
