@@ -7,7 +7,8 @@ must not touch (``outside/``) and holding an earlier run it must not delete
 - the exit code is documented (``vfoadr.cli.EXIT_CODES``) and is not 70 (the last guard: a bug);
 - nothing says ``Traceback`` or ``Exception ignored``; a refusal (2) says why on stderr;
 - nothing outside the scratch folder changed, the earlier run is intact, and a command refused
-  (any code but 0 and 1: 1 means the work ran, a study keeps its rows) left no new file behind;
+  (any code but 0, 1 and 74: 1 means the work ran, a study keeps its rows; 74 means one output
+  failed, and those written before it are whole) left no new file behind;
 - no input changed: every file and link the case began with (outside the output root) has the
   same content, and a link is still a link to the same place;
 - nothing half-written is visible: no temporary sibling (a name starting with ``.``) is left;
@@ -243,6 +244,16 @@ def third_round() -> list[Case]:
         Case("set key with a newline", [*RQ, "--set", "controller.k_p\n=1"]),
         Case("set value with an escape", [*RQ, "--set", "name='\x1b]0;x\x07'"]),
         Case("compare file with a carriage return", ["compare", "c\r.toml"]),
+    ]  # fmt: skip
+    # streams a command writes to, failing
+    out += [
+        Case("bad input, stderr full", "run nope.toml 2>/dev/full"),
+        Case("run, stderr full", "run s.toml -q --no-figures -o o 2>/dev/full"),
+        Case("run, stdout and stderr full", "run s.toml --no-figures -o o >/dev/full 2>&1"),
+        Case("seeds, stdout full", "run s.toml --set sensors.suite=mocap --seeds 2 -o o "
+             ">/dev/full"),
+        Case("compare, stdout full", "compare s.toml --no-figures -o o >/dev/full"),
+        Case("study, stdout closed", "study run st.toml --no-figures --executor serial -o o >&-"),
     ]  # fmt: skip
     # every stop a supervisor can send
     slow = ["--engine", "python", "--no-figures", "-o", "o"]
@@ -522,7 +533,11 @@ def run_case(case: Case, timeout: float) -> tuple[bool, str]:
             problems.append(f"exit {rc}")
         if "Traceback" in text or "Exception ignored" in text:
             problems.append("traceback")
-        if rc == 2 and not err.strip() and "2>&-" not in str(case.argv):
+        if (
+            rc == 2
+            and not err.strip()
+            and not any(t in str(case.argv) for t in ("2>&-", "2>/dev/full", ">/dev/full 2>&1"))
+        ):
             problems.append("no message")
         if sorted(os.listdir(top)) != before_top and case.name != "run in a removed folder":
             problems.append(f"wrote beside the folder: {sorted(os.listdir(top))}")
@@ -530,7 +545,9 @@ def run_case(case: Case, timeout: float) -> tuple[bool, str]:
             problems.append("changed outside/")
         if not ((prev / "vfoadr-run.json").is_file() and (prev / "metrics.json").is_file()):
             problems.append("deleted the earlier run")
-        if rc not in (0, 1) and not case.keeps:  # 1: the work ran (a study keeps its rows)
+        # 1: the work ran (a study keeps its rows); 74: an output failed, and what was written
+        # before it is whole (no temporaries: checked below)
+        if rc not in (0, 1, 74) and not case.keeps:
             new = set(_tree(work)) - set(before_work)
             if new:
                 problems.append(f"left {sorted(new)[:3]}")

@@ -338,3 +338,29 @@ def test_a_file_name_from_a_file_with_a_newline_is_shown_escaped(tmp_path):
     p = vfoadr(["study", "run", "st.toml", "-q"], d)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert "s.toml\\n: no such scenario file" in p.stderr
+
+
+@pytest.mark.parametrize(
+    ("argv", "code"),
+    [
+        (["run", "nope.toml"], 2),
+        ([*RUN, "-o", "o"], 0),
+        (["list"], 0),
+        ([*RUN, "--mcap", "s.toml"], 2),
+    ],
+)
+def test_a_full_stderr_does_not_change_the_exit_code(tmp_path, argv, code):
+    # messages are best effort on a stderr that cannot take them; the code still tells
+    d = _scratch(tmp_path)
+    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    with open("/dev/full", "w") as full:
+        p = subprocess.run(
+            [sys.executable, "-m", "vfoadr", *argv],
+            cwd=d,
+            env=e,
+            stdout=subprocess.DEVNULL,
+            stderr=full,
+            timeout=120,
+        )
+    assert p.returncode == code
+    assert (d / "s.toml").read_text() == BASE

@@ -32,8 +32,8 @@ EXIT_CODES = {
     "command; outputs of the command are not left half-written",
     74: "an output could not be written: stdout is closed or failed, or the system refused a "
     "file or folder (a full disk, a file-size limit, a read-only or busy file system, no "
-    "permission); one line names the path and the error, and earlier results are left as they "
-    "were",
+    "permission); one line names the path and the error; the earlier results of that output are "
+    "left as they were, and the outputs written before it are whole",
     130: "interrupted (Ctrl-C, SIGTERM or SIGHUP): what was written stays whole, nothing "
     "half-written is left; a study keeps its finished runs",
     141: "the reader of stdout went away (broken pipe)",
@@ -881,7 +881,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         out, err = streams()
     except OutputError as exc:
-        print(f"vfoadr: error: {exc}", file=err)
+        try:
+            print(f"vfoadr: error: {exc}", file=err)
+        except (OSError, ValueError):
+            pass  # stderr is gone too: the code says it
         return 74
     parser = _parser()
     try:

@@ -150,6 +150,30 @@ class _Guarded:
         return getattr(self._stream, name)
 
 
+class _BestEffort:
+    """stderr as a command writes it: a write that fails (``2>/dev/full``, a closed pipe) is
+    dropped, so the exit code still says what happened (messages are best effort; the code is
+    not)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except (OSError, ValueError):
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except (OSError, ValueError):
+            pass
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
 def _encodable(stream: TextIO) -> TextIO:
     # an ASCII (or other narrow) locale: the tables' ‖, Γ, τ, → become '?' rather than a crash
     enc = getattr(stream, "encoding", None) or "ascii"
@@ -169,8 +193,9 @@ def streams() -> tuple[TextIO, TextIO]:
     -------
     (TextIO, TextIO)
         stdout, wrapped so that a failed write raises :class:`OutputError`, and stderr
-        (``os.devnull`` when there is none); a stream whose encoding cannot show the tables'
-        symbols is set to replace them.
+        (``os.devnull`` when there is none), whose failed writes are dropped (the exit code
+        still tells); a stream whose encoding cannot show the tables' symbols is set to replace
+        them.
 
     Raises
     ------
@@ -181,7 +206,7 @@ def streams() -> tuple[TextIO, TextIO]:
     if sys.stdout is None:
         raise StreamClosedError("stdout is closed; give the command an open stdout (or >/dev/null)")
     out = _Guarded(_encodable(sys.stdout), "stdout")
-    return out, _encodable(err)  # type: ignore[return-value]
+    return out, _BestEffort(_encodable(err))  # type: ignore[return-value]
 
 
 def _cwd() -> str:
