@@ -33,6 +33,24 @@ def _listing(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
 
 
+def _long_run_under_way(d: Path) -> subprocess.Popen[str]:
+    # a 600 s run into o/, returned once its loop has started (its stderr says the engine)
+    (d / "s.toml").write_text(BASE.replace("t_final = 0.01", "t_final = 600.0"))
+    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "vfoadr", "run", "s.toml", "--engine", "python", "-o", "o"],
+        cwd=d,
+        env=e,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stderr is not None
+    while "engine:" not in proc.stderr.readline():
+        pass
+    return proc
+
+
 @pytest.mark.parametrize(
     ("extra", "says"),
     [
@@ -174,19 +192,7 @@ def test_a_study_under_a_file_size_limit_ends_like_a_run(tmp_path):
 @pytest.mark.parametrize("sig", [signal.SIGHUP, signal.SIGTERM])
 def test_sighup_and_sigterm_end_like_ctrl_c(tmp_path, sig):
     d = _scratch(tmp_path)
-    (d / "s.toml").write_text(BASE.replace("t_final = 0.01", "t_final = 600.0"))
-    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "vfoadr", "run", "s.toml", "--engine", "python", "-o", "o"],
-        cwd=d,
-        env=e,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    assert proc.stderr is not None
-    while "engine:" not in proc.stderr.readline():
-        pass
+    proc = _long_run_under_way(d)
     time.sleep(0.3)
     proc.send_signal(sig)
     _, rest = proc.communicate(timeout=60)
@@ -282,19 +288,7 @@ def test_an_mcap_that_cannot_be_finished_leaves_nothing_half_written(tmp_path):
 
 def test_a_killed_runs_temporaries_are_reclaimed_by_the_next_run(tmp_path):
     d = _scratch(tmp_path)
-    (d / "s.toml").write_text(BASE.replace("t_final = 0.01", "t_final = 600.0"))
-    e = {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "vfoadr", "run", "s.toml", "--engine", "python", "-o", "o"],
-        cwd=d,
-        env=e,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    assert proc.stderr is not None
-    while "engine:" not in proc.stderr.readline():
-        pass
+    proc = _long_run_under_way(d)
     # a temporary of the kind the killed process would leave (its pid in the name)
     stale = d / f".o.p{proc.pid}-0123abcd"
     stale.mkdir()
