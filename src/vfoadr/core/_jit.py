@@ -56,6 +56,99 @@ def _numba_cache_fallback() -> str | None:
     return os.path.join(tempfile.gettempdir(), f"vfoadr-numba-{os.getuid()}")
 
 
+#: The package's folder, and the core's: every kernel reads the core's layouts and constants
+#: (the core imports nothing above itself), so their sources key every kernel's cache.
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CORE = os.path.dirname(os.path.abspath(__file__))
+_STAMPS: dict[str, str] = {}
+_FOLDERS: dict[str, list[tuple[str, int, int]]] = {}
+
+
+def _folder_stamp(folder: str) -> list[tuple[str, int, int]]:
+    # (name, mtime_ns, size) of each Python source in ``folder``, read once a process
+    if folder not in _FOLDERS:
+        found = []
+        try:
+            with os.scandir(folder) as it:
+                for e in it:
+                    if e.name.endswith(".py") and e.is_file():
+                        st = e.stat()
+                        found.append((e.name, st.st_mtime_ns, st.st_size))
+        except OSError:
+            pass
+        _FOLDERS[folder] = sorted(found)
+    return _FOLDERS[folder]
+
+
+def _reads_vfoadr(path: str) -> bool:
+    # a file of the package, or one generated from it (its compiled loops import the core)
+    if path.startswith(_PACKAGE + os.sep):
+        return True
+    import re
+
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            text = f.read(1 << 20)
+    except OSError:
+        return False
+    return re.search(r"^\s*(from|import)\s+vfoadr\b", text, re.MULTILINE) is not None
+
+
+def dependency_stamp(path: str) -> str | None:
+    """The freshness of what a kernel reads beyond its own file, as a hash (None: nothing).
+
+    numba keys a cached kernel by its own file; a kernel that reads another module's layout or
+    constants would load old machine code after that module changed (a NaN blow-up until the
+    cache files were deleted). For a kernel of vfoadr, or of a module generated from it, the
+    stamp of every source in ``vfoadr/core`` (what any kernel can read: the core imports nothing
+    above itself) and in the kernel's own folder joins numba's, so such a change recompiles.
+
+    Parameters
+    ----------
+    path : str
+        The kernel's source file.
+
+    Returns
+    -------
+    str or None
+        A hex digest; None for a file that does not read vfoadr (numba's own stamp stands).
+    """
+    import hashlib
+
+    key = os.path.abspath(path)
+    if key not in _STAMPS:
+        if not _reads_vfoadr(key):
+            _STAMPS[key] = ""
+        else:
+            folders = {CORE}
+            if key.startswith(_PACKAGE + os.sep):
+                folders.add(os.path.dirname(key))
+            parts = [(f, _folder_stamp(f)) for f in sorted(folders)]
+            _STAMPS[key] = hashlib.sha256(repr(parts).encode()).hexdigest()
+    return _STAMPS[key] or None
+
+
+def _install_dependency_keys(caching: Any) -> None:
+    # a locator of each kind numba tries, whose freshness stamp is numba's and the stamp of the
+    # watched modules the kernel's file imports (first in numba's list: tried before the others)
+    impl = caching.CacheImpl
+    if getattr(impl, "_vfoadr_keyed", False):
+        return
+    keyed = []
+    for base in list(impl._locator_classes):
+        if not issubclass(base, caching._SourceFileBackedLocatorMixin):
+            continue
+
+        def get_source_stamp(self: Any, _base: Any = base) -> Any:
+            own = _base.get_source_stamp(self)
+            deps = dependency_stamp(self._py_file)
+            return own if deps is None else (own, deps)
+
+        keyed.append(type(f"Keyed{base.__name__}", (base,), {"get_source_stamp": get_source_stamp}))
+    impl._locator_classes = [*keyed, *impl._locator_classes]
+    impl._vfoadr_keyed = True
+
+
 if JIT:
     _fallback = _numba_cache_fallback()
     if _fallback is not None:
@@ -79,6 +172,8 @@ if JIT:
 
     if not hasattr(_caching.Cache.save_overload, "__wrapped__"):
         _caching.Cache.save_overload = _save_or_skip(_caching.Cache.save_overload)  # type: ignore[method-assign]
+
+    _install_dependency_keys(_caching)
 
     def kernel(fn: F) -> F:
         """Compile ``fn`` with numba (cached on disk, numpy error model)."""
