@@ -54,6 +54,7 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+_F64 = np.dtype(np.float64)
 
 
 def _numbers(value: ArrayLike, name: str, size: int, *, inf: bool = False) -> Array:
@@ -500,6 +501,7 @@ class VfoAdrController:
         self._pe = np.zeros(26)
         self._out = np.zeros(_core.OUT.size)
         self._t: float | None = None  # the time of the last update that succeeded
+        self._measured_nu = bool(params.measured_nu)
         # what a failed step restores (the compiled step writes the state in place)
         self._cs_saved = np.empty_like(self._cs)
         self._out_saved = np.empty_like(self._out)
@@ -569,13 +571,22 @@ class VfoAdrController:
             left as it was before the call.
         """
         e = self._eta
-        e[:6] = _six_vector(eta, "eta")
+        if type(eta) is np.ndarray and eta.dtype == _F64 and eta.shape == (6,):
+            # the common case on a vehicle, checked without the general path's conversions
+            if not math.isfinite(sum(eta.tolist())):
+                _six_vector(eta, "eta")  # names the NaN or ±inf
+            e[:6] = eta
+        else:
+            e[:6] = _six_vector(eta, "eta")
         if nu is not None:
             e[6:12] = _six_vector(nu, "nu")
-        elif self.params.measured_nu:
+        elif self._measured_nu:
             raise ParameterError("nu", "is needed at every update when measured_nu = 1")
-        _put_block(e, DELIVERED, delivered, 6, "delivered")
-        _put_block(e, REACH, reach, 12, "reach")
+        # a block that is off and already cleared stays as it is (no write on the common path)
+        if delivered is not None or e[DELIVERED] != 0.0:
+            _put_block(e, DELIVERED, delivered, 6, "delivered")
+        if reach is not None or e[REACH] != 0.0:
+            _put_block(e, REACH, reach, 12, "reach")
         tt = _time(t)
         if self._t is not None and not tt > self._t:
             raise ParameterError(
