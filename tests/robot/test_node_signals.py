@@ -154,7 +154,7 @@ def test_sim_node_stopped_by_a_signal_writes_what_it_has_like_sigint(signame, tm
 def test_the_stop_handlers_set_the_event_then_raise_and_keep_an_inherited_ignore():
     import threading
 
-    from vfoadr.robot.cli import _Interrupt, _Raise
+    from vfoadr.robot.cli import _Interrupt
 
     before = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP)}
     stop = threading.Event()
@@ -166,15 +166,11 @@ def test_the_stop_handlers_set_the_event_then_raise_and_keep_an_inherited_ignore
             os.kill(os.getpid(), signal.SIGTERM)
             time.sleep(0.01)
     assert {s: signal.getsignal(s) for s in before} == before
-    with _Raise(), pytest.raises(KeyboardInterrupt):
-        os.kill(os.getpid(), signal.SIGHUP)
-        time.sleep(0.01)
-    assert {s: signal.getsignal(s) for s in before} == before
     # nohup: an ignored SIGHUP stays ignored
     old = signal.signal(signal.SIGHUP, signal.SIG_IGN)
     try:
         stop = threading.Event()
-        with _Interrupt(stop), _Raise():
+        with _Interrupt(stop):
             os.kill(os.getpid(), signal.SIGHUP)
             time.sleep(0.01)
             assert not stop.is_set()

@@ -314,29 +314,6 @@ class _Interrupt:
             signal.signal(sig, old)
 
 
-class _Raise:
-    """SIGTERM and SIGHUP raise KeyboardInterrupt, as SIGINT does (``vfoadr sil``'s parent).
-
-    The exception unwinds through :func:`vfoadr.robot.sil.run_sil`, which stops its node process
-    (none is left behind); a signal inherited as ignored stays ignored.
-    """
-
-    def __enter__(self) -> _Raise:
-        def handler(signum: int, frame: Any) -> None:
-            raise KeyboardInterrupt
-
-        self.old: dict[int, Any] = {}
-        for sig in STOP_SIGNALS:
-            if sig == signal.SIGINT or signal.getsignal(sig) is signal.SIG_IGN:
-                continue
-            self.old[sig] = signal.signal(sig, handler)
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        for sig, old in self.old.items():
-            signal.signal(sig, old)
-
-
 def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``vfoadr node``: the controller on DDS until SIGINT, SIGTERM or SIGHUP (or ``--duration``).
 
@@ -507,8 +484,13 @@ def cmd_sil(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     require_cyclonedds()
     if not args.quiet:
         print(f"vfoadr sil: {scenario.name} ({args.mode}); {settings.describe()}", file=err)
-    with _Raise():
-        o = run_sil(scenario, str(args.scenario), list(args.set or []), settings, mode=args.mode)
+    stop = threading.Event()
+    # a stop signal sets the event, and the vehicle's loop ends between samples: raised there
+    # instead, an interrupt could land inside the DDS library's calls and crash the process
+    with _Interrupt(stop):
+        o = run_sil(
+            scenario, str(args.scenario), list(args.set or []), settings, mode=args.mode, stop=stop
+        )
     lat = o.transport["latency_s"]
     c = o.comparison
     lines = [

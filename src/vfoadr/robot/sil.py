@@ -16,6 +16,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -193,6 +194,7 @@ def run_sil(
     mode: str = "lockstep",
     wait: float = 30.0,
     compare: bool = True,
+    stop: threading.Event | None = None,
 ) -> SilOutcome:
     """Run the scenario as two processes over DDS and compare with the in-process run.
 
@@ -213,6 +215,9 @@ def run_sil(
         Seconds for the node to come up (it compiles or loads the controller first).
     compare : bool
         Also run in-process and compare.
+    stop : threading.Event, optional
+        Set from another thread or a signal handler: the vehicle's loop ends between samples,
+        the node is stopped, and KeyboardInterrupt is raised.
 
     Returns
     -------
@@ -224,6 +229,8 @@ def run_sil(
     ------
     RobotError
         When the node does not come up or stops answering.
+    KeyboardInterrupt
+        When ``stop`` was set.
     """
     built = scenario.build()
     sim = SimVehicle(built)
@@ -236,7 +243,7 @@ def run_sil(
         env=env,
     )
     try:
-        transport = run_sim(sim, settings, mode=mode, wait=wait)
+        transport = run_sim(sim, settings, mode=mode, wait=wait, stop=stop)
     except BaseException:
         proc.kill()
         _, err = proc.communicate(timeout=10)
@@ -252,6 +259,8 @@ def run_sil(
     except subprocess.TimeoutExpired:
         proc.kill()
         out, err = proc.communicate(timeout=10)
+    if stop is not None and stop.is_set():
+        raise KeyboardInterrupt  # stopped (the node is stopped too): no comparison to make
     result = sim.result({"transport": mode})
     outcome = SilOutcome(result, None, transport=transport, node_stats=out.strip())
     outcome.final_e_p = final_position_error(result, built.path)
