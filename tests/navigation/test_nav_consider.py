@@ -16,9 +16,10 @@ kernels:
 
 import numpy as np
 import pytest
-from nav_synth import Channel, Imu, get_cov, measured, run, set_cov, static
+from nav_synth import Channel, Imu, get_cov, measured, run, static
 from scipy.spatial.transform import Rotation
-from test_nav_jacobians import P0, ROT0, SIG, V0, _numeric_h, _y
+from test_nav_jacobians import P0, ROT0, SIG, UPDATES, V0, _numeric_h, _y
+from test_nav_jacobians import _state as _plain_state
 
 from vfoadr.core import nav_eskf as nav
 from vfoadr.core.measured import AGE, FRESH, N_MEASURED, ON, Y, raw_block
@@ -58,24 +59,7 @@ def _joint_prior(rng: np.random.Generator) -> np.ndarray:
 
 
 def _state(prior: np.ndarray) -> np.ndarray:
-    ns = np.zeros(nav.STATE.size)
-    ns[nav.S.POS : nav.S.POS + 3] = P0
-    ns[nav.S.VEL : nav.S.VEL + 3] = V0
-    x, y, z, w = ROT0.as_quat()
-    ns[nav.S.QUAT : nav.S.QUAT + 4] = (w, x, y, z)
-    ns[nav.S.CL] = 1.0
-    ns[nav.S.MODE] = 1.0
-    ns[nav.S.CONSIDER] = 1.0
-    set_cov(ns, prior)
-    return ns
-
-
-UPDATES = {
-    "position": nav._update_position,
-    "depth": nav._update_depth,
-    "attitude": nav._update_attitude,
-    "dvl": nav._update_dvl,
-}
+    return _plain_state(prior, consider=True)
 
 
 @pytest.mark.parametrize("name", list(UPDATES))

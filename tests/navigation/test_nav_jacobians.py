@@ -50,7 +50,7 @@ def _numeric_h(name: str) -> np.ndarray:
     return H
 
 
-def _state(prior: np.ndarray) -> np.ndarray:
+def _state(prior: np.ndarray, *, consider: bool = False) -> np.ndarray:
     ns = np.zeros(nav.STATE.size)
     ns[nav.S.POS : nav.S.POS + 3] = P0
     ns[nav.S.VEL : nav.S.VEL + 3] = V0
@@ -58,6 +58,8 @@ def _state(prior: np.ndarray) -> np.ndarray:
     ns[nav.S.QUAT : nav.S.QUAT + 4] = (w, x, y, z)
     ns[nav.S.CL] = 1.0
     ns[nav.S.MODE] = 1.0
+    if consider:
+        ns[nav.S.CONSIDER] = 1.0
     set_cov(ns, prior)
     return ns
 
