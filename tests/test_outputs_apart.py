@@ -358,3 +358,8 @@ def test_a_full_stderr_does_not_change_the_exit_code(tmp_path, argv, code):
         )
     assert p.returncode == code
     assert (d / "s.toml").read_text() == BASE
+
+
+def test_the_write_error_line_shows_a_control_character_escaped():
+    line = os_error_line(OSError(errno.ENOSPC, "No space left on device", "o\nx/results.nc"))
+    assert line is not None and "\n" not in line and "o\\nx/results.nc" in line

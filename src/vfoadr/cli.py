@@ -899,7 +899,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             rc = int(args.func(args, out, err))
         return _flushed(out, err, rc)
     except OutputError as exc:
-        print(f"vfoadr: error: {exc}", file=err)
+        print(f"vfoadr: error: {_echoed(str(exc), argv)}", file=err)
         return 74
     except VfoadrError as exc:
         print(f"vfoadr: error: {_echoed(str(exc), argv)}", file=err)

@@ -69,7 +69,10 @@ def os_error_line(exc: BaseException) -> str | None:
     name = errno.errorcode.get(exc.errno or 0, str(exc.errno))
     why = f"{exc.strerror or exc} ({name})"
     paths = [p for p in (exc.filename, exc.filename2) if p is not None]
-    where = " -> ".join(str(os.fsdecode(p)) for p in paths) if paths else "an output"
+    from .edges import printable
+
+    # a path with a newline or an escape stays on the one line, shown escaped
+    where = " -> ".join(printable(os.fsdecode(p)) for p in paths) if paths else "an output"
     return f"cannot write {where}: {why}; earlier results are left as they were"
 
 
