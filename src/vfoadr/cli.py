@@ -244,13 +244,7 @@ def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: Tex
     from .edges import check_distinct, default_output, given_file
     from .errors import ParameterError
     from .scenarios.ensemble import ensemble_scenarios, run_ensemble
-    from .scenarios.preflight import (
-        RunEstimate,
-        check_output_dir,
-        check_size,
-        output_folder,
-        run_estimate,
-    )
+    from .scenarios.preflight import check_output_dir, check_size, output_folder, run_estimate
 
     for flag, given in (("--mcap", args.mcap), ("--rosbag", args.rosbag)):
         if given:
@@ -265,9 +259,7 @@ def _run_seeds(args: argparse.Namespace, scenario: object, out: TextIO, err: Tex
     b = scenarios[0].build()
     one = run_estimate(b)
     # the batch holds every run's log at once: the size of all of them is what must fit
-    n = len(values)
-    est = RunEstimate(one.steps * n, one.log_rows * n, one.memory_bytes * n, one.seconds * n)
-    check_size(est, allow_large=args.allow_large, what=f"{n} runs")
+    check_size(one.times(len(values)), allow_large=args.allow_large, what=f"{len(values)} runs")
     check_distinct([("--out", outdir, True)], [("the scenario file", given_file(args.scenario))])
     replacing = check_output_dir(outdir)
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=err, flush=True))

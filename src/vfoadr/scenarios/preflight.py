@@ -58,6 +58,23 @@ class RunEstimate:
     memory_bytes: int
     seconds: float
 
+    def times(self, n: int) -> RunEstimate:
+        """The estimate of ``n`` such runs held at once (one batch).
+
+        Parameters
+        ----------
+        n : int
+            Runs in the batch.
+
+        Returns
+        -------
+        RunEstimate
+            Steps, rows, memory and time, each ``n`` times this run's.
+        """
+        return RunEstimate(
+            self.steps * n, self.log_rows * n, self.memory_bytes * n, self.seconds * n
+        )
+
 
 def _gib(n: float) -> str:
     return f"{n / 2**30:.3g} GiB" if n >= 2**30 else f"{n / 2**20:.3g} MiB"
