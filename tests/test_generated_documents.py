@@ -10,7 +10,6 @@ them. Whatever the document, the command ends with a documented code that is not
 from __future__ import annotations
 
 import json
-import math
 import os
 import tempfile
 from pathlib import Path
@@ -27,6 +26,7 @@ from vfoadr.cli import main  # noqa: E402
 from vfoadr.compare.spec import ComparisonSpec  # noqa: E402
 from vfoadr.scenarios import scenario_json_schema  # noqa: E402
 from vfoadr.studies.spec import StudySpec  # noqa: E402
+from vfoadr.tune.outputs import to_toml as write_toml  # noqa: E402
 
 SHORT = ["--set", "simulation.t_final=0.02"]
 SETTINGS = settings(
@@ -38,31 +38,18 @@ SETTINGS = settings(
 )
 
 
-def _value(v: Any) -> str:
-    # a JSON value as TOML (no null in TOML: an empty string stands for it)
-    if v is None:
-        return '""'
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(v, str):
-        return json.dumps(v)  # JSON's escapes are TOML's (a lone surrogate TOML refuses)
+def _no_null(v: Any) -> Any:
+    # TOML has no null: in an array an empty string stands for it, in a table the key is left out
     if isinstance(v, list):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
+        return ["" if x is None else _no_null(x) for x in v]
     if isinstance(v, dict):
-        return "{" + ", ".join(f"{json.dumps(k)} = {_value(x)}" for k, x in v.items()) + "}"
-    raise TypeError(type(v))
+        return {k: _no_null(x) for k, x in v.items() if x is not None}
+    return v
 
 
 def to_toml(doc: dict[str, Any]) -> str:
-    return "".join(f"{json.dumps(k)} = {_value(v)}\n" for k, v in doc.items() if v is not None)
+    # the project's own TOML writer (the tuner writes its scenario with it)
+    return write_toml({k: _no_null(v) for k, v in doc.items()})
 
 
 def _listing(folder: Path) -> set[str]:
