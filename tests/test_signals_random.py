@@ -35,6 +35,19 @@ COMMANDS = {
     "run": ["run", "l.toml", "--engine", "python", "--no-figures", "-o", "o", "--mcap", "m.mcap"],
     "study": ["study", "run", "st.toml", "-q", "--no-figures", "--executor", "serial", "-o", "o"],
     "compare": ["compare", "l.toml", "-q", "--no-figures", "--engine", "python", "-o", "o"],
+    "tune": [
+        "tune",
+        "l.toml",
+        "-q",
+        "--params",
+        "k_p",
+        "--maxiter",
+        "3",
+        "--popsize",
+        "5",
+        "-o",
+        "o",
+    ],
 }
 CASES = [
     (cmd, SIGNALS[i % 3], round(DRAWS.uniform(0.5, 6.0), 2)) for cmd in COMMANDS for i in range(3)
