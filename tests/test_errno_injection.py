@@ -88,10 +88,12 @@ def _hidden(root: Path) -> list[str]:
     return sorted(str(p.relative_to(root)) for p in root.rglob(".*"))
 
 
-def _sweep(tmp_path, monkeypatch, capsys, argv, check_whole) -> int:
+def _sweep(tmp_path, monkeypatch, capsys, argv, check_whole, files=None) -> int:
     work = tmp_path / "work"
     work.mkdir()
     (work / "s.toml").write_text(BASE)
+    for name, text in (files or {}).items():
+        (work / name).write_text(text)
     monkeypatch.chdir(work)
     monkeypatch.setenv("VFOADR_CACHE_DIR", str(tmp_path / "cache"))  # not a site of the command
     assert main(argv) == 0  # the earlier results, and the kernels compiled and cached
@@ -189,3 +191,18 @@ def test_every_write_site_of_a_study_fails_cleanly_and_it_resumes(tmp_path, monk
         if (work / out / "study.json").is_file():  # what was written resumes to the end
             assert main(["study", "resume", out, "-q", "--no-figures", "--executor", "serial"]) == 0
             assert (work / out / "summary.json").is_file() or (work / out / "summary.txt").is_file()
+
+
+def _tune_whole(work: Path, before: Any) -> Any:
+    o = work / "o"
+    return sorted(p.name for p in o.iterdir()), json.loads(
+        (o / "tune.json").read_text()
+    ) is not None
+
+
+def test_every_write_site_of_tune_fails_cleanly(tmp_path, monkeypatch, capsys):
+    # 4 s runs: long enough that a candidate beats the start and the tuner writes its folder
+    long = {"l.toml": BASE.replace("t_final = 0.01", "t_final = 4.0")}
+    argv = ["tune", "l.toml", "-q", "--params", "k_p", "--maxiter", "1", "--popsize", "5"]
+    argv += ["-o", "o"]
+    assert _sweep(tmp_path, monkeypatch, capsys, argv, _tune_whole, long) >= 4
