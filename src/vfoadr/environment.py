@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -267,7 +267,12 @@ class Environment:
         :class:`TimeVaryingCurrent`, :class:`GaussMarkovCurrent`.
     wrench : callable, optional
         ``wrench(t, eta, nu) -> (6,)`` external force and moment in {B} (N, N m).
+    waves : WaveLoads, optional
+        A sea acting on the hull (:class:`vfoadr.waves.WaveLoads`; a vehicle with a
+        ``spheroid``).
     """
 
     current: Current | None = None
     wrench: Wrench | None = None
+    # a vfoadr.waves.WaveLoads (a sibling layer: named by what it declares, packed_as "waves")
+    waves: Any = None

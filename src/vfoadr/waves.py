@@ -39,23 +39,29 @@ depth z ≥ 0 the horizontal velocity a ω e^{−kz} cos θ along the heading β
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .core.sea import shape_factors
 from .errors import ParameterError
 
 __all__ = [
+    "MODELS",
     "SPECTRA",
     "G",
     "SeaState",
     "WaveComponents",
+    "WaveLoads",
     "elevation",
     "kinematics",
     "realise",
     "spectral_moment",
     "spectrum",
+    "spheroid_rao",
 ]
 
 Array = NDArray[np.float64]
@@ -471,3 +477,125 @@ def kinematics(
         [np.sum(aww * sth * ch, -1), np.sum(aww * sth * sh, -1), np.sum(aww * cth, -1)], axis=-1
     )
     return vel, acc
+
+
+def spheroid_rao(
+    semi_axes: tuple[float, float],
+    depth: float,
+    omega: ArrayLike,
+    beta: ArrayLike,
+    rho: float = 1025.0,
+    g: float = G,
+) -> Array:
+    """First-order Froude-Krylov loads on a submerged prolate spheroid per metre of amplitude.
+
+    The closed forms of SPEC §22.2 for a level hull at depth ``depth`` (its centre), a wave of
+    frequency ω travelling at β relative to the hull's axis (0: from astern, along the axis):
+    with k = ω²/g, c = √(a² − b²), λ = k c cos β, P = ρ g k V Φ(λ²) e^{−k z_n} and
+    Q = ρ g k² V c² Ψ(λ²) e^{−k z_n}, the load is Re[X e^{iθ}] for the incident phase θ at the
+    centre, with X = (−i P cos β, −i P sin β, P, 0, −i Q cos β, Q cos β sin β) in the hull's
+    axes (x forward, y starboard, z down). Long waves: P → ρ V ω², the particle acceleration's
+    amplitude times the displaced mass.
+
+    Parameters
+    ----------
+    semi_axes : (float, float)
+        a > b > 0 (m).
+    depth : float
+        z_n > 0 (m).
+    omega, beta : array_like
+        Frequencies (rad/s) and relative headings (rad).
+    rho, g : float
+        Water density (kg/m³; MSS's 1025) and gravity (m/s²).
+
+    Returns
+    -------
+    ndarray, complex, shape (6, len(omega), len(beta))
+        X per degree of freedom (N/m, N m/m).
+
+    Raises
+    ------
+    ParameterError
+        For axes that are not a > b > 0 or a depth that is not > 0.
+    """
+    a, b = (float(v) for v in semi_axes)
+    if not (math.isfinite(a) and math.isfinite(b) and a > b > 0.0):
+        raise ParameterError("semi_axes", f"must be a > b > 0 m, got {semi_axes!r}")
+    if not (math.isfinite(depth) and depth > 0.0):
+        raise ParameterError("depth", f"must be > 0 m (submerged), got {depth!r}")
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    bt = np.atleast_1d(np.asarray(beta, dtype=float))
+    k = w**2 / g
+    c2 = a * a - b * b
+    vol = 4.0 / 3.0 * math.pi * a * b * b
+    decay = np.exp(-k * depth)
+    cb, sb = np.cos(bt), np.sin(bt)
+    lam2 = c2 * np.outer(k * k, cb * cb)
+    phi = np.empty_like(lam2)
+    psi = np.empty_like(lam2)
+    for idx, mu in np.ndenumerate(lam2):
+        phi[idx], psi[idx] = shape_factors(float(mu))
+    P = rho * g * (k * vol * decay)[:, None] * phi
+    Q = rho * g * (k * k * vol * c2 * decay)[:, None] * psi
+    X = np.zeros((6, w.size, bt.size), dtype=complex)
+    X[0] = -1j * P * cb
+    X[1] = -1j * P * sb
+    X[2] = P
+    X[4] = -1j * Q * cb
+    X[5] = Q * cb * sb
+    return X
+
+
+#: How a sea acts on the hull: ``relative`` (the particle velocity enters the relative
+#: velocity, so drag, lift, fins and propeller see it and the added mass its acceleration,
+#: plus the Froude-Krylov loads) or ``loads`` (the first-order loads only, as MSS's force RAOs:
+#: Froude-Krylov and, optionally, the long-wave diffraction M_A u̇).
+MODELS = ("relative", "loads")
+
+
+@dataclass(frozen=True)
+class WaveLoads:
+    """A sea acting on a submerged hull (SPEC §22.2): the environment's ``waves``.
+
+    Parameters
+    ----------
+    sea : SeaState
+        The sea.
+    model : str
+        One of :data:`MODELS`.
+    froude_krylov : bool
+        Apply the Froude-Krylov force and moment of the hull's spheroid.
+    diffraction : bool
+        With ``model = "loads"``: add the long-wave diffraction load M_A u̇ (the relative
+        model has it through the added mass).
+    resync : int
+        Steps between fresh computations of the components' phasors (between them each is
+        advanced by a series, :mod:`vfoadr.core.sea`).
+    """
+
+    sea: SeaState = field(default_factory=SeaState)
+    model: str = "relative"
+    froude_krylov: bool = True
+    diffraction: bool = True
+    resync: int = 256
+    #: Gravity of the wave kinematics (the spectra's).
+    g: ClassVar[float] = G
+    #: How the plant's row holds it (:func:`vfoadr.core.rigid_body.pack`): a sea block.
+    packed_as: ClassVar[str] = "waves"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.sea, SeaState):
+            raise ParameterError("sea", f"must be a SeaState, got {type(self.sea).__name__}")
+        if self.model not in MODELS:
+            raise ParameterError("model", f"must be one of {', '.join(MODELS)}, got {self.model!r}")
+        for name in ("froude_krylov", "diffraction"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(name, f"must be true or false, got {getattr(self, name)!r}")
+        r = self.resync
+        if not (isinstance(r, int) and not isinstance(r, bool) and 1 <= r <= 1_000_000):
+            raise ParameterError("resync", f"must be a whole number in [1, 1000000], got {r!r}")
+
+    @cached_property
+    def components(self) -> WaveComponents:
+        """The sea's realised components (:func:`realise`)."""
+        return realise(self.sea)

@@ -15,6 +15,8 @@ from vfoadr.core import rigid_body
 from vfoadr.core._jit import kernel
 from vfoadr.core.layout import Layout
 
+DEPENDS = ("vfoadr.core.rigid_body", "vfoadr.core.sea")
+
 NX = 18
 NU = 6
 NA = 6
@@ -27,8 +29,13 @@ R = ROW.at
 
 @kernel
 def init(P, grid, x):  # type: ignore[no-untyped-def]
+    rigid_body.init(P, grid, x)
     for i in range(6):
         x[12 + i] = 0.0
+
+
+# the hull's environment (a sea, if any) is the rigid body's
+environment = rigid_body.environment
 
 
 @kernel

@@ -13,7 +13,7 @@ import os
 from collections.abc import Callable
 from typing import Any, TypeVar, cast
 
-__all__ = ["JIT", "inline_kernel", "kernel", "parallel_kernel", "prange"]
+__all__ = ["JIT", "fast_kernel", "inline_kernel", "kernel", "parallel_kernel", "prange"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -183,6 +183,17 @@ if JIT:
         """Compile ``fn`` into its callers (numba IR inlining): no call, no reference counts."""
         return cast(F, njit(cache=True, error_model="numpy", inline="always")(fn))
 
+    def fast_kernel(fn: F) -> F:
+        """Compile ``fn`` with sums that may be reordered (SIMD): loops over many terms only.
+
+        NaN and infinity keep their meaning (no ``nnan``/``ninf``); only the order of additions
+        and fused multiply-adds may differ from the source's, so results agree with a plain
+        evaluation to rounding, not bit for bit.
+        """
+        return cast(
+            F, njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract", "nsz"})(fn)
+        )
+
     def parallel_kernel(fn: F) -> F:
         """Compile ``fn`` with numba, with ``prange`` loops run on all cores."""
         return cast(F, njit(cache=True, parallel=True, error_model="numpy")(fn))
@@ -194,5 +205,5 @@ else:
         """Identity: ``VFOADR_JIT=0`` runs the core as plain Python."""
         return fn
 
-    parallel_kernel = inline_kernel = kernel
+    parallel_kernel = inline_kernel = fast_kernel = kernel
     prange = range

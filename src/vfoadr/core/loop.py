@@ -1,6 +1,7 @@
 """The closed loop (SPEC §5 step order), written once for every plant, controller and path.
 
-At each t_k = k h: the sensor measures η_k from the true state, the navigation turns the
+At each t_k = k h: the plant brings its environment to t_k (a sea's loads at the hull), the
+sensor measures η_k from the true state, the navigation turns the
 measured vector into what the controller reads (nothing, by default: :mod:`vfoadr.core.nav_none`),
 the path is evaluated at the position the controller reads, the controller steps, the errors are
 taken again at the true pose (:func:`truth_errors`) and both the true and the controller's view
@@ -32,6 +33,7 @@ from vfoadr.core.measured import ACCEL as M_ACCEL
 from vfoadr.core.measured import DELIVERED as M_DELIVERED
 from vfoadr.core.measured import N_MEASURED, world_velocity
 from vfoadr.core.measured import REACH as M_REACH
+from vfoadr.core.measured import SEA as M_SEA
 from vfoadr.core.metrics import ACC as METRICS_ACC
 from vfoadr.core.metrics import add as metrics_add
 from vfoadr.core.metrics import add_speed as metrics_add_speed
@@ -51,6 +53,7 @@ from vfoadr.core.rigid_body import LOGGED as PLANT_LOGGED
 from vfoadr.core.rigid_body import NA as PLANT_NA
 from vfoadr.core.rigid_body import NX as PLANT_NX
 from vfoadr.core.rigid_body import command as plant_command
+from vfoadr.core.rigid_body import environment as plant_environment
 from vfoadr.core.rigid_body import init as plant_init
 from vfoadr.core.rigid_body import reach as plant_reach
 from vfoadr.core.rigid_body import rhs as plant_rhs
@@ -252,6 +255,11 @@ def run_one(Pp, Pc, Ps, Pn, Pm, Pr, grid, decimation, log, m):  # type: ignore[n
         else:
             eta[M_ACCEL + 1] = eta[M_ACCEL + 2] = eta[M_ACCEL + 3] = 0.0
         vw_prev[0], vw_prev[1], vw_prev[2] = vw0, vw1, vw2
+        # the environment's state at t_k (a sea's sums at the hull) and what a pressure sensor
+        # adds to the depth under it
+        sea_on, sea_head = plant_environment(Pp, grid, t, x)
+        eta[M_SEA] = sea_on
+        eta[M_SEA + 1] = sea_head
         sensor_measure(Ps, k, t, x, ss, eta)
         if k == 0:
             nav_init(Pn, eta, ns)

@@ -43,6 +43,11 @@ controller:
     (``ON`` = 0: no truth reaches a controller); a navigation filter writes its estimate
     R̂ (f − b̂_a) + g from the latest IMU sample. Read only by a controller option (the
     velocity-aided observer of VFO-ADR, SPEC §21).
+``[SEA, SEA + 2)``
+    the sea at the body origin (written by the loop before the sensor measures, from the
+    plant contract's ``environment``): ``ON`` (1 when a sea is on), then the incident wave's
+    pressure head (m), which a sensor suite's depth channel adds to the depth (a pressure
+    sensor under a wave; SPEC §22.3). Read by no controller.
 
 The first 16 entries are what a controller reads (its faces pass a 16-vector); the raw blocks
 are for a navigation filter, which fuses channels that sample at different rates. A sensor that
@@ -81,6 +86,7 @@ __all__ = [
     "RAW_CHANNELS",
     "RAW_SIZE",
     "REACH",
+    "SEA",
     "Y",
     "raw_block",
     "world_velocity",
@@ -101,8 +107,11 @@ DELIVERED = RAW + N_RAW * RAW_SIZE
 REACH = DELIVERED + 7
 #: Start of the acceleration block: ON, then a (3) in {n}.
 ACCEL = REACH + 13
+#: Start of the sea block: ON (a sea is on), then the incident wave's pressure head at the body
+#: origin (m; what a pressure depth sensor adds to the depth), set by the loop from the plant.
+SEA = ACCEL + 4
 #: Length of the measured vector.
-N_MEASURED = ACCEL + 4
+N_MEASURED = SEA + 2
 
 
 def raw_block(channel: str) -> int:

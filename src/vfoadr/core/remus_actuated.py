@@ -39,10 +39,11 @@ from . import rigid_body
 from ._jit import kernel
 from .kinematics import rotation
 from .layout import Layout
-from .rigid_body import _current
+from .rigid_body import _fluid, environment
 
 __all__ = [
     "DELIVERED",
+    "DEPENDS",
     "LOGGED",
     "NA",
     "NU",
@@ -53,6 +54,7 @@ __all__ = [
     "actuator_forces",
     "allocate",
     "command",
+    "environment",
     "init",
     "pack",
     "reach",
@@ -60,6 +62,9 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+
+#: Modules whose compiled code this one calls (their sources join the loop's cache key).
+DEPENDS = ("vfoadr.core.rigid_body", "vfoadr.core.sea")
 
 NX = 15
 NU = 6
@@ -147,13 +152,13 @@ def _relative(P, grid, t, X, xo):  # type: ignore[no-untyped-def]
     # ν_r = ν − Rᵀ V_c (linear part) and U = ‖ν₁‖, as the rigid body forms them
     u, v, w = X[xo + 6], X[xo + 7], X[xo + 8]
     U = math.sqrt(u * u + v * v + w * w)
-    if P[R.CUR_TYPE] == rigid_body.CUR_NONE:
+    if P[R.CUR_TYPE] == rigid_body.CUR_NONE and P[R.SEA_REL] == 0.0:
         return u, v, w, U
     cphi, sphi = math.cos(X[xo + 3]), math.sin(X[xo + 3])
     cth, sth = math.cos(X[xo + 4]), math.sin(X[xo + 4])
     cpsi, spsi = math.cos(X[xo + 5]), math.sin(X[xo + 5])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(cphi, sphi, cth, sth, cpsi, spsi)
-    vc0, vc1, vc2, _, _, _ = _current(P, grid, t)
+    vc0, vc1, vc2, _, _, _ = _fluid(P, grid, t)
     ur = u - (r00 * vc0 + r10 * vc1 + r20 * vc2)
     vr = v - (r01 * vc0 + r11 * vc1 + r21 * vc2)
     wr = w - (r02 * vc0 + r12 * vc1 + r22 * vc2)
@@ -299,6 +304,7 @@ def reach(P, m, box):  # type: ignore[no-untyped-def]
 @kernel
 def init(P, grid, x):  # type: ignore[no-untyped-def]
     """Fins at zero; the propeller at the rpm that holds the initial surge speed (trim)."""
+    rigid_body.init(P, grid, x)
     ur, _, _, U = _relative(P, grid, 0.0, x, 0)
     drag = -rigid_body.hydrodynamics(P, ur, 0.0, 0.0, 0.0, 0.0, 0.0)[0]
     n = _rpm_for(P, U, drag / (1.0 - P[R.T_DED])) if drag > 0.0 else 0.0

@@ -39,7 +39,13 @@ Plant contract (what :mod:`vfoadr.core.loop` needs of a plant module):
     into the measured vector's ``REACH`` block (:mod:`vfoadr.core.measured`), which VFO-ADR's
     ``command_limit`` reads (SPEC §14.8). Here: unbounded.
 ``init(P, grid, x)``
-    Sets the plant's own initial states ``x[12:NX]`` (η and ν are set by the loop).
+    Sets the plant's own initial states ``x[12:NX]`` (η and ν are set by the loop) and the
+    environment's (a sea's phasors at the start).
+``environment(P, grid, t, x)``
+    Once per step, at t_k, before the sensor measures: brings the environment's per-step state
+    to (t_k, x) (a sea: its sums at the hull, :mod:`vfoadr.core.sea`) and returns (on, head):
+    whether a sea is on and the incident wave's pressure head at the body origin (m), which the
+    loop puts in the measured vector's ``SEA`` block for a depth sensor. Here: that.
 ``command(P, grid, t, x, u, ua, lg)``
     Once per step, at t_k, before the RK4 step: turns the controller's command ``u`` (its
     ``OUT`` head, six generalised forces first) and the state into the set-points ``ua`` held
@@ -66,12 +72,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from . import sea
 from ._jit import inline_kernel, kernel
 from .kinematics import rotation
 from .layout import Layout
 
 __all__ = [
     "DELIVERED",
+    "DEPENDS",
     "LOGGED",
     "NA",
     "NU",
@@ -80,6 +88,7 @@ __all__ = [
     "ROW",
     "SIGNALS",
     "command",
+    "environment",
     "hydrodynamics",
     "init",
     "pack",
@@ -89,6 +98,9 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+
+#: Modules whose compiled code this one calls (their sources join the loop's cache key).
+DEPENDS = ("vfoadr.core.sea",)
 
 NX = 12
 NU = 6
@@ -139,6 +151,17 @@ ROW = Layout(
         ("CUR_DT", 1),
         ("WRENCH_ON", 1),
         ("WRENCH", 6),
+        # rows of the current's samples in the grid (the sea's block follows them)
+        ("CUR_N", 1),
+        # a sea (vfoadr.core.sea): on, its block's offset in the flat grid, the step (s), the
+        # particle velocity in ν_r (1: relative velocity; 0: loads only), the Froude-Krylov
+        # loads, the long-wave diffraction M_A u̇ (with loads only)
+        ("SEA_ON", 1),
+        ("SEA_OFF", 1),
+        ("SEA_H", 1),
+        ("SEA_REL", 1),
+        ("SEA_FK", 1),
+        ("SEA_DIFF", 1),
     ],
 )
 R = ROW.at
@@ -295,7 +318,7 @@ def _current(P, grid, t):  # type: ignore[no-untyped-def]
     if typ == CUR_CONSTANT:
         return P[R.CUR_V], P[R.CUR_V + 1], P[R.CUR_V + 2], 0.0, 0.0, 0.0
     dt = P[R.CUR_DT]
-    n = grid.shape[0]
+    n = int(P[R.CUR_N])
     x = max(t, 0.0) / dt
     if typ == CUR_STAGES:
         # samples of the user's (V_c, V̇_c) at every stage time t_k, t_k + h/2
@@ -318,9 +341,40 @@ def _current(P, grid, t):  # type: ignore[no-untyped-def]
 
 
 @kernel
+def _fluid(P, grid, t):  # type: ignore[no-untyped-def]
+    # the water's velocity and acceleration in {G} the hydrodynamics see: the current's, and
+    # a sea's particle velocity at the hull where it enters the relative velocity
+    vc0 = vc1 = vc2 = ac0 = ac1 = ac2 = 0.0
+    if P[R.CUR_TYPE] != CUR_NONE:
+        vc0, vc1, vc2, ac0, ac1, ac2 = _current(P, grid, t)
+    if P[R.SEA_REL] != 0.0:
+        G = grid.reshape(-1)
+        o = int(P[R.SEA_OFF])
+        vc0 += sea.at(G, o, t, 0)
+        vc1 += sea.at(G, o, t, 1)
+        vc2 += sea.at(G, o, t, 2)
+        ac0 += sea.at(G, o, t, 3)
+        ac1 += sea.at(G, o, t, 4)
+        ac2 += sea.at(G, o, t, 5)
+    return vc0, vc1, vc2, ac0, ac1, ac2
+
+
+@kernel
 def init(P, grid, x):  # type: ignore[no-untyped-def]
-    """No states of its own: nothing to set."""
-    return
+    """No states of its own; a sea's phasors and sums at the start."""
+    if P[R.SEA_ON] != 0.0:
+        sea.init(grid.reshape(-1), int(P[R.SEA_OFF]), 0.0, x, P[R.SEA_H])
+
+
+@kernel
+def environment(P, grid, t, x):  # type: ignore[no-untyped-def]
+    """A sea's sums at (t_k, x); returns (on, the incident wave's pressure head in m)."""
+    if P[R.SEA_ON] == 0.0:
+        return 0.0, 0.0
+    G = grid.reshape(-1)
+    o = int(P[R.SEA_OFF])
+    sea.update(G, o, t, x)
+    return 1.0, sea.at(G, o, t, 12)
 
 
 @kernel
@@ -381,8 +435,9 @@ def rhs(P, grid, t, X, xo, u, D, do, w):  # type: ignore[no-untyped-def]
     f4 -= c4
     f5 -= c5
     vr0, vr1, vr2 = nu0, nu1, nu2
-    if P[R.CUR_TYPE] != CUR_NONE:
-        vc0, vc1, vc2, ac0, ac1, ac2 = _current(P, grid, t)
+    water = P[R.CUR_TYPE] != CUR_NONE or P[R.SEA_REL] != 0.0
+    if water:
+        vc0, vc1, vc2, ac0, ac1, ac2 = _fluid(P, grid, t)
         # ν_c = Rᵀ V_c (linear part), ν̇_c = −ω × ν_c + Rᵀ V̇_c
         b0 = r00 * vc0 + r10 * vc1 + r20 * vc2
         b1 = r01 * vc0 + r11 * vc1 + r21 * vc2
@@ -408,8 +463,9 @@ def rhs(P, grid, t, X, xo, u, D, do, w):  # type: ignore[no-untyped-def]
     f3 += c3
     f4 += c4
     f5 += c5
-    if P[R.CUR_TYPE] != CUR_NONE:
-        # M_A ν̇_c: the added mass sees the accelerating current
+    if water:
+        # M_A ν̇_c: the added mass sees the accelerating current (and a sea's particles: the
+        # long-wave diffraction load)
         c0, c1, c2, c3, c4, c5 = _matvec(
             P,
             R.M_A,
@@ -426,6 +482,37 @@ def rhs(P, grid, t, X, xo, u, D, do, w):  # type: ignore[no-untyped-def]
         f3 += c3
         f4 += c4
         f5 += c5
+    if P[R.SEA_ON] != 0.0:
+        # a sea's first-order loads at the hull's centre (the body origin), from {n} to {B}
+        G = grid.reshape(-1)
+        o = int(P[R.SEA_OFF])
+        if P[R.SEA_FK] != 0.0:
+            w0, w1, w2 = sea.at(G, o, t, 6), sea.at(G, o, t, 7), sea.at(G, o, t, 8)
+            f0 += r00 * w0 + r10 * w1 + r20 * w2
+            f1 += r01 * w0 + r11 * w1 + r21 * w2
+            f2 += r02 * w0 + r12 * w1 + r22 * w2
+            w0, w1, w2 = sea.at(G, o, t, 9), sea.at(G, o, t, 10), sea.at(G, o, t, 11)
+            f3 += r00 * w0 + r10 * w1 + r20 * w2
+            f4 += r01 * w0 + r11 * w1 + r21 * w2
+            f5 += r02 * w0 + r12 * w1 + r22 * w2
+        if P[R.SEA_DIFF] != 0.0:
+            w0, w1, w2 = sea.at(G, o, t, 3), sea.at(G, o, t, 4), sea.at(G, o, t, 5)
+            c0, c1, c2, c3, c4, c5 = _matvec(
+                P,
+                R.M_A,
+                r00 * w0 + r10 * w1 + r20 * w2,
+                r01 * w0 + r11 * w1 + r21 * w2,
+                r02 * w0 + r12 * w1 + r22 * w2,
+                0.0,
+                0.0,
+                0.0,
+            )
+            f0 += c0
+            f1 += c1
+            f2 += c2
+            f3 += c3
+            f4 += c4
+            f5 += c5
     if P[R.WRENCH_ON] != 0.0:
         f0 += P[R.WRENCH]
         f1 += P[R.WRENCH + 1]
@@ -526,9 +613,48 @@ def pack(
             from ..errors import ParameterError
 
             raise ParameterError("env.current", "the current function returned a non-finite value")
+    P[R.CUR_N] = grid.shape[0]
+    waves: Any = None if env is None else getattr(env, "waves", None)
+    if waves is not None:
+        grid = _with_sea(P, grid, vehicle, waves, h)
     if env is not None and getattr(env.wrench, "packed_as", None) == "constant":
         P[R.WRENCH_ON] = 1.0
         ROW.put(P, "WRENCH", env.wrench.wrench)
     elif env is not None and env.wrench is not None:
         P[R.WRENCH_ON] = 1.0  # the value is sampled per step by the caller
     return P, np.ascontiguousarray(grid)
+
+
+def _with_sea(P: Array, grid: Array, vehicle: Any, waves: Any, h: float) -> Array:
+    # the sea's block after the current's rows; the loads' switches into the row
+    from ..errors import ParameterError
+
+    hull = getattr(vehicle, "spheroid", None)
+    if hull is None:
+        raise ParameterError(
+            "disturbances.waves",
+            f"vehicle {vehicle.name!r} has no submerged hull (a spheroid) for wave loads",
+        )
+    c = waves.components
+    blk = sea.block(
+        c.omega,
+        c.k,
+        c.amplitude,
+        c.heading,
+        c.phase,
+        (hull.a, hull.b),
+        hull.rho,
+        waves.g,
+        waves.resync,
+    )
+    rows = -(-blk.size // 6)
+    flat = np.zeros((grid.shape[0] + rows) * 6)
+    flat[: grid.size] = grid.ravel()
+    flat[grid.size : grid.size + blk.size] = blk
+    P[R.SEA_ON] = 1.0
+    P[R.SEA_OFF] = grid.size
+    P[R.SEA_H] = h
+    P[R.SEA_REL] = 1.0 if waves.model == "relative" else 0.0
+    P[R.SEA_FK] = 1.0 if waves.froude_krylov else 0.0
+    P[R.SEA_DIFF] = 1.0 if (waves.model == "loads" and waves.diffraction) else 0.0
+    return flat.reshape(-1, 6)

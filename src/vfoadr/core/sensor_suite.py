@@ -60,7 +60,7 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 from ._jit import kernel
 from .layout import Layout
-from .measured import ACCEL, AGE, FRESH, N_MEASURED, ON, RAW_CHANNELS, Y, raw_block
+from .measured import ACCEL, AGE, FRESH, N_MEASURED, ON, RAW_CHANNELS, SEA, Y, raw_block
 from .sensor_suite_params import CHANNELS, MAX_DELAY, SensorSuite
 from .streams import normal_at, splitmix64
 
@@ -82,6 +82,11 @@ CH_AXES = (3, 3, 1, 3, 3)
 #: Length of the ring buffer of true states (x[0:12] per step): the IMU's acceleration at its
 #: longest delay needs the state of step k − MAX_DELAY − 1.
 N_BUF = MAX_DELAY + 2
+#: Entries per step in the ring buffer: x[0:12], then the depth a pressure sensor sees (z plus
+#: the incident wave's pressure head where a sea is on: the measured vector's SEA block).
+BUF_W = 13
+#: Where each channel reads its true value in one step of the ring buffer.
+BUF_OFFSET = (0, 3, 12, 6, 9)
 #: Raw block of each channel in the measured vector (the channels keep the blocks' order).
 RAW_AT = tuple(raw_block(c) for c in CHANNELS)
 RAW_IMU = raw_block("imu")
@@ -102,7 +107,7 @@ ROW = Layout(
     "SensorSuite",
     [("SEED", 1), ("WRAP_YAW", 1), ("H", 1), ("CH", N_CH * C_SIZE), ("IMU", I_SIZE)],
 )
-STATE = Layout("SensorSuiteState", [("CH", N_CH * S_SIZE), ("IMU", J_SIZE), ("BUF", 12 * N_BUF)])
+STATE = Layout("SensorSuiteState", [("CH", N_CH * S_SIZE), ("IMU", J_SIZE), ("BUF", BUF_W * N_BUF)])
 R = ROW.at
 S = STATE.at
 
@@ -191,7 +196,8 @@ def init(P, x, ss):  # type: ignore[no-untyped-def]
     """Fill the ring buffer with the initial state; hold the exact initial state, no drift."""
     for j in range(N_BUF):
         for i in range(12):
-            ss[S.BUF + 12 * j + i] = x[i]
+            ss[S.BUF + BUF_W * j + i] = x[i]
+        ss[S.BUF + BUF_W * j + 12] = x[2]
     for c in range(N_CH):
         sb = S.CH + c * S_SIZE
         off = CH_OFFSET[c]
@@ -234,8 +240,8 @@ def measure_imu(P, k, ss, eta, seed, h, sqh, full):  # type: ignore[no-untyped-d
     new = due(k, P[pb + I_EVERY], P[pb + I_DROP], seed, IMU_STREAM + 12)
     if new:
         d = int(P[pb + I_DELAY])
-        cur = S.BUF + 12 * ((k - d + N_BUF) % N_BUF)
-        prev = S.BUF + 12 * ((k - d - 1 + N_BUF) % N_BUF)
+        cur = S.BUF + BUF_W * ((k - d + N_BUF) % N_BUF)
+        prev = S.BUF + BUF_W * ((k - d - 1 + N_BUF) % N_BUF)
         imu_truth(ss, cur, prev, h, P[pb + I_G], sb + J_HELD, P, pb)
         for a in range(6):
             ss[sb + J_HELD + a] += P[pb + I_BIAS + a] + ss[sb + J_DRIFT + a]
@@ -262,7 +268,11 @@ def measure(P, k, t, x, ss, eta):  # type: ignore[no-untyped-def]
         eta[i] = x[i]  # exact where no channel is on (ν arrives exact from the loop)
     slot = k % N_BUF
     for i in range(12):
-        ss[S.BUF + 12 * slot + i] = x[i]
+        ss[S.BUF + BUF_W * slot + i] = x[i]
+    depth = x[2]
+    if eta.shape[0] >= N_MEASURED and eta[SEA] != 0.0:
+        depth += eta[SEA + 1]
+    ss[S.BUF + BUF_W * slot + 12] = depth
     h = P[R.H]
     sqh = math.sqrt(h)
     seed = int(P[R.SEED])
@@ -289,9 +299,9 @@ def measure(P, k, t, x, ss, eta):  # type: ignore[no-untyped-def]
         new = due(k, P[pb + C_EVERY], P[pb + C_DROP], seed, 16 * c + 8)
         if new:
             d = int(P[pb + C_DELAY])
-            src = S.BUF + 12 * ((k - d + N_BUF) % N_BUF)
+            src = S.BUF + BUF_W * ((k - d + N_BUF) % N_BUF)
             for a in range(nax):
-                y = ss[src + off + a] + P[pb + C_BIAS + a] + ss[sb + S_DRIFT + a]
+                y = ss[src + BUF_OFFSET[c] + a] + P[pb + C_BIAS + a] + ss[sb + S_DRIFT + a]
                 sd = P[pb + C_STD + a]
                 if sd > 0.0:
                     y += sd * normal_at(seed, k, 16 * c + a)

@@ -110,6 +110,7 @@ def _core_digest() -> str:
         nav_none,
         outputs,
         rigid_body,
+        sea,
         sensor,
         status,
         vfo_adr,
@@ -117,7 +118,7 @@ def _core_digest() -> str:
     )
 
     digest = hashlib.sha256()
-    mods = [_jit, declare, layout, measured, metrics, nav_none, outputs, rigid_body, sensor]
+    mods = [_jit, declare, layout, measured, metrics, nav_none, outputs, rigid_body, sea, sensor]
     for mod in (*mods, status, vfo_adr, vfo_adr_params):
         digest.update(inspect.getsource(mod).encode() + loaded_fingerprint(mod).encode())
     _DIGEST.append(digest.hexdigest())

@@ -31,6 +31,7 @@ _CONTRACTS = {
         "SIGNALS",
         "ROW",
         "init",
+        "environment",
         "reach",
         "command",
         "rhs",

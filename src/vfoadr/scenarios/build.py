@@ -32,6 +32,7 @@ from ..sensors import suite
 from ..simulation.metrics import PathWatch, Windows
 from ..vehicles import get_vehicle
 from ..vehicles.limits import check_speed
+from ..waves import SeaState, WaveLoads
 from .built import BuiltScenario
 from .numbers import six
 from .presets import controller_preset
@@ -45,6 +46,7 @@ from .schema import (
     ScenarioSpec,
     SensorsSpec,
     WatchSpec,
+    WavesSpec,
 )
 from .tables import params_from_model
 
@@ -186,6 +188,11 @@ def build_scenario(scenario: ScenarioSpec) -> BuiltScenario:
         env = _environment(scenario.disturbances, scenario.simulation.t_final)
     except ParameterError as exc:
         raise ScenarioError(f"disturbances.{exc.name}: {exc.problem}") from None
+    if scenario.disturbances.waves is not None and getattr(v, "spheroid", None) is None:
+        raise ScenarioError(
+            f"disturbances.waves: vehicle {scenario.vehicle.name!r} has no submerged hull for "
+            "wave loads (a vehicle with a spheroid: remus100, remus100-actuated)"
+        )
     return BuiltScenario(
         scenario=scenario,
         vehicle=v,
@@ -451,9 +458,27 @@ def _environment(d: DisturbanceSpec, duration: float) -> Any:
                 seed=cs.seed,
             )
     wrench = None if d.wrench is None else ConstantWrench(np.array(d.wrench, dtype=float))
-    if current is None and wrench is None:
+    waves = None if d.waves is None else _waves(d.waves)
+    if current is None and wrench is None and waves is None:
         return None
-    return Environment(current=current, wrench=wrench)
+    return Environment(current=current, wrench=wrench, waves=waves)
+
+
+def _waves(w: WavesSpec) -> WaveLoads:
+    try:
+        sea = SeaState(
+            kind=w.spectrum,
+            params=w.spectrum_params(),
+            heading=w.heading,
+            spreading=w.spreading,
+            components=w.components,
+            directions=w.directions,
+            omega_max=w.omega_max,
+            seed=w.seed,
+        )
+    except ParameterError as exc:
+        raise ParameterError(f"waves.{exc.name}", exc.problem) from None
+    return WaveLoads(sea, model=w.model, froude_krylov=w.froude_krylov, diffraction=w.diffraction)
 
 
 def _measurement(n: NoiseSpec | None) -> Any:

@@ -12,7 +12,7 @@ is :class:`vfoadr.scenarios.built.BuiltScenario`.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, TypeAlias
 
 from pydantic import Field, WithJsonSchema, create_model, model_serializer, model_validator
 
@@ -29,6 +29,7 @@ from .numbers import (
     RateNum,
     SampleNum,
     StepNum,
+    bounded,
     six,
 )
 from .presets import preset_names
@@ -56,6 +57,7 @@ __all__ = [
     "SimulationSpec",
     "VehicleSpec",
     "WatchSpec",
+    "WavesSpec",
     "WaypointSpec",
 ]
 
@@ -245,6 +247,123 @@ class NoiseSpec(_Model):
         return self
 
 
+#: The spectrum parameters each ``[disturbances.waves]`` spectrum takes, by their keys here.
+WAVE_SPECTRUM_KEYS: dict[str, tuple[str, ...]] = {
+    "jonswap": ("hs", "tp", "gamma"),
+    "torsethaugen": ("hs", "tp"),
+    "ittc-t0": ("hs", "tp"),
+    "ittc-t1": ("hs", "t1"),
+    "ittc-tz": ("hs", "tz"),
+    "pierson-moskowitz": ("v20",),
+    "jonswap-fetch": ("v10", "fetch"),
+    "bretschneider": ("a", "b"),
+}
+
+if TYPE_CHECKING:
+    HsNum: TypeAlias = float
+    PeriodNum: TypeAlias = float
+    GammaNum: TypeAlias = float
+    WindNum: TypeAlias = float
+    FetchNum: TypeAlias = float
+    CoefNum: TypeAlias = float
+    OmegaMaxNum: TypeAlias = float
+else:
+    HsNum = bounded(gt=0, le=30.0)
+    PeriodNum = bounded(ge=0.5, le=40.0)
+    GammaNum = bounded(ge=1.0, le=20.0)
+    WindNum = bounded(gt=0, le=100.0)
+    FetchNum = bounded(gt=0, le=1e7)
+    CoefNum = bounded(gt=0, le=1e6)
+    OmegaMaxNum = bounded(ge=0.1, le=100.0)
+
+
+class WavesSpec(_Model):
+    """``[disturbances.waves]``: a sea acting on the hull (SPEC §22)."""
+
+    spectrum: Literal[
+        "jonswap",
+        "torsethaugen",
+        "ittc-t0",
+        "ittc-t1",
+        "ittc-tz",
+        "pierson-moskowitz",
+        "jonswap-fetch",
+        "bretschneider",
+    ] = Field("jonswap", description="wave spectrum (MSS's waveSpectrum.m)")
+    hs: HsNum | None = Field(None, description="significant wave height H_s (m)")
+    tp: PeriodNum | None = Field(None, description="peak (modal) period T_p = 2π/ω₀ (s)")
+    w0: OmegaMaxNum | None = Field(None, description="peak frequency ω₀ (rad/s), instead of tp")
+    gamma: GammaNum = Field(3.3, description="jonswap: peak enhancement γ")
+    t1: PeriodNum | None = Field(None, description="ittc-t1: mean period T₁ (s)")
+    tz: PeriodNum | None = Field(None, description="ittc-tz: zero-crossing period T_z (s)")
+    v20: WindNum | None = Field(None, description="pierson-moskowitz: wind at 20 m (m/s)")
+    v10: WindNum | None = Field(None, description="jonswap-fetch: wind at 10 m (m/s)")
+    fetch: FetchNum | None = Field(None, description="jonswap-fetch: fetch (m)")
+    a: CoefNum | None = Field(None, description="bretschneider: A (m² s⁻⁴)")
+    b: CoefNum | None = Field(None, description="bretschneider: B (s⁻⁴)")
+    heading: Num = Field(0.0, description="direction the waves travel toward, from north (rad)")
+    spreading: bool = Field(False, description="spread the energy over ±π/2 (cos²)")
+    components: int = Field(100, ge=2, le=5000, description="frequencies N")
+    directions: int = Field(16, ge=2, le=360, description="directions M with spreading")
+    omega_max: OmegaMaxNum = Field(4.0, description="highest frequency (rad/s)")
+    seed: int = Field(0, ge=0, lt=2**63, description="seed of the frequencies, directions, phases")
+    model: Literal["relative", "loads"] = Field(
+        "relative",
+        description="relative: the particle velocity in the relative velocity (drag, fins, "
+        "propeller; added mass sees its acceleration) plus the Froude-Krylov loads; loads: the "
+        "first-order loads only (MSS's force RAOs)",
+    )
+    froude_krylov: bool = Field(True, description="the hull's Froude-Krylov force and moment")
+    diffraction: bool = Field(
+        True, description="loads model: the long-wave diffraction M_A u̇ (relative: always)"
+    )
+
+    @model_validator(mode="after")
+    def _params(self) -> WavesSpec:
+        need = WAVE_SPECTRUM_KEYS[self.spectrum]
+        given = {
+            k
+            for k in ("hs", "tp", "w0", "t1", "tz", "v20", "v10", "fetch", "a", "b")
+            if getattr(self, k) is not None
+        }
+        if self.tp is not None and self.w0 is not None:
+            raise ValueError("give either tp or w0, not both")
+        if "tp" in need and self.w0 is not None:
+            given = (given - {"w0"}) | {"tp"}
+        missing = [k for k in need if k != "gamma" and k not in given]
+        extra = sorted(given - set(need))
+        if missing:
+            alt = " (or w0)" if "tp" in missing else ""
+            raise ValueError(f"spectrum {self.spectrum!r} needs {', '.join(missing)}{alt}")
+        if extra:
+            raise ValueError(
+                f"spectrum {self.spectrum!r} takes {', '.join(k for k in need)}, not "
+                f"{', '.join(extra)}"
+            )
+        return self
+
+    def spectrum_params(self) -> tuple[float, ...]:
+        """The parameters of :func:`vfoadr.waves.spectrum` in its order (ω₀ from T_p)."""
+        w0 = self.w0 if self.w0 is not None else (2.0 * math.pi / self.tp if self.tp else 0.0)
+        values = {
+            "hs": self.hs,
+            "tp": w0,
+            "gamma": self.gamma,
+            "t1": self.t1,
+            "tz": self.tz,
+            "v20": self.v20,
+            "v10": self.v10,
+            "fetch": self.fetch,
+            "a": self.a,
+            "b": self.b,
+        }
+        keys = WAVE_SPECTRUM_KEYS[self.spectrum]
+        if self.spectrum == "ittc-t0":
+            # MSS's ITTC T0 form takes the modal period itself
+            return (float(self.hs or 0.0), 2.0 * math.pi / w0)
+        return tuple(float(values[k] or 0.0) for k in keys)
+
+
 class DisturbanceSpec(_Model):
     """``[disturbances]``."""
 
@@ -257,6 +376,7 @@ class DisturbanceSpec(_Model):
     noise: NoiseSpec | None = Field(
         None, description="measurement noise on η (omitted: exact measurement)"
     )
+    waves: WavesSpec | None = Field(None, description="a sea acting on the hull (omitted: calm)")
 
 
 if TYPE_CHECKING:

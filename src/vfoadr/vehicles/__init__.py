@@ -20,6 +20,7 @@ from .ellipsoid import (
 from .rigid_body import (
     CrossFlowDrag,
     HullLiftDrag,
+    SpheroidHull,
     VehicleParams,
     kinetic_energy,
     rigid_body_mass_matrix,
@@ -30,6 +31,7 @@ __all__ = [
     "CrossFlowDrag",
     "HullLiftDrag",
     "RemusActuators",
+    "SpheroidHull",
     "VehicleParams",
     "b_hat_of",
     "builtin_vehicles",

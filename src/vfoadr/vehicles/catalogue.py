@@ -11,7 +11,7 @@ import numpy as np
 from ..errors import ParameterError
 from .actuated import ActuatedVehicleParams, RemusActuators
 from .ellipsoid import damping_from_time_constants, ellipsoid_vehicle
-from .rigid_body import CrossFlowDrag, HullLiftDrag, VehicleParams
+from .rigid_body import CrossFlowDrag, HullLiftDrag, SpheroidHull, VehicleParams
 
 __all__ = [
     "builtin_vehicles",
@@ -153,6 +153,8 @@ def remus100(yaw_time_constant: float = 1.0) -> VehicleParams:
         crossflow=CrossFlowDrag(
             length=L, diameter=D, cd=HOERNER_CIRCLE, rho=rho, n_strips=20, scheme="fossen"
         ),
+        # the prolate spheroid Fossen's model is built from, for a sea's loads (SPEC §22.2)
+        spheroid=SpheroidHull(a, b, rho),
         description="REMUS 100, the hull of Fossen's remus100.py (PVS c717e07), ideal actuation.",
     )
 

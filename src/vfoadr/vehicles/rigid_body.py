@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 __all__ = [
     "CrossFlowDrag",
     "HullLiftDrag",
+    "SpheroidHull",
     "VehicleParams",
     "kinetic_energy",
     "rigid_body_mass_matrix",
@@ -210,6 +211,37 @@ class HullLiftDrag:
 
 
 @dataclass(frozen=True)
+class SpheroidHull:
+    """The submerged prolate spheroid a sea's first-order loads act on (SPEC §22.2).
+
+    Centred at the body origin with its axis along x_B.
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes a > b > 0 (m): half the length and the radius.
+    rho : float
+        Water density (kg/m³).
+    """
+
+    a: float
+    b: float
+    rho: float = 1026.0
+
+    def __post_init__(self) -> None:
+        a, b, rho = float(self.a), float(self.b), float(self.rho)
+        if not (math.isfinite(a) and math.isfinite(b) and 0.0 < b < a <= 1e4):
+            raise ParameterError(
+                "spheroid", f"semi-axes must be 0 < b < a <= 1e4 m, got {a!r}, {b!r}"
+            )
+        if not (math.isfinite(rho) and 0.0 < rho <= 1e5):
+            raise ParameterError("spheroid.rho", f"must be in (0, 1e5] kg/m³, got {rho!r}")
+        object.__setattr__(self, "a", a)
+        object.__setattr__(self, "b", b)
+        object.__setattr__(self, "rho", rho)
+
+
+@dataclass(frozen=True)
 class VehicleParams:
     """Frozen parameters of a 6-DoF vehicle, all expressed at the body origin in {B}.
 
@@ -238,6 +270,8 @@ class VehicleParams:
         U_r = ‖ν_r,1‖ (Fossen's ``remus100.py`` fades surge and sway with c = 3); zeros: no fading.
     lift_drag : HullLiftDrag or None
         Optional lift and drag of the hull at angle of attack.
+    spheroid : SpheroidHull or None
+        The submerged spheroid a sea's loads act on (None: waves cannot act on this vehicle).
     description : str
         Free text (source of the numbers, caveats).
 
@@ -261,6 +295,7 @@ class VehicleParams:
     description: str = ""
     D_l_fade: Array = field(default_factory=lambda: np.zeros(6))
     lift_drag: HullLiftDrag | None = None
+    spheroid: SpheroidHull | None = None
     M: Array = field(init=False, repr=False, compare=False)
     M_inv: Array = field(init=False, repr=False, compare=False)
 
@@ -355,6 +390,7 @@ class VehicleParams:
                 "description",
                 "D_l_fade",
                 "lift_drag",
+                "spheroid",
             )
         }
         unknown = set(changes) - set(fields)
