@@ -31,7 +31,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..edges import PathName, builtin_names, read_named, referred_path
+from ..edges import PathName, builtin_names, parse_number, read_named, referred_path
 from ..errors import ScenarioError
 from ..scenarios.build import Scenario
 from ..scenarios.loader import builtin_scenarios, format_validation_error
@@ -91,9 +91,31 @@ class VarySpec(_Model):
                 raise ValueError(f"normal needs a finite mean and std >= 0, got std = {self.std}")
             if self.low is not None and self.high is not None and not self.low < self.high:
                 raise ValueError("clip bounds need low < high")
-        elif d == "list" and not self.values:
-            raise ValueError("list needs a non-empty values array")
+        elif d == "list":
+            if not self.values:
+                raise ValueError("list needs a non-empty values array")
+            object.__setattr__(self, "values", _list_values(self.values))
         return self
+
+
+def _list_values(values: list[Any]) -> list[Any]:
+    # arithmetic text ("pi/4") is the number it names, as anywhere in a scenario; a list is all
+    # numbers or all other values, so the study's table holds one type per column
+    out: list[Any] = []
+    for v in values:
+        if isinstance(v, str):
+            try:
+                v = parse_number(v)
+            except ValueError:
+                pass
+        out.append(v)
+    numbers = [isinstance(v, int | float) and not isinstance(v, bool) for v in out]
+    if any(numbers) and not all(numbers):
+        raise ValueError(
+            "values: give all numbers or all names, not both (got "
+            f"{', '.join(repr(v) for v in out[:4])}{', ...' if len(out) > 4 else ''})"
+        )
+    return out
 
 
 class StudyHeader(_Model):
