@@ -59,6 +59,7 @@ __all__ = [
     "elevation",
     "kinematics",
     "realise",
+    "sea_at_hull",
     "spectral_moment",
     "spectrum",
     "spheroid_rao",
@@ -599,3 +600,77 @@ class WaveLoads:
     def components(self) -> WaveComponents:
         """The sea's realised components (:func:`realise`)."""
         return realise(self.sea)
+
+
+def sea_at_hull(
+    loads: WaveLoads,
+    semi_axes: tuple[float, float],
+    rho: float,
+    t: ArrayLike,
+    eta: ArrayLike,
+) -> dict[str, Array]:
+    """The sea at a hull along a trajectory: elevation above it, head and first-order loads.
+
+    Computed afresh at each sample from the realisation (:func:`vfoadr.core.sea.exact_sums`,
+    the equations the loop advances step by step), for figures and checks of a run.
+
+    Parameters
+    ----------
+    loads : WaveLoads
+        The sea and its model.
+    semi_axes : (float, float)
+        The hull's spheroid, a > b (m).
+    rho : float
+        Water density (kg/m³).
+    t : array_like, shape (n,)
+        Times (s).
+    eta : array_like, shape (n, 6)
+        Poses (NED, rad).
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``elevation`` (n,): ζ above the hull's centre (m, up); ``head`` (n,): the incident
+        wave's pressure head at the centre (m); ``force`` and ``moment`` (n, 3): the
+        Froude-Krylov force and moment in {B} (N, N m); ``velocity`` (n, 3): the particle
+        velocity at the centre in {n} (m/s).
+    """
+    from .core import sea as sea_core
+
+    c = loads.components
+    blk = sea_core.block(
+        c.omega, c.k, c.amplitude, c.heading, c.phase, semi_axes, rho, loads.g, loads.resync
+    )
+    ts = np.atleast_1d(np.asarray(t, dtype=float))
+    poses = np.asarray(eta, dtype=float).reshape(-1, 6)
+    n = ts.size
+    out = {
+        "elevation": np.asarray(elevation(c, poses[:, 0], poses[:, 1], ts), dtype=float),
+        "head": np.empty(n),
+        "force": np.empty((n, 3)),
+        "moment": np.empty((n, 3)),
+        "velocity": np.empty((n, 3)),
+    }
+    for i in range(n):
+        s = sea_core.exact_sums(blk, float(ts[i]), poses[i])
+        phi, th, psi = poses[i, 3:6]
+        cf, sf, ct, st, cp, sp = (
+            math.cos(phi),
+            math.sin(phi),
+            math.cos(th),
+            math.sin(th),
+            math.cos(psi),
+            math.sin(psi),
+        )
+        rot = np.array(
+            [
+                [cp * ct, cp * st * sf - sp * cf, sp * sf + cp * cf * st],
+                [sp * ct, cp * cf + sf * st * sp, sp * st * cf - cp * sf],
+                [-st, ct * sf, ct * cf],
+            ]
+        )
+        out["velocity"][i] = s[0:3]
+        out["force"][i] = rot.T @ s[6:9]
+        out["moment"][i] = rot.T @ s[9:12]
+        out["head"][i] = s[12]
+    return out

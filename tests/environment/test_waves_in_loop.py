@@ -209,3 +209,43 @@ def test_a_study_list_of_arithmetic_text_is_numbers_and_a_mixed_list_is_refused(
         study_from_dict(
             {**base, "vary": [{"param": "sensors.suite", "dist": "list", "values": ["auv-nav", 2]}]}
         )
+
+
+def test_the_sea_at_the_hull_is_the_sums_in_body_axes(case) -> None:  # type: ignore[no-untyped-def]
+    from vfoadr.core import sea as sea_core
+
+    loads = case.env.waves
+    hull = case.vehicle.spheroid
+    eta = np.array([[3.0, 1.0, 2.5, 0.0, 0.0, math.pi / 2], [0.0, 0.0, 4.0, 0.0, 0.0, 0.0]])
+    s = waves.sea_at_hull(loads, (hull.a, hull.b), hull.rho, [5.0, 6.0], eta)
+    c = loads.components
+    blk = sea_core.block(
+        c.omega, c.k, c.amplitude, c.heading, c.phase, (hull.a, hull.b), hull.rho, waves.G, 256
+    )
+    w0 = sea_core.exact_sums(blk, 5.0, eta[0])
+    w1 = sea_core.exact_sums(blk, 6.0, eta[1])
+    # heading east: x_B = east, y_B = south, z_B = down
+    np.testing.assert_allclose(s["force"][0], [w0[7], -w0[6], w0[8]], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(s["moment"][0], [w0[10], -w0[9], w0[11]], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(s["force"][1], w1[6:9], rtol=1e-12)
+    assert s["head"][1] == w1[12]
+    np.testing.assert_allclose(s["elevation"], waves.elevation(c, eta[:, 0], eta[:, 1], [5.0, 6.0]))
+
+
+def test_a_run_in_a_sea_writes_the_sea_figure(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from vfoadr.cli import main
+
+    rc = main(
+        ["run", "remus-helix-waves", "-o", str(tmp_path / "o"), "-q"]
+        + [
+            f"--set={k}={v}"
+            for k, v in (
+                ("simulation.t_final", 20),
+                ("metrics.windows", "[[10,20]]"),
+                ("metrics.sup", "[10,20]"),
+            )
+        ]
+    )
+    assert rc == 0
+    png = (tmp_path / "o" / "sea.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000

@@ -340,6 +340,7 @@ def write_outputs(
             save_figures(run.result, tmp, reference=ref, workers=figure_workers)
             _actuator_figures(run, tmp)
             _navigation_figures(run, tmp)
+            _sea_figures(run, tmp)
     files = sorted(p for p in out.iterdir() if p.is_file())
     for f in files:
         if on_file is not None:
@@ -363,6 +364,16 @@ def _navigation_figures(run: ScenarioRun, folder: Path) -> None:
 
     if has_navigation_error(run.result):
         save_navigation_figures(run.result, folder)
+
+
+def _sea_figures(run: ScenarioRun, folder: Path) -> None:
+    # a run in a sea: the surface above the vehicle and the loads beside the path error
+    env = run.built.env
+    loads = None if env is None else env.waves
+    if loads is not None:
+        from ..plots_sea import save_sea_figures
+
+        save_sea_figures(run.result, folder, loads, run.built.vehicle.spheroid)
 
 
 def _curve_length(run: ScenarioRun) -> float:
