@@ -1,4 +1,4 @@
-"""Figures of a run in a sea (SPEC §22): the surface above the vehicle and the loads beside the errors.
+"""Figures of a run in a sea (SPEC §22): the surface above the vehicle, the loads, the errors.
 
 =========================  =======================================================================
 :func:`plot_sea`           the surface elevation above the hull with the hull's depth, the
@@ -39,6 +39,7 @@ __all__ = ["SEA_FIGURE_NAMES", "plot_sea", "save_sea_figures"]
 
 #: File names written by :func:`save_sea_figures`, in order.
 SEA_FIGURE_NAMES: tuple[str, ...] = ("sea.png",)
+_COLORS = ("tab:blue", "tab:orange", "tab:green")
 
 
 def plot_sea(result: SimulationResult, loads: WaveLoads, spheroid: Any) -> Figure:
@@ -68,11 +69,11 @@ def plot_sea(result: SimulationResult, loads: WaveLoads, spheroid: Any) -> Figur
     plot_line(axes[0], t, -eta[:, 2], color="tab:orange", linewidth=1.2, label=r"$-z$")
     axes[0].set_ylabel("up [m]")
     panel_title(axes[0], "Surface above the vehicle and its depth")
-    for i, (name, color) in enumerate(zip("XYZ", ("tab:blue", "tab:orange", "tab:green"))):
+    for i, (name, color) in enumerate(zip("XYZ", _COLORS, strict=True)):
         plot_line(axes[1], t, s["force"][:, i], color=color, linewidth=1.0, label=f"${name}$")
     axes[1].set_ylabel("[N]")
     panel_title(axes[1], "Froude-Krylov force in {B}")
-    for i, (name, color) in enumerate(zip("KMN", ("tab:blue", "tab:orange", "tab:green"))):
+    for i, (name, color) in enumerate(zip("KMN", _COLORS, strict=True)):
         plot_line(axes[2], t, s["moment"][:, i], color=color, linewidth=1.0, label=f"${name}$")
     axes[2].set_ylabel("[N m]")
     panel_title(axes[2], "Froude-Krylov moment in {B}")

@@ -169,7 +169,7 @@ def test_the_table_builds_the_sea_it_names() -> None:
 
 
 def test_a_vehicle_without_a_submerged_hull_refuses_a_sea() -> None:
-    with pytest.raises(ScenarioError, match="disturbances.waves: vehicle 'paper-airship' has no"):
+    with pytest.raises(ScenarioError, match=r"disturbances\.waves: vehicle 'paper-airship' has no"):
         load_scenario(
             "paper-helix",
             overrides={"disturbances.waves.hs": 1.0, "disturbances.waves.tp": 7.0},
