@@ -63,7 +63,7 @@ FIELDS = ("KC", "KS", "W", "CB", "SB", "K", "A", "PH", "L2", "RV", "KM", "PR", "
 N_SUMS = 13
 #: Header of the block: the sums at t_k, at t_{k−1}, the centre and time they were taken at,
 #: the previous time, the step count, the resync period, the number of series components, the
-#: number of components, the largest k and ω.
+#: number of components, the largest k and ω, the sums' slopes over the last step.
 H_NOW = 0
 H_PREV = H_NOW + N_SUMS
 H_POS = H_PREV + N_SUMS
@@ -75,7 +75,8 @@ H_NS = H_EVERY + 1
 H_N = H_NS + 1
 H_KMAX = H_N + 1
 H_WMAX = H_KMAX + 1
-HEADER = H_WMAX + 1
+H_SLOPE = H_WMAX + 1
+HEADER = H_SLOPE + N_SUMS
 #: Φ and Ψ are their series up to this μ.
 MU_SERIES = 2.0
 #: The largest |δ| (and k |Δz|) the advance's series take; beyond it the phasors are recomputed.
@@ -209,12 +210,16 @@ def _field(G, o, f):  # type: ignore[no-untyped-def]
 
 
 @fast_kernel
-def _advance(G, o, dx, dy, dz, dt):  # type: ignore[no-untyped-def]
-    # the phasors times e^{−k Δz} e^{iδ}, both from their series (|δ|, k |Δz| ≤ DELTA_MAX)
-    kc, ks, w, kk = _field(G, o, F_KC), _field(G, o, F_KS), _field(G, o, F_W), _field(G, o, F_K)
-    PR, PI = _field(G, o, F_PR), _field(G, o, F_PI)
-    for i in range(kc.size):
-        d = kc[i] * dx + ks[i] * dy - w[i] * dt
+def _kinematic_sums(G, o, dx, dy, dz, dt):  # type: ignore[no-untyped-def]
+    # the phasors times e^{−k Δz} e^{iδ} from their series (|δ|, k |Δz| ≤ DELTA_MAX; exactly
+    # unchanged for zero steps), then the velocity, acceleration and head over every component
+    # (the force and moment are a loop apart, which keeps each loop's sums in registers)
+    kc, ks, W, kk = _field(G, o, F_KC), _field(G, o, F_KS), _field(G, o, F_W), _field(G, o, F_K)
+    PR, PI, CB, SB = _field(G, o, F_PR), _field(G, o, F_PI), _field(G, o, F_CB), _field(G, o, F_SB)
+    u0 = u1 = u2 = a0 = a1 = a2 = hd = 0.0
+    for i in range(PR.size):
+        w = W[i]
+        d = kc[i] * dx + ks[i] * dy - w * dt
         e = -kk[i] * dz
         d2 = d * d
         cs = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0 + d2 * (1.0 / 40320.0))))
@@ -234,23 +239,12 @@ def _advance(G, o, dx, dy, dz, dt):  # type: ignore[no-untyped-def]
                 )
             )
         )
-        pr = PR[i]
-        pi = PI[i]
-        PR[i] = ex * (pr * cs - pi * sn)
-        PI[i] = ex * (pr * sn + pi * cs)
-
-
-@fast_kernel
-def _kinematic_sums(G, o):  # type: ignore[no-untyped-def]
-    # velocity, acceleration and head over every component (the force and moment are a loop
-    # apart, which keeps each loop's sums in registers)
-    PR, PI, W = _field(G, o, F_PR), _field(G, o, F_PI), _field(G, o, F_W)
-    CB, SB = _field(G, o, F_CB), _field(G, o, F_SB)
-    u0 = u1 = u2 = a0 = a1 = a2 = hd = 0.0
-    for i in range(PR.size):
-        pr = PR[i]
-        pi = PI[i]
-        w = W[i]
+        p0 = PR[i]
+        q0 = PI[i]
+        pr = ex * (p0 * cs - q0 * sn)
+        pi = ex * (p0 * sn + q0 * cs)
+        PR[i] = pr
+        PI[i] = pi
         cb = CB[i]
         sb = SB[i]
         wp = w * pr
@@ -294,9 +288,12 @@ def _series_sums(G, o, ex, ey, ez):  # type: ignore[no-untyped-def]
 
 
 @kernel
-def sums(G, o, ex, ey, ez, out):  # type: ignore[no-untyped-def]
-    """The sums of the module doc from the block's phasors into ``out`` (N_SUMS), axis e₁."""
-    u0, u1, u2, a0, a1, a2, hd = _kinematic_sums(G, o)
+def sums(G, o, ex, ey, ez, out, dx, dy, dz, dt):  # type: ignore[no-untyped-def]
+    """The sums of the module doc into ``out`` (N_SUMS), axis e₁, after the phasors moved.
+
+    The phasors first advance by (Δx, Δy, Δz, Δt) (zeros: they stay as they are).
+    """
+    u0, u1, u2, a0, a1, a2, hd = _kinematic_sums(G, o, dx, dy, dz, dt)
     f0, f1, f2, s2, gx, gy, gz = _series_sums(G, o, ex, ey, ez)
     n = int(G[o + H_N])
     b = o + HEADER
@@ -351,15 +348,12 @@ def init(G, o, t, x, h):  # type: ignore[no-untyped-def]
     vy = spsi * cth * x[6] + (cpsi * cphi + sphi * sth * spsi) * x[7]
     vy += (spsi * sth * cphi - cpsi * sphi) * x[8]
     vz = -sth * x[6] + cth * sphi * x[7] + cth * cphi * x[8]
-    now = np.empty(N_SUMS)
     _sync(G, o, t - h, x[0] - h * vx, x[1] - h * vy, x[2] - h * vz)
-    sums(G, o, e1x, e1y, e1z, now)
-    for i in range(N_SUMS):
-        G[o + H_PREV + i] = now[i]
+    sums(G, o, e1x, e1y, e1z, G[o + H_PREV : o + H_PREV + N_SUMS], 0.0, 0.0, 0.0, 0.0)
     _sync(G, o, t, x[0], x[1], x[2])
-    sums(G, o, e1x, e1y, e1z, now)
+    sums(G, o, e1x, e1y, e1z, G[o + H_NOW : o + H_NOW + N_SUMS], 0.0, 0.0, 0.0, 0.0)
     for i in range(N_SUMS):
-        G[o + H_NOW + i] = now[i]
+        G[o + H_SLOPE + i] = (G[o + H_NOW + i] - G[o + H_PREV + i]) / h
     G[o + H_POS] = x[0]
     G[o + H_POS + 1] = x[1]
     G[o + H_POS + 2] = x[2]
@@ -382,15 +376,15 @@ def update(G, o, t, x):  # type: ignore[no-untyped-def]
     if count >= G[o + H_EVERY] or bound > DELTA_MAX or G[o + H_KMAX] * abs(dz) > DELTA_MAX:
         _sync(G, o, t, x[0], x[1], x[2])
         count = 0.0
+        dx = dy = dz = step = 0.0
     else:
-        _advance(G, o, dx, dy, dz, dt)
+        step = dt
     for i in range(N_SUMS):
         G[o + H_PREV + i] = G[o + H_NOW + i]
     e1x, e1y, e1z = _axis(x[3], x[4], x[5])
-    now = np.empty(N_SUMS)
-    sums(G, o, e1x, e1y, e1z, now)
+    sums(G, o, e1x, e1y, e1z, G[o + H_NOW : o + H_NOW + N_SUMS], dx, dy, dz, step)
     for i in range(N_SUMS):
-        G[o + H_NOW + i] = now[i]
+        G[o + H_SLOPE + i] = (G[o + H_NOW + i] - G[o + H_PREV + i]) / dt
     G[o + H_POS] = x[0]
     G[o + H_POS + 1] = x[1]
     G[o + H_POS + 2] = x[2]
@@ -402,12 +396,7 @@ def update(G, o, t, x):  # type: ignore[no-untyped-def]
 @kernel
 def at(G, o, t, i):  # type: ignore[no-untyped-def]
     """Sum ``i`` at time t: its value at the last step time plus its slope over that step."""
-    t1 = G[o + H_T]
-    dt = t1 - G[o + H_TPREV]
-    v = G[o + H_NOW + i]
-    if t == t1 or dt <= 0.0:
-        return v
-    return v + (t - t1) * (v - G[o + H_PREV + i]) / dt
+    return G[o + H_NOW + i] + (t - G[o + H_T]) * G[o + H_SLOPE + i]
 
 
 def exact_sums(block_: Array, t: float, x: Any) -> Array:
@@ -432,5 +421,5 @@ def exact_sums(block_: Array, t: float, x: Any) -> Array:
     _sync(g, 0, float(t), float(xs[0]), float(xs[1]), float(xs[2]))
     out = np.empty(N_SUMS)
     e = _axis(float(xs[3]), float(xs[4]), float(xs[5]))
-    sums(g, 0, e[0], e[1], e[2], out)
+    sums(g, 0, e[0], e[1], e[2], out, 0.0, 0.0, 0.0, 0.0)
     return out
