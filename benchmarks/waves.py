@@ -5,6 +5,7 @@ Usage (from the repository root)::
     python benchmarks/waves.py --part cost                 # REMUS step: no sea, 100, 400 components
     python benchmarks/waves.py --part targets --seeds 50   # VFO-ADR, ALOS, GVF on 50 seas
     python benchmarks/waves.py --part targets --seeds 20 --nav
+    python benchmarks/waves.py --part targets --seeds 50 --first-seed 2001   # a final test set
 
 ``cost``: the warm wall time per step of ``remus-helix`` (300 s, h = 0.02 s) without a sea and
 with the remus-helix-waves sea of 100 and 400 components (100 frequencies × 4 directions with
@@ -12,7 +13,9 @@ spreading), both models, best of ``--repeat`` interleaved runs in one process, a
 run without a sea.
 
 ``targets``: ``remus-compare-waves`` (ideal sensing; ``--nav``: ``remus-compare-waves-nav``,
-``auv-nav`` + filter) with the sea's seed 1, 2, ... (``disturbances.waves.seed``): per
+``auv-nav`` + filter) with the sea's seeds ``--first-seed``, ... (``disturbances.waves.seed``;
+the scenarios' settings were chosen on seeds 1001-1010, so any other range is unseen; with
+``--nav`` the sensors' seed is the sea's): per
 controller the median and worst mean true distance d over (200, 300], the depth error's RMS
 (the vertical offset s₂ of the path, true state) over the same window, the slowest along-track
 speed and the runs lost; per seed VFO-ADR's d against the best of ALOS and GVF (the target: at
@@ -62,8 +65,8 @@ def part_cost(repeat: int) -> None:
         print(f"  {k:28s} {1e6 * v / n:7.3f} µs/step  {v / base:5.3f}×")
 
 
-def part_targets(seeds: int, nav: bool) -> None:
-    """remus-compare-waves(-nav) over the sea's seeds 1..seeds."""
+def part_targets(seeds: int, nav: bool, first: int = 1) -> None:
+    """remus-compare-waves(-nav) over the sea's seeds first, ..., first + seeds − 1."""
     name = "remus-compare-waves-nav" if nav else "remus-compare-waves"
     got = load_comparison(name)
     assert got is not None, name
@@ -72,8 +75,9 @@ def part_targets(seeds: int, nav: bool) -> None:
     per: dict[str, list[dict[str, float]]] = {c: [] for c in ctrls}
     t0 = time.perf_counter()
     window = None
-    for s in range(1, seeds + 1):
-        built = load_scenario(scen, dict(spec.set) | {"disturbances.waves.seed": s}).build()
+    for s in range(first, first + seeds):
+        seeds_of = {"disturbances.waves.seed": s} | ({"sensors.seed": s} if nav else {})
+        built = load_scenario(scen, dict(spec.set) | seeds_of).build()
         cmp = compare(built, list(ctrls), threshold=spec.threshold, tuning=spec.tuning)
         window = cmp.window
         for r in cmp.runs:
@@ -89,7 +93,7 @@ def part_targets(seeds: int, nav: bool) -> None:
                 }
             )
     wall = time.perf_counter() - t0
-    print(f"{name}: sea seeds 1-{seeds}, window {window}, {wall:.0f} s")
+    print(f"{name}: sea seeds {first}-{first + seeds - 1}, window {window}, {wall:.0f} s")
     print("controller   d median  d worst  depth RMS median  worst   slowest ṡ  lost")
     for c in ctrls:
         rows = per[c]
@@ -116,11 +120,12 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=50)
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--nav", action="store_true", help="remus-compare-waves-nav (auv-nav + filter)")
+    ap.add_argument("--first-seed", type=int, default=1, help="the first sea seed")
     a = ap.parse_args()
     if a.part == "cost":
         part_cost(a.repeat)
     else:
-        part_targets(a.seeds, a.nav)
+        part_targets(a.seeds, a.nav, a.first_seed)
 
 
 if __name__ == "__main__":

@@ -67,6 +67,9 @@ _HOME: dict[str, str] = {
     "GaussMarkovCurrent": "vfoadr.environment",
     "ConstantWrench": "vfoadr.environment",
     "current_from_speed_direction": "vfoadr.environment",
+    "SeaState": "vfoadr.waves",
+    "WaveLoads": "vfoadr.waves",
+    "spheroid_rao": "vfoadr.waves",
     "MeasurementNoise": "vfoadr.measurement",
     "SensorSuite": "vfoadr.sensors",
     "builtin_suites": "vfoadr.sensors",
@@ -101,6 +104,7 @@ _HOME: dict[str, str] = {
     "ActuatedVehicleParams": "vfoadr.vehicles",
     "CrossFlowDrag": "vfoadr.vehicles",
     "HullLiftDrag": "vfoadr.vehicles",
+    "SpheroidHull": "vfoadr.vehicles",
     "ellipsoid_vehicle": "vfoadr.vehicles",
     "damping_from_time_constants": "vfoadr.vehicles",
     "rigid_body_mass_matrix": "vfoadr.vehicles",
@@ -160,6 +164,7 @@ _HOME: dict[str, str] = {
     "plot_navigation_error": "vfoadr.plots_navigation",
     "plot_actuators": "vfoadr.plots_actuated",
     "plot_crab_angles": "vfoadr.plots_actuated",
+    "plot_sea": "vfoadr.plots_sea",
     "plot_distributions": "vfoadr.studies.plots",
     "plot_envelope": "vfoadr.studies.plots",
     "plot_worst_paths": "vfoadr.studies.plots",
@@ -211,6 +216,7 @@ _SUBMODULES = frozenset(
         "studies",
         "tune",
         "vehicles",
+        "waves",
     }
 )
 
@@ -248,6 +254,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "ScenarioRun",
+    "SeaState",
     "SearchSpace",
     "SensorSuite",
     "SerialExecutor",
@@ -255,6 +262,7 @@ __all__ = [
     "SimulationError",
     "SimulationResult",
     "SingularityError",
+    "SpheroidHull",
     "StudyComparison",
     "StudyOutcome",
     "StudyPlan",
@@ -266,6 +274,7 @@ __all__ = [
     "VehicleParams",
     "VfoAdrController",
     "VfoadrError",
+    "WaveLoads",
     "b_hat_of",
     "baseline_names",
     "builtin_comparisons",
@@ -321,6 +330,7 @@ __all__ = [
     "plot_errors",
     "plot_navigation_error",
     "plot_path_3d",
+    "plot_sea",
     "plot_study_comparison",
     "plot_worst_paths",
     "reduce_study",
@@ -339,6 +349,7 @@ __all__ = [
     "simulate",
     "simulate_closed_loop",
     "simulate_fast",
+    "spheroid_rao",
     "study_from_dict",
     "trace_twin",
     "tune_controller",
@@ -422,6 +433,7 @@ if TYPE_CHECKING:  # what a type checker sees: the same names, imported eagerly
     from .plots_navigation import (
         plot_navigation_error as plot_navigation_error,
     )
+    from .plots_sea import plot_sea as plot_sea
     from .registry import builtins as builtins
     from .report import format_metrics_table as format_metrics_table
     from .report import format_view_line as format_view_line
@@ -477,6 +489,7 @@ if TYPE_CHECKING:  # what a type checker sees: the same names, imported eagerly
     from .vehicles import ActuatedVehicleParams as ActuatedVehicleParams
     from .vehicles import CrossFlowDrag as CrossFlowDrag
     from .vehicles import HullLiftDrag as HullLiftDrag
+    from .vehicles import SpheroidHull as SpheroidHull
     from .vehicles import VehicleParams as VehicleParams
     from .vehicles import b_hat_of as b_hat_of
     from .vehicles import builtin_vehicles as builtin_vehicles
@@ -488,6 +501,9 @@ if TYPE_CHECKING:  # what a type checker sees: the same names, imported eagerly
     from .vehicles import remus100 as remus100
     from .vehicles import remus100_actuated as remus100_actuated
     from .vehicles import rigid_body_mass_matrix as rigid_body_mass_matrix
+    from .waves import SeaState as SeaState
+    from .waves import WaveLoads as WaveLoads
+    from .waves import spheroid_rao as spheroid_rao
 
 
 def __getattr__(name: str) -> Any:
