@@ -249,3 +249,27 @@ def test_a_run_in_a_sea_writes_the_sea_figure(tmp_path) -> None:  # type: ignore
     assert rc == 0
     png = (tmp_path / "o" / "sea.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+
+
+def test_the_simulated_vehicle_of_sil_carries_the_sea_as_the_loop_does() -> None:
+    # the ideal-actuation hull (the Python Plant, not the actuated module) in lock-step with the
+    # node is the in-process run, bit for bit; before, its sea never moved
+    from vfoadr.robot.node import ControllerNode
+    from vfoadr.robot.sim_node import SimVehicle
+    from vfoadr.scenarios import run_scenario, scenario_from_dict
+
+    d = load_scenario("remus-helix-waves", overrides=SHORT).model_dump()
+    d["vehicle"] = {"name": "remus100"}
+    d["controller"] = {"u_d": 1.5, "omega_o": [2, 2, 2, 16, 16, 16]}
+    d["simulation"]["t_final"] = 2.0
+    d["metrics"] = {"windows": [[0.0, 1.0], [1.0, 2.0]], "sup": [0.0, 2.0]}
+    sc = scenario_from_dict(d)
+    b = sc.build()
+    node = ControllerNode.from_built(b)
+    sim = SimVehicle(b)
+    while not sim.done:
+        sim.apply(node.on_sample(sim.measure()).tau)
+    got, ref = sim.result(), run_scenario(sc, built=b).result
+    calm = run_case(dataclasses.replace(b.case(), env=None))
+    assert not np.array_equal(ref["eta"], calm.signals["eta"])
+    np.testing.assert_allclose(got["eta"], ref["eta"], rtol=0, atol=1e-12)

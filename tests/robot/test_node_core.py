@@ -385,3 +385,13 @@ def test_pose_input_is_refused_for_a_controller_that_reads_nu(tmp_path, capsys):
     err = capsys.readouterr().err
     lines = [ln for ln in err.splitlines() if ln.startswith("vfoadr: error")]
     assert len(lines) == 1 and "--input" in lines[0] and "Odometry" in lines[0], err
+
+
+def test_the_warm_up_of_a_controller_that_reads_nu_hands_it_the_start_velocity():
+    # prepare() evaluated the step without ν and raised for measured_nu / observer = 2
+    sc = load_scenario("paper-helix", parse_overrides([*SETS, "controller.observer=2"]))
+    node = ControllerNode.from_built(sc.build())
+    assert node.reads_nu and node.start_nu is not None
+    node.prepare()
+    node.start_nu = None
+    node.prepare()  # at rest when the start velocity is not known

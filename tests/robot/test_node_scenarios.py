@@ -26,7 +26,19 @@ STEPS = 20
 #: node's actuator model in MSS's 0.5 m/s current, which the node does not know: its delivered
 #: force is then an estimate (SPEC §14.9; measured 5.6e-4 and 8.1e-4 m in η over the 20 steps).
 #: The lock-step premise is checked exactly on their block without those options.
-ESTIMATED = {"remus-waypoints": 1e-2, "remus-waypoints-nav": 1e-2}
+#: The sea scenarios' velocity-aided observer reads the measured acceleration, which the node's
+#: Odometry input does not carry, and the node's actuator model does not know the sea (measured
+#: 4.4e-4 and 4.0e-4 m); their exact check also sets the paper's observer.
+ESTIMATED = {
+    "remus-waypoints": 1e-2,
+    "remus-waypoints-nav": 1e-2,
+    "remus-helix-waves": 1e-3,
+    "remus-helix-waves-nav": 1e-3,
+}
+EXACT = {
+    "remus-helix-waves": ["controller.observer=0", "controller.accel_bandwidth=0"],
+    "remus-helix-waves-nav": ["controller.observer=0", "controller.accel_bandwidth=0"],
+}
 
 
 def _short(name, extra=()):
@@ -52,7 +64,8 @@ def test_the_node_starts_where_run_starts(name):
     if name in ESTIMATED:
         got, ref = _lockstep(_short(name))
         assert np.abs(got["eta"] - ref["eta"]).max() < ESTIMATED[name]
-    sc = _short(name, ["controller.preset=remus100-legacy"] if name in ESTIMATED else [])
+    exact = ["controller.preset=remus100-legacy", *EXACT.get(name, [])]
+    sc = _short(name, exact if name in ESTIMATED else [])
     b = sc.build()
     node = ControllerNode.from_built(b)
     assert node.start_eta is not None and np.array_equal(node.start_eta, b.eta0)

@@ -467,8 +467,10 @@ class ControllerNode:
         self._timed_out = False
         self._floor: int | None = None  # the newest command stamp published (the next is above)
         self._answered: int | None = None  # the newest measurement stamp answered (good or not)
-        #: the pose the run starts from (:meth:`from_built`), for :meth:`prepare`
+        #: the pose and body velocity the run starts from (:meth:`from_built`), for
+        #: :meth:`prepare`
         self.start_eta: Array | None = None
+        self.start_nu: Array | None = None
 
     @classmethod
     def from_built(cls, built: Any, **kwargs: Any) -> ControllerNode:
@@ -493,6 +495,7 @@ class ControllerNode:
             )
         node = cls(built.params, built.path, built.vehicle.gamma, **kwargs)
         node.start_eta = np.array(built.eta0, dtype=float).reshape(6)
+        node.start_nu = np.array(built.nu0, dtype=float).reshape(6)
         return node
 
     def prepare(self, eta: ArrayLike | None = None) -> None:
@@ -513,7 +516,12 @@ class ControllerNode:
         pose = self.start_eta if eta is None else np.asarray(eta, dtype=float).reshape(6)
         if pose is None:
             return
-        VfoAdrController(self.params, self.path, self.gamma, pose).update(pose, 0.0)
+        # a controller that reads ν (measured_nu, the velocity-aided observer) needs one at
+        # every update: the start's, or rest
+        nu = None
+        if self.reads_nu:
+            nu = self.start_nu if self.start_nu is not None else np.zeros(6)
+        VfoAdrController(self.params, self.path, self.gamma, pose).update(pose, 0.0, nu)
 
     @property
     def status(self) -> str:

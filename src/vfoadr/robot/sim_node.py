@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import rigid_body, sensor
-from ..core.measured import N_MEASURED
+from ..core.measured import N_MEASURED, SEA
 from ..core.status import STATUS_NAMES, STATUS_OK, state_status, stop_message
 from ..simulation.integrators import Plant, module_rk4_step
 from ..simulation.results import ETA, NU, TAU, SimulationResult
@@ -116,10 +116,19 @@ class SimVehicle:
         """
         # the loop's measured vector (sensor contract): η, ν (true unless measured), flags, and
         # the raw channel blocks a navigation filter reads
-        eta = np.zeros(N_MEASURED if self._nav_on else 16)
+        sea = self.built.env is not None and self.built.env.waves is not None
+        eta = np.zeros(N_MEASURED if self._nav_on or sea else 16)
         eta[6:12] = self.x[6:12]
         eta[12] = eta[14] = 1.0
         t = self.k * self.h
+        if sea:
+            # the sea at t_k, and what a pressure depth sensor adds under it (SPEC §22.3)
+            if self._actuated is None:
+                on, head = self.plant.environment(t, self.x)
+            else:
+                mod, P, grid, _, _ = self._actuated
+                on, head = mod.environment(P, grid, t, self.x)
+            eta[SEA], eta[SEA + 1] = on, head
         self._sensor.measure(self._Ps, self.k, t, self.x, self._ss, eta)
         if self._nav_on:
             if self.k == 0:
@@ -153,6 +162,7 @@ class SimVehicle:
 
     def _step_actuated(self, t: float, u: Array) -> None:
         mod, P, grid, ua, lg = self._actuated
+        mod.environment(P, grid, t, self.x)  # a sea at t_k (done when this sample was measured)
         mod.command(P, grid, t, self.x, u, ua, lg)  # allocation at t_k, as the loop's
         self.plant.hold(t, self.x)  # a user wrench, into this plant's row (the same slice)
         P[rigid_body.ROW.slice("WRENCH")] = self.plant.row[rigid_body.ROW.slice("WRENCH")]

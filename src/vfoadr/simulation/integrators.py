@@ -64,6 +64,10 @@ class Plant:
         t_final: float = 0.0,
     ) -> None:
         self.row, self.grid = rigid_body.pack(vehicle, env, h, t_final)
+        # a sea's per-step state (SPEC §22.3): started at the first step's state, then brought
+        # to each step's (t, x) before the step, as the loop does
+        self._sea = self.row[rigid_body.ROW.at.SEA_ON] != 0.0
+        self._sea_started = False
         wrench = None if env is None else env.wrench
         self._wrench = None if wrench is None or isinstance(wrench, ConstantWrench) else wrench
         self._dx = np.zeros(rigid_body.NX)
@@ -85,6 +89,34 @@ class Plant:
         if self._wrench is not None:
             w = np.asarray(self._wrench(t, x[:6].copy(), x[6:12].copy()), dtype=float)
             self.row[rigid_body.ROW.slice("WRENCH")] = w.reshape(6)
+
+    def environment(self, t: float, x: Array) -> tuple[float, float]:
+        """Bring a sea to the step's (t, x): the plant contract's ``environment`` (SPEC §22.3).
+
+        The first call starts the sea at (t, x) (the plant contract's ``init``). Without a sea
+        it does nothing.
+
+        Parameters
+        ----------
+        t : float
+            Time of the step (s).
+        x : ndarray, shape (12,)
+            Plant state [η, ν].
+
+        Returns
+        -------
+        (float, float)
+            Whether a sea is on (1.0 or 0.0) and the incident wave's pressure head at the body
+            origin (m).
+        """
+        if not self._sea:
+            return 0.0, 0.0
+        xx = np.ascontiguousarray(x, dtype=float)
+        if not self._sea_started:
+            rigid_body.init(self.row, self.grid, xx)
+            self._sea_started = True
+        on, head = rigid_body.environment(self.row, self.grid, float(t), xx)
+        return float(on), float(head)
 
     def rhs(self, t: float, x: ArrayLike, tau: ArrayLike) -> Array:
         """ẋ = [η̇, ν̇] at (t, x) with the command τ (Γ applied by the plant).
@@ -124,6 +156,8 @@ class Plant:
         """
         from ..core.loop import rk4_step
 
+        if self._sea:
+            self.environment(t, x)
         self._u[:] = tau
         rk4_step(self.row, self.grid, float(t), float(h), x, self._u, self._K)
 
