@@ -120,7 +120,18 @@ def shape_factors(mu):  # type: ignore[no-untyped-def]
 
 
 def block_size(n: int) -> int:
-    """Numbers in the block of a sea of n components."""
+    """Numbers in the block of a sea of n components.
+
+    Parameters
+    ----------
+    n : int
+        Components.
+
+    Returns
+    -------
+    int
+        The header and each field of :data:`FIELDS` over the components.
+    """
     return HEADER + len(FIELDS) * n
 
 

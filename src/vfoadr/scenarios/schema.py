@@ -267,6 +267,7 @@ if TYPE_CHECKING:
     FetchNum: TypeAlias = float
     CoefNum: TypeAlias = float
     OmegaMaxNum: TypeAlias = float
+    HeadingNum: TypeAlias = float
 else:
     HsNum = bounded(gt=0, le=30.0)
     PeriodNum = bounded(ge=0.5, le=40.0)
@@ -275,6 +276,7 @@ else:
     FetchNum = bounded(gt=0, le=1e7)
     CoefNum = bounded(gt=0, le=1e6)
     OmegaMaxNum = bounded(ge=0.1, le=100.0)
+    HeadingNum = bounded(ge=-100.0, le=100.0)
 
 
 class WavesSpec(_Model):
@@ -301,7 +303,9 @@ class WavesSpec(_Model):
     fetch: FetchNum | None = Field(None, description="jonswap-fetch: fetch (m)")
     a: CoefNum | None = Field(None, description="bretschneider: A (m² s⁻⁴)")
     b: CoefNum | None = Field(None, description="bretschneider: B (s⁻⁴)")
-    heading: Num = Field(0.0, description="direction the waves travel toward, from north (rad)")
+    heading: HeadingNum = Field(
+        0.0, description="direction the waves travel toward, from north (rad, within ±100)"
+    )
     spreading: bool = Field(False, description="spread the energy over ±π/2 (cos²)")
     components: int = Field(100, ge=2, le=5000, description="frequencies N")
     directions: int = Field(16, ge=2, le=360, description="directions M with spreading")
@@ -343,7 +347,13 @@ class WavesSpec(_Model):
         return self
 
     def spectrum_params(self) -> tuple[float, ...]:
-        """The parameters of :func:`vfoadr.waves.spectrum` in its order (ω₀ from T_p)."""
+        """The parameters of :func:`vfoadr.waves.spectrum` in its order (ω₀ from T_p).
+
+        Returns
+        -------
+        tuple of float
+            The spectrum's parameters (``ittc-t0``: H_s and the modal period itself).
+        """
         w0 = self.w0 if self.w0 is not None else (2.0 * math.pi / self.tp if self.tp else 0.0)
         values = {
             "hs": self.hs,

@@ -163,6 +163,8 @@ class ActuatedVehicleParams(VehicleParams):
         :class:`~vfoadr.vehicles.rigid_body.VehicleParams`; zeros: no fading.
     lift_drag : HullLiftDrag or None
         Optional lift and drag of the hull at angle of attack.
+    spheroid : SpheroidHull or None
+        The submerged spheroid a sea's loads act on (SPEC §22.2).
     actuators : RemusActuators
         Propeller and fins.
     munk_moments : bool
