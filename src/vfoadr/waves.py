@@ -46,6 +46,8 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .core import sea as sea_core
+from .core.kinematics import rotation
 from .core.sea import shape_factors
 from .errors import ParameterError
 
@@ -635,8 +637,6 @@ def sea_at_hull(
         Froude-Krylov force and moment in {B} (N, N m); ``velocity`` (n, 3): the particle
         velocity at the centre in {n} (m/s).
     """
-    from .core import sea as sea_core
-
     c = loads.components
     blk = sea_core.block(
         c.omega, c.k, c.amplitude, c.heading, c.phase, semi_axes, rho, loads.g, loads.resync
@@ -654,21 +654,10 @@ def sea_at_hull(
     for i in range(n):
         s = sea_core.exact_sums(blk, float(ts[i]), poses[i])
         phi, th, psi = poses[i, 3:6]
-        cf, sf, ct, st, cp, sp = (
-            math.cos(phi),
-            math.sin(phi),
-            math.cos(th),
-            math.sin(th),
-            math.cos(psi),
-            math.sin(psi),
+        r = rotation(
+            math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
         )
-        rot = np.array(
-            [
-                [cp * ct, cp * st * sf - sp * cf, sp * sf + cp * cf * st],
-                [sp * ct, cp * cf + sf * st * sp, sp * st * cf - cp * sf],
-                [-st, ct * sf, ct * cf],
-            ]
-        )
+        rot = np.array(r).reshape(3, 3)
         out["velocity"][i] = s[0:3]
         out["force"][i] = rot.T @ s[6:9]
         out["moment"][i] = rot.T @ s[9:12]

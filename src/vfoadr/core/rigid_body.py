@@ -359,6 +359,47 @@ def _fluid(P, grid, t):  # type: ignore[no-untyped-def]
     return vc0, vc1, vc2, ac0, ac1, ac2
 
 
+@inline_kernel
+def _in_body(r00, r01, r02, r10, r11, r12, r20, r21, r22, w0, w1, w2):  # type: ignore[no-untyped-def]
+    # Rᵀ w: a vector in {n} in the body's axes
+    return (
+        r00 * w0 + r10 * w1 + r20 * w2,
+        r01 * w0 + r11 * w1 + r21 * w2,
+        r02 * w0 + r12 * w1 + r22 * w2,
+    )
+
+
+@inline_kernel
+def _sea_loads(P, grid, t, r00, r01, r02, r10, r11, r12, r20, r21, r22):  # type: ignore[no-untyped-def]
+    # a sea's first-order loads at the hull's centre (the body origin) in {B}: Froude-Krylov,
+    # and the long-wave diffraction M_A Rᵀ u̇ with the loads-only model
+    G = grid.reshape(-1)
+    o = int(P[R.SEA_OFF])
+    f0 = f1 = f2 = f3 = f4 = f5 = 0.0
+    if P[R.SEA_FK] != 0.0:
+        f0, f1, f2 = _in_body(
+            r00, r01, r02, r10, r11, r12, r20, r21, r22,
+            sea.at(G, o, t, 6), sea.at(G, o, t, 7), sea.at(G, o, t, 8),
+        )  # fmt: skip
+        f3, f4, f5 = _in_body(
+            r00, r01, r02, r10, r11, r12, r20, r21, r22,
+            sea.at(G, o, t, 9), sea.at(G, o, t, 10), sea.at(G, o, t, 11),
+        )  # fmt: skip
+    if P[R.SEA_DIFF] != 0.0:
+        a0, a1, a2 = _in_body(
+            r00, r01, r02, r10, r11, r12, r20, r21, r22,
+            sea.at(G, o, t, 3), sea.at(G, o, t, 4), sea.at(G, o, t, 5),
+        )  # fmt: skip
+        c0, c1, c2, c3, c4, c5 = _matvec(P, R.M_A, a0, a1, a2, 0.0, 0.0, 0.0)
+        f0 += c0
+        f1 += c1
+        f2 += c2
+        f3 += c3
+        f4 += c4
+        f5 += c5
+    return f0, f1, f2, f3, f4, f5
+
+
 @kernel
 def init(P, grid, x):  # type: ignore[no-untyped-def]
     """No states of its own; a sea's phasors and sums at the start."""
@@ -483,36 +524,13 @@ def rhs(P, grid, t, X, xo, u, D, do, w):  # type: ignore[no-untyped-def]
         f4 += c4
         f5 += c5
     if P[R.SEA_ON] != 0.0:
-        # a sea's first-order loads at the hull's centre (the body origin), from {n} to {B}
-        G = grid.reshape(-1)
-        o = int(P[R.SEA_OFF])
-        if P[R.SEA_FK] != 0.0:
-            w0, w1, w2 = sea.at(G, o, t, 6), sea.at(G, o, t, 7), sea.at(G, o, t, 8)
-            f0 += r00 * w0 + r10 * w1 + r20 * w2
-            f1 += r01 * w0 + r11 * w1 + r21 * w2
-            f2 += r02 * w0 + r12 * w1 + r22 * w2
-            w0, w1, w2 = sea.at(G, o, t, 9), sea.at(G, o, t, 10), sea.at(G, o, t, 11)
-            f3 += r00 * w0 + r10 * w1 + r20 * w2
-            f4 += r01 * w0 + r11 * w1 + r21 * w2
-            f5 += r02 * w0 + r12 * w1 + r22 * w2
-        if P[R.SEA_DIFF] != 0.0:
-            w0, w1, w2 = sea.at(G, o, t, 3), sea.at(G, o, t, 4), sea.at(G, o, t, 5)
-            c0, c1, c2, c3, c4, c5 = _matvec(
-                P,
-                R.M_A,
-                r00 * w0 + r10 * w1 + r20 * w2,
-                r01 * w0 + r11 * w1 + r21 * w2,
-                r02 * w0 + r12 * w1 + r22 * w2,
-                0.0,
-                0.0,
-                0.0,
-            )
-            f0 += c0
-            f1 += c1
-            f2 += c2
-            f3 += c3
-            f4 += c4
-            f5 += c5
+        c0, c1, c2, c3, c4, c5 = _sea_loads(P, grid, t, r00, r01, r02, r10, r11, r12, r20, r21, r22)
+        f0 += c0
+        f1 += c1
+        f2 += c2
+        f3 += c3
+        f4 += c4
+        f5 += c5
     if P[R.WRENCH_ON] != 0.0:
         f0 += P[R.WRENCH]
         f1 += P[R.WRENCH + 1]

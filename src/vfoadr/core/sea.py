@@ -37,6 +37,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._jit import fast_kernel, inline_kernel, kernel
+from .kinematics import rotation
 
 __all__ = [
     "FIELDS",
@@ -338,9 +339,11 @@ def sums(G, o, ex, ey, ez, out, dx, dy, dz, dt):  # type: ignore[no-untyped-def]
 
 @kernel
 def _axis(phi, th, psi):  # type: ignore[no-untyped-def]
-    # e₁ = R(Θ) (1, 0, 0)
-    cth = math.cos(th)
-    return math.cos(psi) * cth, math.sin(psi) * cth, -math.sin(th)
+    # e₁ = R(Θ) (1, 0, 0), the first column of the rotation
+    r = rotation(
+        math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
+    )
+    return r[0], r[3], r[6]
 
 
 @kernel
@@ -353,12 +356,11 @@ def init(G, o, t, x, h):  # type: ignore[no-untyped-def]
     cphi, sphi = math.cos(x[3]), math.sin(x[3])
     cth, sth = math.cos(x[4]), math.sin(x[4])
     cpsi, spsi = math.cos(x[5]), math.sin(x[5])
-    # world velocity R ν₁ (ZYX Euler angles)
-    vx = cpsi * cth * x[6] + (cpsi * sth * sphi - spsi * cphi) * x[7]
-    vx += (spsi * sphi + cpsi * cphi * sth) * x[8]
-    vy = spsi * cth * x[6] + (cpsi * cphi + sphi * sth * spsi) * x[7]
-    vy += (spsi * sth * cphi - cpsi * sphi) * x[8]
-    vz = -sth * x[6] + cth * sphi * x[7] + cth * cphi * x[8]
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(cphi, sphi, cth, sth, cpsi, spsi)
+    # the world velocity R ν₁
+    vx = r00 * x[6] + r01 * x[7] + r02 * x[8]
+    vy = r10 * x[6] + r11 * x[7] + r12 * x[8]
+    vz = r20 * x[6] + r21 * x[7] + r22 * x[8]
     _sync(G, o, t - h, x[0] - h * vx, x[1] - h * vy, x[2] - h * vz)
     sums(G, o, e1x, e1y, e1z, G[o + H_PREV : o + H_PREV + N_SUMS], 0.0, 0.0, 0.0, 0.0)
     _sync(G, o, t, x[0], x[1], x[2])
