@@ -363,3 +363,28 @@ def test_a_study_that_varies_or_sets_a_seed_keeps_it():
         }
     )
     assert [r.overrides["sensors.seed"] for r in plan_study(fixed).runs] == [7, 7, 7]
+
+
+def test_a_local_study_ends_without_leaking_its_pools_semaphores(tmp_path):
+    # the pool was shut down without a join: Python's resource tracker warned at exit of
+    # "leaked semaphore objects" after every `vfoadr study run` on local processes
+    f = write_study(tmp_path, runs=4, chunk=2, t_final=12.0)
+    cmd = [
+        sys.executable,
+        "-m",
+        "vfoadr.cli",
+        "study",
+        "run",
+        str(f),
+        "--out",
+        str(tmp_path / "o"),
+        "--executor",
+        "local",
+        "--workers",
+        "2",
+        "--no-figures",
+        "-q",
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "leaked" not in proc.stderr and "Warning" not in proc.stderr, proc.stderr

@@ -313,6 +313,7 @@ class ProcessExecutor:
             initializer=_init_worker,
             initargs=(os.getpid(), max(1, cores() // n)),
         )
+        self._futures: list[cf.Future[Any]] = []
 
     def map(self, fn: Callable[..., Any], jobs: Sequence[tuple[Any, ...]]) -> Iterator[Any]:
         """Yield results as the jobs complete (any order).
@@ -332,6 +333,7 @@ class ProcessExecutor:
             not yet started are cancelled when the iteration stops.
         """
         futures = [self._pool.submit(fn, *job) for job in jobs]
+        self._futures.extend(futures)
         try:
             for fut in cf.as_completed(futures):
                 yield fut.result()
@@ -340,8 +342,14 @@ class ProcessExecutor:
                 fut.cancel()
 
     def close(self) -> None:
-        """Shut the pool down."""
-        self._pool.shutdown(wait=False, cancel_futures=True)
+        """Shut the pool down.
+
+        With every job done the idle workers are joined (their queues released: without the
+        join the interpreter's resource tracker warns of leaked semaphores at exit); after a
+        stop the pool is left to end on its own, as its workers end with this process.
+        """
+        idle = all(f.done() for f in self._futures)
+        self._pool.shutdown(wait=idle, cancel_futures=True)
 
 
 def _dask_threads(host_threads: dict[str, int]) -> int:

@@ -102,12 +102,17 @@ def _list_values(values: list[Any]) -> list[Any]:
     # arithmetic text ("pi/4") is the number it names, as anywhere in a scenario; a list is all
     # numbers or all other values, so the study's table holds one type per column
     out: list[Any] = []
-    for v in values:
+    for i, v in enumerate(values):
         if isinstance(v, str):
             try:
                 v = parse_number(v)
             except ValueError:
                 pass
+            else:
+                if not math.isfinite(v):
+                    raise ValueError(f"values[{i}]: {values[i]!r} is not a finite number")
+        elif isinstance(v, float) and not math.isfinite(v):
+            raise ValueError(f"values[{i}]: {v!r} is not a finite number")
         out.append(v)
     numbers = [isinstance(v, int | float) and not isinstance(v, bool) for v in out]
     if any(numbers) and not all(numbers):
