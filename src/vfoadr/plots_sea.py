@@ -19,15 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .plot_helpers import (
-    figure_title,
-    finish_time_axes,
-    new_figure,
-    panel_title,
-    plot_line,
-    stacked_axes,
-    write_pngs,
-)
+from . import plot_helpers as ph
 from .waves import WaveLoads, sea_at_hull
 
 if TYPE_CHECKING:
@@ -63,26 +55,26 @@ def plot_sea(result: SimulationResult, loads: WaveLoads, spheroid: Any) -> Figur
     t = np.asarray(result.t, dtype=float)
     eta = np.asarray(result["eta"], dtype=float)
     s = sea_at_hull(loads, (spheroid.a, spheroid.b), spheroid.rho, t, eta)
-    fig = new_figure(9.0, 9.0)
-    axes = stacked_axes(fig, 4)
-    plot_line(axes[0], t, s["elevation"], color="tab:blue", linewidth=1.0, label=r"$\zeta$")
-    plot_line(axes[0], t, -eta[:, 2], color="tab:orange", linewidth=1.2, label=r"$-z$")
+    fig = ph.new_figure(9.0, 9.0)
+    axes = ph.stacked_axes(fig, 4)
+    ph.plot_line(axes[0], t, s["elevation"], color="tab:blue", linewidth=1.0, label=r"$\zeta$")
+    ph.plot_line(axes[0], t, -eta[:, 2], color="tab:orange", linewidth=1.2, label=r"$-z$")
     axes[0].set_ylabel("up [m]")
-    panel_title(axes[0], "Surface above the vehicle and its depth")
-    for i, (name, color) in enumerate(zip("XYZ", _COLORS, strict=True)):
-        plot_line(axes[1], t, s["force"][:, i], color=color, linewidth=1.0, label=f"${name}$")
-    axes[1].set_ylabel("[N]")
-    panel_title(axes[1], "Froude-Krylov force in {B}")
-    for i, (name, color) in enumerate(zip("KMN", _COLORS, strict=True)):
-        plot_line(axes[2], t, s["moment"][:, i], color=color, linewidth=1.0, label=f"${name}$")
-    axes[2].set_ylabel("[N m]")
-    panel_title(axes[2], "Froude-Krylov moment in {B}")
+    ph.panel_title(axes[0], "Surface above the vehicle and its depth")
+    for ax, key, names, unit, what in (
+        (axes[1], "force", "XYZ", "[N]", "force"),
+        (axes[2], "moment", "KMN", "[N m]", "moment"),
+    ):
+        for i, (name, color) in enumerate(zip(names, _COLORS, strict=True)):
+            ph.plot_line(ax, t, s[key][:, i], color=color, linewidth=1.0, label=f"${name}$")
+        ax.set_ylabel(unit)
+        ph.panel_title(ax, f"Froude-Krylov {what} in {{B}}")
     e_p = np.linalg.norm(np.asarray(result["e_p"], dtype=float), axis=1)
-    plot_line(axes[3], t, e_p, color="tab:red", linewidth=1.0, label=r"$\|e_p\|$ (true)")
+    ph.plot_line(axes[3], t, e_p, color="tab:red", linewidth=1.0, label=r"$\|e_p\|$ (true)")
     axes[3].set_ylabel("[m]")
-    panel_title(axes[3], "Path error")
-    finish_time_axes(axes, t)
-    figure_title(fig, result, "sea")
+    ph.panel_title(axes[3], "Path error")
+    ph.finish_time_axes(axes, t)
+    ph.figure_title(fig, result, "sea")
     return fig
 
 
@@ -113,4 +105,6 @@ def save_sea_figures(
     list of pathlib.Path
         The file of :data:`SEA_FIGURE_NAMES`.
     """
-    return write_pngs(outdir, SEA_FIGURE_NAMES, (lambda: plot_sea(result, loads, spheroid),), dpi)
+    return ph.write_pngs(
+        outdir, SEA_FIGURE_NAMES, (lambda: plot_sea(result, loads, spheroid),), dpi
+    )
