@@ -572,6 +572,85 @@ def fifth_round() -> list[Case]:
     return out
 
 
+#: A 0.2-s run of the actuated REMUS 100 in a sea (the sixth round's base).
+WAVES = """name = "w"
+[vehicle]
+name = "remus100-actuated"
+[path]
+s1 = "y - 2*sin(0.1*x)"
+s2 = "z - 4 - 2*cos(0.1*x)"
+[initial]
+eta = [0.0, 3.0, 6.0, 0.0, 0.0, 0.0]
+nu = [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+[controller]
+preset = "remus100-aware"
+[disturbances.waves]
+hs = 1.0
+tp = 7.0
+[simulation]
+t_final = 0.2
+h = 0.02
+"""
+
+
+def sixth_round() -> list[Case]:
+    """The sea's inputs (SPEC §22.4): every number of [disturbances.waves] across the double
+    range and of the wrong kind, spectra given foreign or missing parameters, sizes at the
+    edge, a sea on a vehicle without a hull, a study's list of seas, the library's sea objects
+    given the wrong kinds."""
+    run = ["run", "w.toml", "-q", "--no-figures"]
+    files = {"w.toml": WAVES}
+    values = ["1e308", "-1e308", "5e-324", "1e400", "-0.0", "nan", "'x'", "{}", "true",
+              "99999999999999999999999", "'1e308*1e308'", "[1, 2]"]  # fmt: skip
+    keys = ["hs", "tp", "w0", "gamma", "heading", "components", "directions", "omega_max",
+            "seed", "spreading", "model", "froude_krylov"]  # fmt: skip
+    out = [
+        Case(f"waves --set {k}={v}", [*run, "--set", f"disturbances.waves.{k}={v}"], files=files)
+        for k in keys
+        for v in values
+    ]
+    w = "disturbances.waves"
+    out += [
+        Case("waves: a parameter the spectrum does not take",
+             [*run, "--set", f"{w}.v20=10"], files=files),
+        Case("waves: a spectrum without its parameters",
+             [*run, "--set", f"{w}.spectrum=bretschneider"], files=files),
+        Case("waves: tp and w0 both", [*run, "--set", f"{w}.w0=0.9"], files=files),
+        Case("waves: 5000 × 360 components",
+             [*run, "--set", f"{w}.spreading=true", "--set", f"{w}.components=5000",
+              "--set", f"{w}.directions=360"], files=files),
+        Case("waves: an unknown key", [*run, "--set", f"{w}.height=1"], files=files),
+        Case("waves: the table as a number", [*run, "--set", f"{w}=1"], files=files),
+        Case("waves: on the airship", ["run", "paper-helix", "-q", "--no-figures", "--set",
+                                       f"{w}.hs=1", "--set", f"{w}.tp=7"]),
+        Case("waves: on the ideal ellipsoid", ["run", "s.toml", "-q", "--no-figures", "--set",
+                                               f"{w}.hs=1", "--set", f"{w}.tp=7"]),
+        Case("waves: study list of text", ["study", "run", "ws.toml", "-q", "--no-figures",
+                                           "--executor", "serial", "-o", "wo"],
+             files={**files, "ws.toml": '[study]\nname = "ws"\nbase = "w.toml"\nruns = 2\n'
+                    '[[vary]]\nparam = "disturbances.waves.heading"\ndist = "list"\n'
+                    'values = ["pi/4", "1e400"]\n'}),
+        Case("waves: study list mixing numbers and names", ["study", "run", "ws.toml", "-q",
+                                                            "--no-figures", "--executor",
+                                                            "serial", "-o", "wo"],
+             files={**files, "ws.toml": '[study]\nname = "ws"\nbase = "w.toml"\nruns = 2\n'
+                    '[[vary]]\nparam = "disturbances.waves.hs"\ndist = "list"\n'
+                    'values = [1.0, "big"]\n'}),
+        Case("api: WaveLoads of a dict", [], code="refused(lambda: vf.WaveLoads({'hs': 1}))"),
+        Case("api: WaveLoads model", [], code="refused(lambda: vf.WaveLoads(model='x'))"),
+        Case("api: WaveLoads resync", [], code="refused(lambda: vf.WaveLoads(resync=0))"),
+        Case("api: SeaState nan heading", [],
+             code="refused(lambda: vf.SeaState(heading=float('nan')))"),
+        Case("api: SeaState string params", [], code="refused(lambda: vf.SeaState(params='1'))"),
+        Case("api: spheroid_rao oblate", [],
+             code="refused(lambda: vf.spheroid_rao((0.1, 0.2), 2.0, [1.0], [0.0]))"),
+        Case("api: spheroid_rao above the surface", [],
+             code="refused(lambda: vf.spheroid_rao((0.8, 0.1), -1.0, [1.0], [0.0]))"),
+        Case("api: SpheroidHull inf", [], code="refused(lambda: vf.SpheroidHull(float('inf'), 1))"),
+    ]  # fmt: skip
+    return out
+
+
 def cases() -> list[Case]:
     out: list[Case] = []
     values = ["1e308", "-1e308", "5e-324", "1e400", "-0.0", "nan", "'x'", "{}",
@@ -881,6 +960,9 @@ def main() -> int:
         help="only the fourth round's classes (the controller's inputs, the robot faces)",
     )
     ap.add_argument(
+        "--sixth", action="store_true", help="only the sixth round's classes (the sea's inputs)"
+    )
+    ap.add_argument(
         "--fifth",
         action="store_true",
         help="only the fifth round's classes (values of other kinds, degenerate paths, sizes, "
@@ -889,7 +971,9 @@ def main() -> int:
     a = ap.parse_args()
     sys.path.insert(0, str(ROOT / "src"))
     todo = (
-        third_round()
+        sixth_round()
+        if a.sixth
+        else third_round()
         if a.third
         else fourth_round()
         if a.fourth

@@ -55,6 +55,7 @@ __all__ = [
     "MODELS",
     "SPECTRA",
     "G",
+    "MAX_COMPONENTS",
     "SeaState",
     "WaveComponents",
     "WaveLoads",
@@ -71,6 +72,8 @@ Array = NDArray[np.float64]
 
 #: Gravity of the spectra (MSS's).
 G = 9.81
+#: Most components of a realised sea (frequencies × directions with spreading).
+MAX_COMPONENTS = 20_000
 #: Spectrum kinds and the names of their parameters, in order.
 SPECTRA: dict[str, tuple[str, ...]] = {
     "bretschneider": ("A", "B"),
@@ -347,6 +350,12 @@ class SeaState:
         ):
             if not (isinstance(v, int) and not isinstance(v, bool) and 2 <= v <= hi):
                 raise ParameterError(name, f"must be a whole number in [2, {hi}], got {v!r}")
+        if self.spreading and self.components * self.directions > MAX_COMPONENTS:
+            raise ParameterError(
+                "components",
+                f"components × directions must be at most {MAX_COMPONENTS} (the step's cost "
+                f"grows with it), got {self.components} × {self.directions}",
+            )
         if not (math.isfinite(self.omega_max) and 0.1 <= self.omega_max <= 100.0):
             raise ParameterError(
                 "omega_max", f"must be in [0.1, 100] rad/s, got {self.omega_max!r}"

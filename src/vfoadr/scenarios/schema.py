@@ -21,6 +21,7 @@ from ..core.sensor_suite_params import CHANNELS, ImuChannel, SensorChannel
 from ..core.vfo_adr_params import ControllerParams
 from ..edges import PathName
 from ..errors import ParameterError
+from ..waves import MAX_COMPONENTS
 from .numbers import (
     HorizonNum,
     NonNegNum,
@@ -332,6 +333,11 @@ class WavesSpec(_Model):
         }
         if self.tp is not None and self.w0 is not None:
             raise ValueError("give either tp or w0, not both")
+        if self.spreading and self.components * self.directions > MAX_COMPONENTS:
+            raise ValueError(
+                f"components × directions must be at most {MAX_COMPONENTS} with spreading (the "
+                f"step's cost grows with it), got {self.components} × {self.directions}"
+            )
         if "tp" in need and self.w0 is not None:
             given = (given - {"w0"}) | {"tp"}
         missing = [k for k in need if k != "gamma" and k not in given]
