@@ -52,10 +52,10 @@ from .core.sea import shape_factors
 from .errors import ParameterError
 
 __all__ = [
+    "MAX_COMPONENTS",
     "MODELS",
     "SPECTRA",
     "G",
-    "MAX_COMPONENTS",
     "SeaState",
     "WaveComponents",
     "WaveLoads",

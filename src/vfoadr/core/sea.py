@@ -22,10 +22,10 @@ value of a level axis (exact for a level hull, as an RAO table is; the error is 
 
 Per step (:func:`update`), the components' phasors A e^{iθ} advance by the factor
 e^{−k Δz} e^{iδ}, δ = k (Δx cos β + Δy sin β) − ω Δt, from truncated series (no transcendental
-call per component), and are computed afresh every ``every`` steps or when |δ| or k |Δz| could
-exceed 0.2; Φ and Ψ are their series in μ up to μ = 4 (to 2·10⁻¹⁵), the closed forms above
-beyond. The rigid body reads the sums at a stage time t_k + s as the sums at t_k plus s times
-their slope over the last step (:func:`at`).
+call per component), and are computed afresh every ``every`` steps or when the size of δ or
+of k Δz could exceed 0.2; Φ and Ψ are their series in μ up to μ = 2 (to 10⁻¹³), the closed
+forms above beyond. The rigid body reads the sums at a stage time t_k + s as the sums at t_k
+plus s times their slope over the last step (:func:`at`).
 """
 
 from __future__ import annotations
@@ -80,7 +80,8 @@ H_SLOPE = H_WMAX + 1
 HEADER = H_SLOPE + N_SUMS
 #: Φ and Ψ are their series up to this μ.
 MU_SERIES = 2.0
-#: The largest |δ| (and k |Δz|) the advance's series take; beyond it the phasors are recomputed.
+#: The largest size of δ (and of k Δz) the advance's series take; beyond it the phasors are
+#: recomputed.
 DELTA_MAX = 0.2
 _PHI = np.array(
     [3.0 * (-1) ** n / (math.factorial(2 * n) * (2 * n + 1) * (2 * n + 3)) for n in range(8)]
