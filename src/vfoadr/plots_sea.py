@@ -19,7 +19,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import plot_helpers as ph
+from .plot_helpers import (
+    figure_title,
+    finish_time_axes,
+    new_figure,
+    panel_title,
+    plot_line,
+    stacked_axes,
+    write_pngs,
+)
 from .waves import WaveLoads, sea_at_hull
 
 if TYPE_CHECKING:
@@ -55,26 +63,26 @@ def plot_sea(result: SimulationResult, loads: WaveLoads, spheroid: Any) -> Figur
     t = np.asarray(result.t, dtype=float)
     eta = np.asarray(result["eta"], dtype=float)
     s = sea_at_hull(loads, (spheroid.a, spheroid.b), spheroid.rho, t, eta)
-    fig = ph.new_figure(9.0, 9.0)
-    axes = ph.stacked_axes(fig, 4)
-    ph.plot_line(axes[0], t, s["elevation"], color="tab:blue", linewidth=1.0, label=r"$\zeta$")
-    ph.plot_line(axes[0], t, -eta[:, 2], color="tab:orange", linewidth=1.2, label=r"$-z$")
+    fig = new_figure(9.0, 9.0)
+    axes = stacked_axes(fig, 4)
+    plot_line(axes[0], t, s["elevation"], color="tab:blue", linewidth=1.0, label=r"$\zeta$")
+    plot_line(axes[0], t, -eta[:, 2], color="tab:orange", linewidth=1.2, label=r"$-z$")
     axes[0].set_ylabel("up [m]")
-    ph.panel_title(axes[0], "Surface above the vehicle and its depth")
+    panel_title(axes[0], "Surface above the vehicle and its depth")
     for ax, key, names, unit, what in (
         (axes[1], "force", "XYZ", "[N]", "force"),
         (axes[2], "moment", "KMN", "[N m]", "moment"),
     ):
         for i, (name, color) in enumerate(zip(names, _COLORS, strict=True)):
-            ph.plot_line(ax, t, s[key][:, i], color=color, linewidth=1.0, label=f"${name}$")
+            plot_line(ax, t, s[key][:, i], color=color, linewidth=1.0, label=f"${name}$")
         ax.set_ylabel(unit)
-        ph.panel_title(ax, f"Froude-Krylov {what} in {{B}}")
+        panel_title(ax, f"Froude-Krylov {what} in {{B}}")
     e_p = np.linalg.norm(np.asarray(result["e_p"], dtype=float), axis=1)
-    ph.plot_line(axes[3], t, e_p, color="tab:red", linewidth=1.0, label=r"$\|e_p\|$ (true)")
+    plot_line(axes[3], t, e_p, color="tab:red", linewidth=1.0, label=r"$\|e_p\|$ (true)")
     axes[3].set_ylabel("[m]")
-    ph.panel_title(axes[3], "Path error")
-    ph.finish_time_axes(axes, t)
-    ph.figure_title(fig, result, "sea")
+    panel_title(axes[3], "Path error")
+    finish_time_axes(axes, t)
+    figure_title(fig, result, "sea")
     return fig
 
 
@@ -105,6 +113,4 @@ def save_sea_figures(
     list of pathlib.Path
         The file of :data:`SEA_FIGURE_NAMES`.
     """
-    return ph.write_pngs(
-        outdir, SEA_FIGURE_NAMES, (lambda: plot_sea(result, loads, spheroid),), dpi
-    )
+    return write_pngs(outdir, SEA_FIGURE_NAMES, (lambda: plot_sea(result, loads, spheroid),), dpi)
