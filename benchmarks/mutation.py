@@ -151,6 +151,11 @@ TESTS: dict[str, list[str]] = {
         "tests/sensors/test_sensor_suite.py",
         "tests/sensors/test_imu.py",
     ],
+    "src/vfoadr/core/sea.py": ["tests/environment/test_wave_loads.py"],
+    "src/vfoadr/waves.py": [
+        "tests/environment/test_waves.py",
+        "tests/environment/test_wave_loads.py",
+    ],
 }
 for _f in sorted((ROOT / "src/vfoadr/paths").glob("*.py")):
     TESTS.setdefault(

@@ -108,14 +108,15 @@ def test_shape_factors_limits() -> None:
     assert sea.shape_factors(0.0) == (1.0, 0.2)
 
 
-@pytest.mark.parametrize(
-    "eta",
-    [
-        [3.0, -2.0, 2.0, 0.0, 0.0, 0.3],
-        [-7.0, 1.0, 4.0, 0.0, 0.0, -2.2],
-        [0.0, 0.0, 1.5, 0.0, 0.0, 1.1],
-    ],
-)
+#: Level hulls at three headings and depths.
+POSES = [
+    [3.0, -2.0, 2.0, 0.0, 0.0, 0.3],
+    [-7.0, 1.0, 4.0, 0.0, 0.0, -2.2],
+    [0.0, 0.0, 1.5, 0.0, 0.0, 1.1],
+]
+
+
+@pytest.mark.parametrize("eta", POSES)
 def test_level_hull_loads_equal_the_volume_integral(eta: list[float]) -> None:
     c = _components()
     s = sea.exact_sums(_block(c), 10.0, eta)
@@ -248,3 +249,40 @@ def test_above_the_surface_the_decay_stops_at_the_mean_surface() -> None:
     above = sea.exact_sums(_block(c), 3.0, [1.0, 2.0, -0.5, 0.0, 0.0, 0.0])
     at_surface = sea.exact_sums(_block(c), 3.0, [1.0, 2.0, 0.0, 0.0, 0.0, 0.0])
     np.testing.assert_array_equal(above, at_surface)
+
+
+def test_short_waves_take_the_closed_form_shape_factors() -> None:
+    # components with μ > MU_SERIES (k c above √2) are summed apart with the closed forms: a sea
+    # up to 8 rad/s on the long hull has them; the volume integral holds for all
+    s = waves.SeaState(
+        params=(1.0, 1.5, 3.3), heading=0.4, spreading=True, components=30, directions=4,
+        omega_max=8.0, seed=2,
+    )  # fmt: skip
+    c = waves.realise(s)
+    blk = _block(c)
+    n_series = int(blk[sea.H_NS])
+    assert 0 < n_series < c.omega.size
+    for eta in POSES:
+        got = sea.exact_sums(blk, 3.0, eta)
+        F, M = quadrature_loads(c, eta, 3.0, n=56)
+        np.testing.assert_allclose(got[6:9], F, rtol=1e-8, atol=1e-8 * np.abs(F).max())
+        np.testing.assert_allclose(got[9:12], M, rtol=1e-8, atol=1e-8 * np.abs(M).max())
+
+
+def test_the_start_takes_the_slope_of_the_sums_along_the_start_velocity() -> None:
+    # init puts the previous step where the vehicle was h ago (η₁ − h R ν₁): a stage half a
+    # step on reads the sums there to O(h²)
+    c = _components()
+    blk = _block(c)
+    x = np.zeros(15)
+    x[:6] = [1.0, -2.0, 2.0, 0.05, 0.1, 0.7]
+    x[6:9] = [1.5, 0.2, 0.3]
+    h = 0.01
+    sea.init(blk, 0, 0.0, x, h)
+    v = _rotation(0.05, 0.1, 0.7) @ x[6:9]
+    ahead = x[:6].copy()
+    ahead[:3] += 0.5 * h * v
+    want = sea.exact_sums(blk, 0.5 * h, ahead)
+    got = np.array([sea.at(blk, 0, 0.5 * h, i) for i in range(sea.N_SUMS)])
+    scale = np.abs(want).max()
+    assert np.abs(got - want).max() < 1e-4 * scale
