@@ -395,3 +395,14 @@ def test_the_warm_up_of_a_controller_that_reads_nu_hands_it_the_start_velocity()
     node.prepare()
     node.start_nu = None
     node.prepare()  # at rest when the start velocity is not known
+
+
+def test_the_node_notes_an_acceleration_its_input_does_not_carry():
+    from vfoadr.robot.cli import input_note
+
+    assert input_note(load_scenario("paper-helix").build()) is None
+    note = input_note(load_scenario("remus-helix-waves").build())
+    assert note is not None and "\n" not in note
+    assert "accel_bandwidth = 2" in note and "nav_msgs/Odometry" in note
+    sets = ["controller.accel_bandwidth=0"]
+    assert input_note(load_scenario("remus-helix-waves", parse_overrides(sets)).build()) is None

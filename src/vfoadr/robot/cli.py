@@ -262,6 +262,34 @@ def _check_input(args: argparse.Namespace, built: Any) -> None:
         )
 
 
+def input_note(built: Any) -> str | None:
+    """What of the controller's input the node's measurement leaves out, as a note (or None).
+
+    The velocity-aided observer (``observer = 2``) with ``accel_bandwidth > 0`` reads the
+    measured acceleration; a nav_msgs/Odometry carries none, so the node runs it on ν alone
+    (``vfoadr run`` under ideal sensing gives it the true one).
+
+    Parameters
+    ----------
+    built : BuiltScenario
+        The scenario the node runs.
+
+    Returns
+    -------
+    str or None
+        One line, or None when the node gives the controller all it reads.
+    """
+    p = built.params
+    if getattr(p, "observer", 0.0) == 2.0 and getattr(p, "accel_bandwidth", 0.0) > 0.0:
+        return (
+            f"note: the velocity-aided observer reads the measured acceleration "
+            f"(controller.accel_bandwidth = {p.accel_bandwidth:g}), which nav_msgs/Odometry does "
+            "not carry: the node runs it on the body velocity alone (vfoadr run gives it the "
+            "acceleration)"
+        )
+    return None
+
+
 def _logger(quiet: bool, err: TextIO, who: str = "vfoadr node") -> logging.Logger:
     log = logging.getLogger("vfoadr.robot")
     log.handlers[:] = []
@@ -349,6 +377,9 @@ def cmd_node(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     _, built = _load(args)
     _check_input(args, built)
     require_cyclonedds()
+    note = input_note(built)
+    if note is not None and not args.quiet:
+        print(f"vfoadr node: {note}", file=err)
     log = _logger(args.quiet, err)
     node = ControllerNode.from_built(built, timeout=args.timeout, logger=log)
     node.prepare()
@@ -512,6 +543,9 @@ def cmd_sil(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     require_cyclonedds()
     if not args.quiet:
         print(f"vfoadr sil: {scenario.name} ({args.mode}); {settings.describe()}", file=err)
+        note = input_note(built)
+        if note is not None:
+            print(f"vfoadr sil: {note}", file=err)
     stop = threading.Event()
     # a stop signal sets the event, and the vehicle's loop ends between samples: raised there
     # instead, an interrupt could land inside the DDS library's calls and crash the process
