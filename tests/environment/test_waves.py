@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from vfoadr import waves
 from vfoadr.errors import ParameterError
 from vfoadr.waves import (
     G,
@@ -292,3 +293,29 @@ def test_the_kinematics_are_the_derivatives_of_the_potential():
     # and the motion decays with depth as e^{−kz}
     deep, _ = kinematics(c, x, y, 200.0, t)
     assert np.linalg.norm(deep) < 1e-3 * np.linalg.norm(vs)
+
+
+def test_a_spread_sea_keeps_each_component_in_its_own_intervals():
+    # one direction drawn in each of M intervals of [−π/2, π/2] about the heading, each
+    # frequency inside its interval of Δω (MSS's rule): the draws and their clipping
+    s = waves.SeaState(heading=0.3, spreading=True, components=40, directions=8, seed=11)
+    c = waves.realise(s)
+    dw = s.omega_max / s.components
+    dmu = math.pi / (s.directions - 1)
+    mu = (c.heading - 0.3).reshape(s.components, s.directions)
+    assert np.all(np.abs(mu) <= math.pi / 2 + 1e-15)
+    edges = -math.pi / 2 + (np.arange(s.directions) - 0.5) * dmu
+    assert np.all(mu[0] >= np.maximum(edges, -math.pi / 2) - 1e-15)
+    assert np.all(mu[0] <= np.minimum(edges + dmu, math.pi / 2) + 1e-15)
+    assert mu[0].min() < -1.0 and mu[0].max() > 1.0  # the whole half plane, not a narrow fan
+    om = c.omega.reshape(s.components, s.directions)
+    i = np.arange(s.components)[:, None]
+    assert np.all(om >= i * dw) and np.all(om <= (i + 1) * dw)
+
+
+def test_the_resync_period_is_checked_at_its_edges():
+    assert waves.WaveLoads(resync=1).resync == 1
+    assert waves.WaveLoads(resync=1_000_000).resync == 1_000_000
+    for bad in (0, 1_000_001, True, 2.0):
+        with pytest.raises(ParameterError, match="resync"):
+            waves.WaveLoads(resync=bad)  # type: ignore[arg-type]
