@@ -205,16 +205,11 @@ def test_a_study_list_of_arithmetic_text_is_numbers_and_a_mixed_list_is_refused(
         }
     )
     assert spec.vary[0].values == [math.pi / 2, 1]
-    for bad in ("1e400", "-1e999"):
-        with pytest.raises(ScenarioError, match=r"values\[1\]: .* is not a finite number"):
-            study_from_dict(
-                {
-                    **base,
-                    "vary": [
-                        {"param": "disturbances.waves.hs", "dist": "list", "values": [1.0, bad]}
-                    ],
-                }
-            )
+    inf = study_from_dict(
+        {**base, "vary": [{"param": "controller.schedule.t_switch", "dist": "list",
+                           "values": ["1e400", 50]}]}
+    )  # fmt: skip
+    assert inf.vary[0].values == [math.inf, 50]  # "never", as the scenario key takes it
     with pytest.raises(ScenarioError, match="all numbers or all names"):
         study_from_dict(
             {**base, "vary": [{"param": "sensors.suite", "dist": "list", "values": ["auv-nav", 2]}]}

@@ -99,20 +99,16 @@ class VarySpec(_Model):
 
 
 def _list_values(values: list[Any]) -> list[Any]:
-    # arithmetic text ("pi/4") is the number it names, as anywhere in a scenario; a list is all
-    # numbers or all other values, so the study's table holds one type per column
+    # arithmetic text ("pi/4") is the number it names, as anywhere in a scenario (an infinite
+    # one too: inf is a value some keys take, the scenario's checks judge each run); a list is
+    # all numbers or all other values, so the study's table holds one type per column
     out: list[Any] = []
-    for i, v in enumerate(values):
+    for v in values:
         if isinstance(v, str):
             try:
                 v = parse_number(v)
             except ValueError:
                 pass
-            else:
-                if not math.isfinite(v):
-                    raise ValueError(f"values[{i}]: {values[i]!r} is not a finite number")
-        elif isinstance(v, float) and not math.isfinite(v):
-            raise ValueError(f"values[{i}]: {v!r} is not a finite number")
         out.append(v)
     numbers = [isinstance(v, int | float) and not isinstance(v, bool) for v in out]
     if any(numbers) and not all(numbers):
