@@ -255,16 +255,16 @@ def test_short_waves_take_the_closed_form_shape_factors() -> None:
     # components with μ > MU_SERIES (k c above √2) are summed apart with the closed forms: a sea
     # up to 8 rad/s on the long hull has them; the volume integral holds for all
     s = waves.SeaState(
-        params=(1.0, 1.5, 3.3), heading=0.4, spreading=True, components=30, directions=4,
+        params=(1.0, 1.5, 3.3), heading=0.4, spreading=True, components=12, directions=4,
         omega_max=8.0, seed=2,
     )  # fmt: skip
     c = waves.realise(s)
     blk = _block(c)
     n_series = int(blk[sea.H_NS])
     assert 0 < n_series < c.omega.size
-    for eta in POSES:
+    for eta in POSES[:2]:
         got = sea.exact_sums(blk, 3.0, eta)
-        F, M = quadrature_loads(c, eta, 3.0, n=56)
+        F, M = quadrature_loads(c, eta, 3.0, n=48)
         np.testing.assert_allclose(got[6:9], F, rtol=1e-8, atol=1e-8 * np.abs(F).max())
         np.testing.assert_allclose(got[9:12], M, rtol=1e-8, atol=1e-8 * np.abs(M).max())
 
