@@ -359,7 +359,7 @@ def _fluid(P, grid, t):  # type: ignore[no-untyped-def]
     return vc0, vc1, vc2, ac0, ac1, ac2
 
 
-@inline_kernel
+@kernel
 def _in_body(r00, r01, r02, r10, r11, r12, r20, r21, r22, w0, w1, w2):  # type: ignore[no-untyped-def]
     # Rᵀ w: a vector in {n} in the body's axes
     return (
@@ -369,7 +369,7 @@ def _in_body(r00, r01, r02, r10, r11, r12, r20, r21, r22, w0, w1, w2):  # type: 
     )
 
 
-@inline_kernel
+@kernel
 def _sea_loads(P, grid, t, r00, r01, r02, r10, r11, r12, r20, r21, r22):  # type: ignore[no-untyped-def]
     # a sea's first-order loads at the hull's centre (the body origin) in {B}: Froude-Krylov,
     # and the long-wave diffraction M_A Rᵀ u̇ with the loads-only model
