@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 
 from ._jit import fast_kernel, inline_kernel, kernel
 from .kinematics import rotation
+from .measured import world_velocity
 
 __all__ = [
     "FIELDS",
@@ -354,14 +355,7 @@ def init(G, o, t, x, h):  # type: ignore[no-untyped-def]
     ``x`` is the plant state (η, ν); the earlier centre is η₁ − h R ν₁ (the start's velocity).
     """
     e1x, e1y, e1z = _axis(x[3], x[4], x[5])
-    cphi, sphi = math.cos(x[3]), math.sin(x[3])
-    cth, sth = math.cos(x[4]), math.sin(x[4])
-    cpsi, spsi = math.cos(x[5]), math.sin(x[5])
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(cphi, sphi, cth, sth, cpsi, spsi)
-    # the world velocity R ν₁
-    vx = r00 * x[6] + r01 * x[7] + r02 * x[8]
-    vy = r10 * x[6] + r11 * x[7] + r12 * x[8]
-    vz = r20 * x[6] + r21 * x[7] + r22 * x[8]
+    vx, vy, vz = world_velocity(x)  # the loop's own R ν₁
     _sync(G, o, t - h, x[0] - h * vx, x[1] - h * vy, x[2] - h * vz)
     sums(G, o, e1x, e1y, e1z, G[o + H_PREV : o + H_PREV + N_SUMS], 0.0, 0.0, 0.0, 0.0)
     _sync(G, o, t, x[0], x[1], x[2])
